@@ -1,0 +1,46 @@
+cmake_minimum_required(VERSION 3.25)
+project(prefpush VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(PREFPUSH_WERROR "Treat warnings in project code as errors (CI)" OFF)
+option(PREFPUSH_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(PREFPUSH_BENCHMARKS "Build the Google Benchmark programs in tests/bench" ON)
+
+# Every dependency comes from Debian 12 packages; nothing is vendored or downloaded.
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+# NLopt with its C++ API: Debian ships two CMake configs (C and C++); pkg-config picks the C++ one.
+find_package(nlohmann_json 3 REQUIRED)
+find_package(SQLite3 REQUIRED)
+find_package(Threads REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(NLOPT REQUIRED IMPORTED_TARGET nlopt_cxx)
+pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
+find_package(GTest REQUIRED)
+if(PREFPUSH_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+endif()
+
+# Warning flags for project targets only (not for third-party headers, which are SYSTEM).
+add_library(prefpush_warnings INTERFACE)
+target_compile_options(prefpush_warnings INTERFACE -Wall -Wextra -Wpedantic)
+if(PREFPUSH_WERROR)
+  target_compile_options(prefpush_warnings INTERFACE -Werror)
+endif()
+if(PREFPUSH_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+add_subdirectory(engine)
+add_subdirectory(hw)
+add_subdirectory(server)
+
+enable_testing()
+add_subdirectory(tests)

@@ -1,0 +1,21 @@
+# Portable random numbers: header-only, shared by engine/ and hw/ (it holds no PBO math).
+add_library(prefpush_random INTERFACE)
+target_include_directories(prefpush_random INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
+
+add_library(prefpush_engine STATIC
+  core/types.cpp
+  method_options.cpp
+  optimizer.cpp
+  registry.cpp
+  strategy/model_strategy.cpp
+  strategy/random_strategy.cpp
+)
+target_include_directories(prefpush_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(prefpush_engine PUBLIC Eigen3::Eigen PkgConfig::NLOPT prefpush_random
+                                      PRIVATE prefpush_warnings)
+
+# JSON form of the optimiser state: the engine's only contact with a serialisation library, kept
+# in its own target so that the numerical core stays free of it.
+add_library(prefpush_engine_json STATIC serialise/optimizer_json.cpp)
+target_link_libraries(prefpush_engine_json PUBLIC prefpush_engine nlohmann_json::nlohmann_json
+                                           PRIVATE prefpush_warnings)

@@ -1,0 +1,41 @@
+#pragma once
+// Options of every method, with the reference defaults of pbo-methods.md. One struct for all
+// methods keeps the registry, the JSON state and the CLI simple; each method reads the fields it
+// needs. check() is the one place that says what is valid.
+#include <string>
+
+namespace prefpush::engine {
+
+struct MethodOptions {
+  // Duels of uniformly random points proposed before the method takes over.
+  int initial_random_duels = 0;
+  // "se" (squared exponential, ARD) or "matern52" (Matérn 5/2, ARD).
+  std::string kernel = "se";
+  // Indifference threshold delta of the ordinal probit tie model, in probit units: the expert
+  // says "tie" when |u_a - u_b + noise| < delta (see model/likelihood.hpp).
+  double tie_threshold = 0.5;
+  // Hyperparameters are refitted when the number of comparisons has grown by this many since the
+  // last fit (1 = every iteration, as in the BoTorch loops).
+  int refit_every = 1;
+  // Starts of the hyperparameter optimisation (the current values are always one of them).
+  int hyper_starts = 4;
+  // Acquisition optimisation: quasi-random raw samples and local restarts (0 = method default).
+  int raw_samples = 0;
+  int restarts = 0;
+  // DuelUCB quantile of f(x) - f(x1); HB-UCB beta^(1/2); EIIG weight kappa of log p.
+  double ucb_quantile = 0.95;
+  double ucb_beta_sqrt = 2.0;
+  double eiig_kappa = 0.1;
+  // Skew-GP sampling (issue 4): "gibbs" or "liness"; burn-in after a warm start, samples, thinning.
+  std::string sampler = "gibbs";
+  int mcmc_burnin = 200;
+  int mcmc_samples = 1000;
+  int mcmc_thin = 1;
+  // Random Fourier features of sample paths.
+  int rff_features = 1000;
+
+  // Throws std::invalid_argument naming the field and the value.
+  void check() const;
+};
+
+}  // namespace prefpush::engine

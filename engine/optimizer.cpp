@@ -1,0 +1,91 @@
+#include "optimizer.hpp"
+
+#include <stdexcept>
+
+#include "strategy/strategy.hpp"
+
+namespace prefpush::engine {
+namespace {
+Eigen::VectorXd uniform_unit(int dim, Rng& rng) {
+  Eigen::VectorXd u(dim);
+  for (int i = 0; i < dim; ++i) u[i] = rng.uniform();
+  return u;
+}
+}  // namespace
+
+Optimizer::Optimizer(Space space, std::string method, MethodOptions options, std::uint64_t seed)
+    : Optimizer(OptimizerState{std::move(space), std::move(method), std::move(options), seed, {}, {},
+                               0, {}, 0.0, -1, {}, {}, {}}) {}
+
+Optimizer::Optimizer(OptimizerState state) : state_(std::move(state)) {
+  state_.space.check();
+  state_.options.check();
+  strategy_ = make_strategy(state_.method);
+  for (std::size_t i = 0; i < state_.comparisons.size(); ++i) {
+    state_.space.check_point(state_.comparisons[i].a, "comparisons[" + std::to_string(i) + "].a");
+    state_.space.check_point(state_.comparisons[i].b, "comparisons[" + std::to_string(i) + "].b");
+  }
+}
+
+Optimizer::~Optimizer() = default;
+Optimizer::Optimizer(Optimizer&&) noexcept = default;
+Optimizer& Optimizer::operator=(Optimizer&&) noexcept = default;
+
+Duel Optimizer::next_duel(const std::vector<Eigen::VectorXd>& pool) {
+  const Space& sp = state_.space;
+  std::vector<Eigen::VectorXd> pool_unit;
+  pool_unit.reserve(pool.size());
+  for (std::size_t i = 0; i < pool.size(); ++i) {
+    sp.check_point(pool[i], "pool[" + std::to_string(i) + "]");
+    pool_unit.push_back(sp.to_unit(pool[i]));
+  }
+  if (!pool.empty() && pool.size() < 2) throw std::invalid_argument("pool: needs at least two points");
+  // One random stream per proposal: the duel depends only on (seed, iteration, data, state).
+  Rng rng(derive_seed(state_.seed, static_cast<std::uint64_t>(state_.duels_proposed)));
+  Duel unit;
+  const int initial = state_.options.initial_random_duels;
+  if (static_cast<int>(state_.comparisons.size()) < initial) {
+    if (pool_unit.empty()) {
+      unit = Duel{uniform_unit(sp.dim(), rng), uniform_unit(sp.dim(), rng), false, false};
+    } else {
+      const std::size_t i = rng.below(pool_unit.size());
+      std::size_t j = rng.below(pool_unit.size() - 1);
+      if (j >= i) ++j;
+      unit = Duel{pool_unit[i], pool_unit[j], true, true};
+    }
+  } else {
+    unit = strategy_->propose(state_, rng, pool_unit);
+  }
+  ++state_.duels_proposed;
+  return Duel{sp.from_unit(unit.a), sp.from_unit(unit.b), unit.a_is_known, unit.b_is_known};
+}
+
+void Optimizer::tell(const Eigen::VectorXd& a, const Eigen::VectorXd& b, Outcome outcome) {
+  state_.space.check_point(a, "a");
+  state_.space.check_point(b, "b");
+  state_.comparisons.push_back(Comparison{a, b, outcome});
+}
+
+void Optimizer::tell_cost(const Eigen::VectorXd& x, double cost) {
+  state_.space.check_point(x, "x");
+  if (!std::isfinite(cost)) throw std::invalid_argument("cost: must be a finite number");
+  state_.costs.push_back(CostObservation{x, cost});
+}
+
+Eigen::VectorXd Optimizer::recommend() { return state_.space.from_unit(strategy_->recommend(state_)); }
+
+Prediction Optimizer::predict(const Eigen::MatrixXd& X) {
+  const Space& sp = state_.space;
+  if (X.cols() != sp.dim())
+    throw std::invalid_argument("predict: points have " + std::to_string(X.cols()) +
+                                " columns, the space has " + std::to_string(sp.dim()));
+  Eigen::MatrixXd U(X.rows(), X.cols());
+  for (Eigen::Index r = 0; r < X.rows(); ++r) {
+    const Eigen::VectorXd x = X.row(r).transpose();
+    if (!x.allFinite()) throw std::invalid_argument("predict: row " + std::to_string(r) + " has a NaN");
+    U.row(r) = sp.to_unit(x).transpose();
+  }
+  return strategy_->predict(state_, U);
+}
+
+}  // namespace prefpush::engine

@@ -1,0 +1,1 @@
+#include "pusher/params.hpp"

@@ -1,0 +1,8 @@
+# One Google Benchmark program per file bench_*.cpp; built, never run by ctest (timings are
+# measured by hand or by .ci/bench, not asserted in tests).
+file(GLOB bench_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench_*.cpp)
+foreach(src ${bench_sources})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  target_link_libraries(${name} PRIVATE prefpush_engine prefpush_hw benchmark::benchmark prefpush_warnings)
+endforeach()
