@@ -1,5 +1,5 @@
 add_library(prefpush_hw STATIC
-  pusher/params.cpp
+  pusher/to_string.cpp
 )
 target_include_directories(prefpush_hw PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(prefpush_hw PUBLIC Eigen3::Eigen prefpush_random PRIVATE prefpush_warnings)

@@ -1,1 +1,0 @@
-#include "pusher/params.hpp"
