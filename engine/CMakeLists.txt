@@ -4,6 +4,7 @@ target_include_directories(prefpush_random INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}
 
 add_library(prefpush_engine STATIC
   core/types.cpp
+  kernel/kernel.cpp
   method_options.cpp
   optimizer.cpp
   registry.cpp
