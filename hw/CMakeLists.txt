@@ -1,5 +1,15 @@
 add_library(prefpush_hw STATIC
   pusher/to_string.cpp
+  pusher/params.cpp
+  pusher/model.cpp
+  pusher/pd_law.cpp
+  pusher/controller.cpp
+  pusher/cost.cpp
+  pusher/simulate.cpp
+  backend/sim_backend.cpp
 )
 target_include_directories(prefpush_hw PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(prefpush_hw PUBLIC Eigen3::Eigen prefpush_random PRIVATE prefpush_warnings)
+# Same seed, same episode on every machine: forbid the compiler from fusing a*b+c into an FMA
+# (it would on targets with FMA, e.g. aarch64), which changes the rounding of the simulation.
+target_compile_options(prefpush_hw PRIVATE -ffp-contract=off)

@@ -13,7 +13,7 @@ using Tau = std::array<double, 4>;
 
 struct TrajectorySample {
   double t = 0, x = 0, y = 0, theta = 0, d = 0;  // state at time t
-  double ux = 0, uy = 0;                         // input applied from t to t + dt (0 on the last sample)
+  double ux = 0, uy = 0;  // input applied from t to t + dt (0 on the last sample)
 };
 
 enum class EpisodeStatus { success, timeout, out_of_bounds, contact_lost };
