@@ -23,13 +23,18 @@ BodyMotion PusherModel::frictionless_body_motion(double d, const PusherInput& u)
   return {c_sq_ * k, 0.0, -d * k, u.uy - lever_ * d * k, ContactMode::frictionless};
 }
 
+MotionCone PusherModel::motion_cone(double d) const {
+  const double px = -half_side_, py = d, mu = mu_p_, c2 = c_sq_;
+  return {(mu * c2 - px * py + mu * px * px) / (c2 + py * py - mu * px * py),
+          (-mu * c2 - px * py - mu * px * px) / (c2 + py * py + mu * px * py)};
+}
+
 BodyMotion PusherModel::frictional_body_motion(double d, const PusherInput& u) const {
   if (!(u.ux > 0)) return {0, 0, 0, u.uy, ContactMode::no_force};
   // Contact point r_c = (p_x, p_y) = (-a/2, d) in the contact frame (Hogan & Rodriguez).
-  const double px = -half_side_, py = d, mu = mu_p_, c2 = c_sq_;
+  const double px = -half_side_, py = d, c2 = c_sq_;
   const double dh = c2 + px * px + py * py;
-  const double gamma_t = (mu * c2 - px * py + mu * px * px) / (c2 + py * py - mu * px * py);
-  const double gamma_b = (-mu * c2 - px * py - mu * px * px) / (c2 + py * py + mu * px * py);
+  const auto [gamma_t, gamma_b] = motion_cone(d);
   const double ratio = u.uy / u.ux;
   ContactMode mode = ContactMode::sticking;
   double uy_star = u.uy;  // tangential velocity of the slider's material point at the contact

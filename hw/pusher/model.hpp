@@ -27,6 +27,11 @@ struct BodyMotion {
   ContactMode mode = ContactMode::no_force;
 };
 
+// Slopes u_y/u_x of the motion-cone edges (§2.3): sticking iff gamma_b <= u_y/u_x <= gamma_t.
+struct MotionCone {
+  double gamma_t = 0, gamma_b = 0;
+};
+
 class PusherModel {
  public:
   // Copies what it needs from params (which must pass check()).
@@ -38,6 +43,9 @@ class PusherModel {
   BodyMotion frictional_body_motion(double d, const PusherInput& u) const;
   // Closed form of §2.4 (mu_p = 0).
   BodyMotion frictionless_body_motion(double d, const PusherInput& u) const;
+
+  // Motion cone at contact offset d for the model's mu_p (gamma_t == gamma_b when mu_p = 0).
+  MotionCone motion_cone(double d) const;
 
   // State derivative x_dot = f(x, u), world frame.
   PusherState rate(const PusherState& x, const PusherInput& u) const;
