@@ -1,1 +1,7 @@
 # tests of hw/
+prefpush_test(test_hw_pusher LABEL unit
+  SOURCES test_params.cpp test_model.cpp test_pd_law.cpp test_controller.cpp test_episode.cpp
+          test_sim_backend.cpp
+  LIBS prefpush_hw)
+# 100 noisy episodes per vector (§7.9).
+prefpush_test(test_hw_statistics LABEL unit SOURCES test_statistics.cpp LIBS prefpush_hw)
