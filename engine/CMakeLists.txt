@@ -5,6 +5,18 @@ target_include_directories(prefpush_random INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}
 add_library(prefpush_engine STATIC
   core/types.cpp
   kernel/kernel.cpp
+  math/normal.cpp
+  model/preference_data.cpp
+  model/likelihood.cpp
+  model/latent_posterior.cpp
+  model/delta_space.cpp
+  model/laplace.cpp
+  model/hyperparameters.cpp
+  model/truncated_normal.cpp
+  model/duel_space.cpp
+  model/tmvn_sampler.cpp
+  model/skew_posterior.cpp
+  model/sample_path.cpp
   method_options.cpp
   optimizer.cpp
   registry.cpp

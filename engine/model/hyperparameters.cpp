@@ -1,0 +1,132 @@
+#include "model/hyperparameters.hpp"
+
+#include <cmath>
+#include <limits>
+#include <nlopt.hpp>
+
+#include "model/delta_space.hpp"
+#include "model/laplace.hpp"
+
+namespace prefpush::engine {
+namespace {
+constexpr double kLsAlpha = 2.4, kLsRate = 2.7;
+const double kOsLogMean = std::log(2.0);
+constexpr double kOsLogSd = 1.5;
+
+struct Objective {
+  const PreferenceData* data;
+  KernelType type;
+  double threshold;
+  Eigen::VectorXd warm;
+  int evaluations = 0;
+};
+
+double negative_log_posterior(unsigned n, const double* x, double* grad, void* raw) {
+  auto* obj = static_cast<Objective*>(raw);
+  ++obj->evaluations;
+  const Eigen::VectorXd theta = Eigen::Map<const Eigen::VectorXd>(x, n);
+  const Kernel k = theta_to_kernel(obj->type, theta);
+  const Eigen::MatrixXd M = difference_prior(*obj->data, k);
+  const auto dM = difference_prior_gradients(*obj->data, k, M);
+  const LaplaceResult r = laplace_delta(M, obj->data->outcome, obj->threshold, obj->warm, &dM);
+  Eigen::VectorXd gprior;
+  const double lp = log_hyperprior(theta, &gprior);
+  const double value = r.log_evidence + lp;
+  if (!std::isfinite(value)) {
+    if (grad) std::fill(grad, grad + n, 0.0);
+    return 1e100;
+  }
+  obj->warm = r.beta;
+  if (grad)
+    for (unsigned i = 0; i < n; ++i) grad[i] = -(r.gradient[i] + gprior[i]);
+  return -value;
+}
+
+}  // namespace
+
+double log_hyperprior(const Eigen::VectorXd& theta, Eigen::VectorXd* grad) {
+  const Eigen::Index d = theta.size() - 1;
+  double lp = 0;
+  if (grad) grad->resize(theta.size());
+  for (Eigen::Index j = 0; j < d; ++j) {
+    // Gamma density in the lengthscale l = exp(theta): (alpha - 1) log l - rate * l.
+    const double l = std::exp(theta[j]);
+    lp += (kLsAlpha - 1.0) * theta[j] - kLsRate * l;
+    if (grad) (*grad)[j] = (kLsAlpha - 1.0) - kLsRate * l;
+  }
+  const double z = (theta[d] - kOsLogMean) / kOsLogSd;
+  lp += -0.5 * z * z;
+  if (grad) (*grad)[d] = -z / kOsLogSd;
+  return lp;
+}
+
+Kernel default_kernel(KernelType type, int dim) {
+  return Kernel{type, Eigen::VectorXd::Constant(dim, (kLsAlpha - 1.0) / kLsRate), 2.0};
+}
+
+Eigen::VectorXd kernel_to_theta(const Kernel& k) {
+  Eigen::VectorXd theta(k.dim() + 1);
+  theta.head(k.dim()) = k.lengthscales.array().log();
+  theta[k.dim()] = std::log(k.outputscale);
+  return theta;
+}
+
+Kernel theta_to_kernel(KernelType type, const Eigen::VectorXd& theta) {
+  const Eigen::Index d = theta.size() - 1;
+  return Kernel{type, theta.head(d).array().exp(), std::exp(theta[d])};
+}
+
+HyperFitResult fit_preference_hyperparameters(const PreferenceData& data, const Kernel& current, double threshold,
+                                              int starts, Rng& rng, const Eigen::VectorXd& warm_beta) {
+  const int d = static_cast<int>(data.X.cols());
+  const HyperBounds b;
+  std::vector<double> lower(d + 1), upper(d + 1);
+  for (int j = 0; j < d; ++j) {
+    lower[j] = std::log(b.lengthscale_min);
+    upper[j] = std::log(b.lengthscale_max);
+  }
+  lower[d] = std::log(b.outputscale_min);
+  upper[d] = std::log(b.outputscale_max);
+
+  std::vector<Eigen::VectorXd> start_points;
+  if (current.lengthscales.size() == d) start_points.push_back(kernel_to_theta(current));
+  start_points.push_back(kernel_to_theta(default_kernel(current.type, d)));
+  while (static_cast<int>(start_points.size()) < std::max(starts, 1)) {
+    Eigen::VectorXd t(d + 1);
+    // Lengthscales log-uniform over [0.1, 2], outputscale from its prior.
+    for (int j = 0; j < d; ++j) t[j] = std::log(0.1) + rng.uniform() * std::log(20.0);
+    t[d] = kOsLogMean + kOsLogSd * rng.normal();
+    start_points.push_back(t);
+  }
+
+  Objective obj{&data, current.type, threshold, warm_beta};
+  HyperFitResult best;
+  best.log_posterior = -std::numeric_limits<double>::infinity();
+  for (const auto& s : start_points) {
+    nlopt::opt opt(nlopt::LD_LBFGS, static_cast<unsigned>(d + 1));
+    opt.set_lower_bounds(lower);
+    opt.set_upper_bounds(upper);
+    opt.set_min_objective(negative_log_posterior, &obj);
+    opt.set_maxeval(80);
+    opt.set_ftol_rel(1e-7);
+    opt.set_xtol_rel(1e-5);
+    std::vector<double> x(d + 1);
+    for (int j = 0; j <= d; ++j) x[j] = std::min(std::max(s[j], lower[j]), upper[j]);
+    double f = 0;
+    try {
+      opt.optimize(x, f);
+    } catch (const std::exception&) {
+      // NLopt throws on roundoff-limited or failed line searches; x holds the best point so far.
+      f = negative_log_posterior(static_cast<unsigned>(d + 1), x.data(), nullptr, &obj);
+    }
+    if (std::isfinite(f) && -f > best.log_posterior) {
+      best.log_posterior = -f;
+      best.kernel = theta_to_kernel(current.type, Eigen::Map<Eigen::VectorXd>(x.data(), d + 1));
+    }
+  }
+  best.evaluations = obj.evaluations;
+  if (!std::isfinite(best.log_posterior)) best.kernel = current.lengthscales.size() == d ? current : default_kernel(current.type, d);
+  return best;
+}
+
+}  // namespace prefpush::engine
