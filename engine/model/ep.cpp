@@ -1,0 +1,94 @@
+#include "model/ep.hpp"
+
+#include <cmath>
+
+#include "model/delta_space.hpp"
+#include "model/likelihood.hpp"
+
+namespace prefpush::engine {
+namespace {
+
+// Posterior covariance of Delta from the sites: M - M T^1/2 B^-1 T^1/2 M, B = I + T^1/2 M T^1/2.
+bool posterior_from_sites(const Eigen::MatrixXd& M, const Eigen::VectorXd& tau, Eigen::MatrixXd& Sigma,
+                          Eigen::MatrixXd& S) {
+  const Eigen::VectorXd sw = tau.cwiseMax(0.0).cwiseSqrt();
+  Eigen::MatrixXd B = sw.asDiagonal() * M * sw.asDiagonal();
+  B.diagonal().array() += 1.0;
+  Eigen::LLT<Eigen::MatrixXd> llt;
+  if (!robust_cholesky(B, llt)) return false;
+  S = sw.asDiagonal() * llt.solve(Eigen::MatrixXd(sw.asDiagonal()));
+  S = 0.5 * (S + S.transpose());
+  Sigma = M - M * S * M;
+  Sigma = 0.5 * (Sigma + Sigma.transpose());
+  return true;
+}
+
+}  // namespace
+
+EpResult ep_delta(const Eigen::MatrixXd& M, const std::vector<Outcome>& outcomes, double threshold,
+                  const EpOptions& options) {
+  const Eigen::Index m = M.rows();
+  EpResult r;
+  r.site_tau = Eigen::VectorXd::Zero(m);
+  r.site_nu = Eigen::VectorXd::Zero(m);
+  Eigen::MatrixXd Sigma = M;
+  Eigen::VectorXd mu = Eigen::VectorXd::Zero(m);
+  double previous_change = std::numeric_limits<double>::infinity();
+  for (int sweep = 0; sweep < options.max_sweeps && m > 0; ++sweep) {
+    r.sweeps = sweep + 1;
+    double change = 0;
+    for (Eigen::Index k = 0; k < m; ++k) {
+      const double tau_c = 1.0 / Sigma(k, k) - r.site_tau[k];
+      const double nu_c = mu[k] / Sigma(k, k) - r.site_nu[k];
+      if (!(tau_c > 0)) continue;  // improper cavity: leave this site for the next sweep
+      const double v_c = 1.0 / tau_c, m_c = nu_c / tau_c;
+      const LogLikDerivs z = comparison_log_lik(outcomes[k], m_c, threshold, std::sqrt(2.0 + v_c));
+      const double mean_hat = m_c + v_c * z.d1;
+      const double var_hat = v_c + v_c * v_c * z.d2;
+      if (!(var_hat > 0)) continue;
+      // Log-concave sites give tau >= 0; clamp rounding below zero.
+      const double tau_new = std::max(1.0 / var_hat - tau_c, 0.0);
+      const double nu_new = mean_hat / var_hat - nu_c;
+      const double tau_k = r.damping * tau_new + (1 - r.damping) * r.site_tau[k];
+      const double nu_k = r.damping * nu_new + (1 - r.damping) * r.site_nu[k];
+      const double dtau = tau_k - r.site_tau[k];
+      change = std::max({change, std::abs(dtau) / (1 + std::abs(tau_k)),
+                         std::abs(nu_k - r.site_nu[k]) / (1 + std::abs(nu_k))});
+      const Eigen::VectorXd s = Sigma.col(k);
+      Sigma.noalias() -= (dtau / (1.0 + dtau * s[k])) * s * s.transpose();
+      r.site_tau[k] = tau_k;
+      r.site_nu[k] = nu_k;
+      mu = Sigma * r.site_nu;
+    }
+    Eigen::MatrixXd S;
+    if (!posterior_from_sites(M, r.site_tau, Sigma, S)) break;
+    mu = Sigma * r.site_nu;
+    if (change < options.tolerance) {
+      r.converged = true;
+      break;
+    }
+    // Oscillation guard: damp when a sweep fails to shrink the largest change.
+    if (change > 0.9 * previous_change) r.damping = std::max(0.25, 0.7 * r.damping);
+    previous_change = change;
+  }
+  if (m == 0) r.converged = true;
+  Eigen::MatrixXd S;
+  if (!posterior_from_sites(M, r.site_tau, Sigma, S)) {
+    r.converged = false;
+    S = Eigen::MatrixXd::Zero(m, m);
+  }
+  r.S = S;
+  // mean of Delta = Sigma nu = M (nu - S M nu), so beta = nu - S M nu.
+  r.beta = r.site_nu - S * (M * r.site_nu);
+  return r;
+}
+
+EpFit fit_ep(const PreferenceData& data, const Kernel& kernel, double threshold, const EpOptions& options) {
+  const Eigen::MatrixXd M = difference_prior(data, kernel);
+  EpFit fit;
+  fit.result = ep_delta(M, data.outcome, threshold, options);
+  fit.posterior = LatentPosterior(kernel, data.X, data.first, data.second, fit.result.beta, fit.result.S);
+  return fit;
+}
+
+}  // namespace prefpush::engine

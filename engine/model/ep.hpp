@@ -1,0 +1,43 @@
+#pragma once
+// Expectation propagation for the preference GP (Minka 2001; GPML alg. 3.5) in the comparison
+// space: one Gaussian site per comparison on Delta_k = u(a_k) - u(b_k), prior N(0, M). The tilted
+// moments come in closed form from the ordinal probit of model/likelihood.hpp with scale
+// sqrt(2 + cavity variance). Sequential updates with rank-one covariance updates, a full
+// recomputation after every sweep (numerical drift), and damping when a sweep does not shrink the
+// largest site change (convergence control).
+#include <Eigen/Dense>
+#include <vector>
+
+#include "core/types.hpp"
+#include "kernel/kernel.hpp"
+#include "model/latent_posterior.hpp"
+#include "model/preference_data.hpp"
+
+namespace prefpush::engine {
+
+struct EpOptions {
+  int max_sweeps = 200;
+  double tolerance = 1e-8;  // on the largest change of the site parameters in a sweep
+};
+
+struct EpResult {
+  bool converged = false;
+  int sweeps = 0;
+  double damping = 1.0;         // final damping factor
+  Eigen::VectorXd site_tau;     // site precisions
+  Eigen::VectorXd site_nu;      // site precision-times-mean
+  Eigen::VectorXd beta;         // mean(x) = q(x)' beta
+  Eigen::MatrixXd S;            // cov(x, y) = k(x, y) - q(x)' S q(y)
+};
+
+EpResult ep_delta(const Eigen::MatrixXd& M, const std::vector<Outcome>& outcomes, double threshold,
+                  const EpOptions& options = {});
+
+struct EpFit {
+  EpResult result;
+  LatentPosterior posterior;
+};
+
+EpFit fit_ep(const PreferenceData& data, const Kernel& kernel, double threshold, const EpOptions& options = {});
+
+}  // namespace prefpush::engine
