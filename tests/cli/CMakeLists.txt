@@ -1,1 +1,5 @@
-# tests of cli/
+# tests of cli/: the built prefpush binary is run as a child process.
+prefpush_test(test_cli_simulate LABEL unit SOURCES test_simulate_cli.cpp
+  LIBS prefpush_hw nlohmann_json::nlohmann_json)
+target_compile_definitions(test_cli_simulate PRIVATE PREFPUSH_BINARY="$<TARGET_FILE:prefpush>")
+add_dependencies(test_cli_simulate prefpush)
