@@ -34,13 +34,14 @@ TEST(DuelSpace, CovarianceIsDifferenceOfNoisyEvaluationsAndBoundsFollowOutcomes)
   for (const DuelSpace& s : {skew_test::four_duels(), skew_test::contradictory_duels()}) {
     const int t = s.comparisons();
     const Eigen::MatrixXd A = difference_matrix(t);
-    const Eigen::MatrixXd Kflat = s.kernel().gram(s.flat_points()) +
-                                  Eigen::MatrixXd::Identity(2 * t, 2 * t);
+    const Eigen::MatrixXd Kflat =
+        s.kernel().gram(s.flat_points()) + Eigen::MatrixXd::Identity(2 * t, 2 * t);
     const Eigen::MatrixXd expected = A * Kflat * A.transpose();
     EXPECT_LT((s.covariance() - expected).cwiseAbs().maxCoeff(), 1e-12);
     // Positive definite although points repeat (noise is per evaluation): K_v >= 2 I.
-    EXPECT_GT(Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(s.covariance()).eigenvalues().minCoeff(),
-              2.0 - 1e-9);
+    EXPECT_GT(
+        Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(s.covariance()).eigenvalues().minCoeff(),
+        2.0 - 1e-9);
     for (int i = 0; i < t; ++i) {
       const double d = s.indifference();
       switch (s.outcomes()[static_cast<std::size_t>(i)]) {
@@ -140,7 +141,7 @@ TEST(ConditionalPosterior, PointGradientsMatchFiniteDifferences) {
     Eigen::MatrixXd V = Eigen::MatrixXd::Ones(2, s.comparisons());
     V.row(1) *= -2.0;
     const ConditionalPosterior post(s, V);
-    for (const Eigen::Vector2d x : {Eigen::Vector2d(0.37, 0.61), Eigen::Vector2d(0.9, 0.05)}) {
+    for (const Eigen::Vector2d& x : {Eigen::Vector2d(0.37, 0.61), Eigen::Vector2d(0.9, 0.05)}) {
       const ConditionalPosterior::PointMoments m = post.at(x);
       const double h = 1e-6;
       for (int j = 0; j < 2; ++j) {
@@ -148,10 +149,9 @@ TEST(ConditionalPosterior, PointGradientsMatchFiniteDifferences) {
         xp[j] += h;
         xm[j] -= h;
         const ConditionalPosterior::PointMoments mp = post.at(xp), mm = post.at(xm);
-        EXPECT_LT((m.mean_grad.row(j).transpose() - (mp.mean - mm.mean) / (2 * h))
-                      .cwiseAbs()
-                      .maxCoeff(),
-                  1e-6);
+        EXPECT_LT(
+            (m.mean_grad.row(j).transpose() - (mp.mean - mm.mean) / (2 * h)).cwiseAbs().maxCoeff(),
+            1e-6);
         EXPECT_NEAR(m.variance_grad[j], (mp.variance - mm.variance) / (2 * h), 1e-6);
       }
     }

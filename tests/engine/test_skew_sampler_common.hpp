@@ -28,8 +28,8 @@ inline Eigen::MatrixXd rejection_draws(const TruncatedMvn& target, long proposal
   return out.topRows(kept);
 }
 
-inline Eigen::MatrixXd chain(const TruncatedMvn& target, TmvnSamplerOptions::Kind kind,
-                             int samples, Rng& rng) {
+inline Eigen::MatrixXd chain(const TruncatedMvn& target, TmvnSamplerOptions::Kind kind, int samples,
+                             Rng& rng) {
   TmvnSamplerOptions o;
   o.kind = kind;
   o.burnin = 1000;

@@ -61,8 +61,8 @@ TruncatedNormalMoments quadrature_moments(double a, double b) {
 }
 
 std::vector<std::pair<double, double>> two_sided_cases() {
-  return {{-1.0, 1.0},    {-0.1, 0.3},  {0.5, 0.6},   {2.0, 2.1},     {-3.0, -2.5},
-          {5.0, 9.0},     {7.9, 8.0},   {30.0, 30.5}, {-0.01, 0.02},  {1e-3, 2e-3},
+  return {{-1.0, 1.0},     {-0.1, 0.3}, {0.5, 0.6},   {2.0, 2.1},     {-3.0, -2.5},
+          {5.0, 9.0},      {7.9, 8.0},  {30.0, 30.5}, {-0.01, 0.02},  {1e-3, 2e-3},
           {3.0, 3 + 1e-6}, {-8.0, 8.5}, {0.0, 0.25},  {-12.0, -11.0}, {0.26, 4.0}};
 }
 
@@ -79,7 +79,8 @@ TEST(TruncatedNormalMoments, MatchIndependentQuadrature) {
     const double sd = std::sqrt(ref.variance);
     // Simpson with 2e5 panels is accurate to ~1e-13 here; the mean is compared on the scale of
     // the standard deviation (its absolute precision is ~1e-16 |a|), the variance relatively.
-    EXPECT_NEAR(got.mean, ref.mean, 1e-10 * sd + 1e-15 * std::abs(a)) << "(" << a << ", " << b << ")";
+    EXPECT_NEAR(got.mean, ref.mean, 1e-10 * sd + 1e-15 * std::abs(a))
+        << "(" << a << ", " << b << ")";
     EXPECT_NEAR(got.variance, ref.variance, 1e-9 * ref.variance) << "(" << a << ", " << b << ")";
     EXPECT_NEAR(got.log_mass, ref.log_mass, 1e-9) << "(" << a << ", " << b << ")";
   }
@@ -126,18 +127,20 @@ TEST(MillsRatio, ContinuedFractionMatchesErfcWhereBothAreAccurate) {
 // at a = 1, mean 1.80 instead of 1.525) is ~300 SE off.
 void check_draws(double a, double b, Rng& rng, int n = 100000) {
   const TruncatedNormalMoments m = truncated_normal_moments(a, b);
-  std::vector<double> z(static_cast<std::size_t>(n));
+  // Statistics of y = z - E[z]: summing z itself would lose the O(1/a) part far out (a = 1e6).
+  std::vector<double> y(static_cast<std::size_t>(n));
   double sum = 0.0;
-  for (double& zi : z) {
-    zi = truncated_standard_normal(a, b, rng);
-    ASSERT_GT(zi, a);
-    ASSERT_LT(zi, b);
-    sum += zi;
+  for (double& yi : y) {
+    const double z = truncated_standard_normal(a, b, rng);
+    ASSERT_GT(z, a);
+    ASSERT_LT(z, b);
+    yi = z - m.mean;
+    sum += yi;
   }
   const double mean = sum / n;
   double s2 = 0.0, s4 = 0.0;
-  for (double zi : z) {
-    const double d = zi - mean;
+  for (double yi : y) {
+    const double d = yi - mean;
     s2 += d * d;
     s4 += d * d * d * d;
   }
@@ -145,7 +148,7 @@ void check_draws(double a, double b, Rng& rng, int n = 100000) {
   s4 /= n;
   const double se_mean = std::sqrt(m.variance / n);
   const double se_var = std::sqrt(std::max(s4 - s2 * s2, 0.0) / n);
-  EXPECT_NEAR(mean, m.mean, 4.5 * se_mean) << "(" << a << ", " << b << ")";
+  EXPECT_NEAR(mean, 0.0, 4.5 * se_mean) << "(" << a << ", " << b << ")";
   EXPECT_NEAR(s2, m.variance, 4.5 * se_var) << "(" << a << ", " << b << ")";
 }
 
