@@ -2,6 +2,7 @@
 add_library(prefpush_cli STATIC
   cli/simulate_command.cpp
   cli/bench_command.cpp
+  bench/bench_runner.cpp
   cli/serve_command.cpp
 )
 target_include_directories(prefpush_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
@@ -11,3 +12,42 @@ target_link_libraries(prefpush_cli PUBLIC prefpush_engine prefpush_engine_json p
 
 add_executable(prefpush cli/main.cpp)
 target_link_libraries(prefpush PRIVATE prefpush_cli prefpush_warnings)
+
+# The HTTP server: store (SQLite), campaign service and worker, HTTP routes. Migrations and the
+# OpenAPI document are embedded into the binary at configure time.
+find_package(OpenSSL REQUIRED)
+include(${CMAKE_CURRENT_SOURCE_DIR}/embed.cmake)
+file(GLOB prefpush_migrations CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/store/migrations/*.sql)
+list(SORT prefpush_migrations)
+set(prefpush_generated ${CMAKE_CURRENT_BINARY_DIR}/generated)
+embed_text_files(OUT ${prefpush_generated}/store/migrations_embedded.hpp
+                 NAMESPACE prefpush::store ARRAY kEmbeddedMigrations FILES ${prefpush_migrations})
+embed_text_files(OUT ${prefpush_generated}/http/openapi_embedded.hpp
+                 NAMESPACE prefpush::http ARRAY kEmbeddedOpenApi
+                 FILES ${CMAKE_CURRENT_SOURCE_DIR}/http/openapi.json)
+
+add_library(prefpush_server STATIC
+  store/db.cpp
+  store/migrations.cpp
+  store/store.cpp
+  campaign/events.cpp
+  campaign/worker.cpp
+  campaign/service.cpp
+  http/auth.cpp
+  http/openapi.cpp
+  http/api_server.cpp
+)
+target_include_directories(prefpush_server PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${prefpush_generated})
+target_link_libraries(prefpush_server PUBLIC prefpush_engine prefpush_engine_json prefpush_hw
+                                      nlohmann_json::nlohmann_json SQLite::SQLite3
+                                      PkgConfig::HTTPLIB OpenSSL::SSL OpenSSL::Crypto
+                                      Threads::Threads
+                                      PRIVATE prefpush_warnings)
+target_link_libraries(prefpush_cli PUBLIC prefpush_server)
+
+# The simulator backend, once hw/ compiles it (hw/backend/sim_backend.cpp, another issue).
+get_target_property(prefpush_hw_sources prefpush_hw SOURCES)
+if(prefpush_hw_sources MATCHES "sim_backend\\.cpp")
+  target_compile_definitions(prefpush_cli PRIVATE PREFPUSH_HAVE_SIM_BACKEND=1)
+endif()
+target_compile_definitions(prefpush_cli PRIVATE PREFPUSH_SOURCE_WEB_DIR="${PROJECT_SOURCE_DIR}/web")

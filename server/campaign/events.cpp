@@ -1,0 +1,48 @@
+#include "campaign/events.hpp"
+
+namespace prefpush::campaign {
+
+void EventHub::publish(std::int64_t campaign, const std::string& type, const nlohmann::json& data) {
+  {
+    std::lock_guard lk(mutex_);
+    auto& q = events_[campaign];
+    q.push_back(Event{next_id_++, type, data.dump()});
+    while (q.size() > ring_) q.pop_front();
+  }
+  cv_.notify_all();
+}
+
+std::vector<Event> EventHub::wait(std::int64_t campaign, std::uint64_t after,
+                                  std::chrono::milliseconds timeout) {
+  std::unique_lock lk(mutex_);
+  std::vector<Event> out;
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  while (true) {
+    auto it = events_.find(campaign);
+    if (it != events_.end())
+      for (const Event& e : it->second)
+        if (e.id > after) out.push_back(e);
+    if (!out.empty() || shut_down_) return out;
+    if (cv_.wait_until(lk, deadline) == std::cv_status::timeout) return out;
+  }
+}
+
+std::uint64_t EventHub::last_id() const {
+  std::lock_guard lk(mutex_);
+  return next_id_ - 1;
+}
+
+void EventHub::shutdown() {
+  {
+    std::lock_guard lk(mutex_);
+    shut_down_ = true;
+  }
+  cv_.notify_all();
+}
+
+bool EventHub::is_shut_down() const {
+  std::lock_guard lk(mutex_);
+  return shut_down_;
+}
+
+}  // namespace prefpush::campaign

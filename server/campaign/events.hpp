@@ -1,0 +1,46 @@
+#pragma once
+// Per-campaign event stream behind Server-Sent Events and the long-poll of duels:next. Events
+// are kept in a short ring per campaign so a client reconnecting with Last-Event-ID misses none
+// of the recent ones. Ids increase over the whole process.
+#include <chrono>
+#include <condition_variable>
+#include <cstdint>
+#include <deque>
+#include <map>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+namespace prefpush::campaign {
+
+struct Event {
+  std::uint64_t id = 0;
+  std::string type;  // duel-ready | vote-recorded | vote-undone | vote-restored | progress | error
+  std::string data;  // JSON text
+};
+
+class EventHub {
+ public:
+  explicit EventHub(std::size_t ring = 256) : ring_(ring) {}
+  void publish(std::int64_t campaign, const std::string& type, const nlohmann::json& data);
+  // Events of the campaign with id > after; waits up to `timeout` when there are none. Returns
+  // empty on timeout or shutdown.
+  std::vector<Event> wait(std::int64_t campaign, std::uint64_t after,
+                          std::chrono::milliseconds timeout);
+  std::uint64_t last_id() const;
+  // Wakes every waiter for good (server stop).
+  void shutdown();
+  bool is_shut_down() const;
+
+ private:
+  std::size_t ring_;
+  mutable std::mutex mutex_;
+  std::condition_variable cv_;
+  std::map<std::int64_t, std::deque<Event>> events_;
+  std::uint64_t next_id_ = 1;
+  bool shut_down_ = false;
+};
+
+}  // namespace prefpush::campaign

@@ -1,0 +1,38 @@
+#pragma once
+// Errors the API answers with: an HTTP status and a stable machine-readable code, serialised as
+// {"error": {"code": "...", "message": "..."}}. Thrown by the service and the routes; mapped to a
+// response in one place (api_server.cpp).
+#include <stdexcept>
+#include <string>
+
+namespace prefpush::http {
+
+class ApiError : public std::runtime_error {
+ public:
+  ApiError(int status, std::string code, const std::string& message)
+      : std::runtime_error(message), status_(status), code_(std::move(code)) {}
+  int status() const { return status_; }
+  const std::string& code() const { return code_; }
+
+ private:
+  int status_;
+  std::string code_;
+};
+
+inline ApiError bad_request(const std::string& m) {
+  return ApiError(400, "invalid_argument", m);
+}
+inline ApiError unauthorized(const std::string& m) {
+  return ApiError(401, "unauthenticated", m);
+}
+inline ApiError forbidden(const std::string& m) {
+  return ApiError(403, "permission_denied", m);
+}
+inline ApiError not_found(const std::string& m) {
+  return ApiError(404, "not_found", m);
+}
+inline ApiError conflict(const std::string& m) {
+  return ApiError(409, "conflict", m);
+}
+
+}  // namespace prefpush::http
