@@ -137,6 +137,19 @@ TEST(Episode, NoiseEntersWhereTheSpecSaysIt) {
   EXPECT_EQ(e.trajectory[0].d, p.start_d_cm);
 }
 
+// Noise cannot make the pusher pull: a noisy u_x below zero is applied (and recorded) as 0.
+TEST(Episode, NoisyNormalInputIsClampedAtZero) {
+  PusherParams p;
+  p.input_noise_std_cm_s = 5.0;  // large enough that u_cmd + noise often goes negative
+  int zeros = 0;
+  for (std::uint64_t seed = 0; seed < 5; ++seed)
+    for (const TrajectorySample& s : simulate_episode(kGood, p, seed).trajectory) {
+      EXPECT_GE(s.ux, 0.0);
+      zeros += s.ux == 0.0;
+    }
+  EXPECT_GT(zeros, 5);  // the last samples (u = 0 by definition) are at most 5 of them
+}
+
 bool same_bits(const Episode& a, const Episode& b) {
   if (a.status != b.status || a.steps != b.steps || a.trajectory.size() != b.trajectory.size())
     return false;
