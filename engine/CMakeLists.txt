@@ -11,6 +11,12 @@ add_library(prefpush_engine STATIC
   model/latent_posterior.cpp
   model/delta_space.cpp
   model/laplace.cpp
+  model/ep.cpp
+  model/gp_regression.cpp
+  acquisition/acquisitions.cpp
+  optimise/quasi_random.cpp
+  optimise/maximise.cpp
+  testfunc/test_functions.cpp
   model/hyperparameters.cpp
   model/truncated_normal.cpp
   model/duel_space.cpp
@@ -22,6 +28,10 @@ add_library(prefpush_engine STATIC
   registry.cpp
   strategy/model_strategy.cpp
   strategy/random_strategy.cpp
+  strategy/la_ei_strategy.cpp
+  strategy/ep_muc_strategy.cpp
+  strategy/eubo_strategy.cpp
+  strategy/bo_ei_strategy.cpp
 )
 target_include_directories(prefpush_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(prefpush_engine PUBLIC Eigen3::Eigen PkgConfig::NLOPT prefpush_random

@@ -2,6 +2,7 @@
 
 #include <stdexcept>
 
+#include "model/preference_data.hpp"
 #include "strategy/strategy.hpp"
 
 namespace prefpush::engine {
@@ -14,8 +15,19 @@ Eigen::VectorXd uniform_unit(int dim, Rng& rng) {
 }  // namespace
 
 Optimizer::Optimizer(Space space, std::string method, MethodOptions options, std::uint64_t seed)
-    : Optimizer(OptimizerState{std::move(space), std::move(method), std::move(options), seed, {}, {},
-                               0, {}, 0.0, -1, {}, {}, {}}) {}
+    : Optimizer(OptimizerState{std::move(space),
+                               std::move(method),
+                               std::move(options),
+                               seed,
+                               {},
+                               {},
+                               0,
+                               {},
+                               0.0,
+                               -1,
+                               {},
+                               {},
+                               {}}) {}
 
 Optimizer::Optimizer(OptimizerState state) : state_(std::move(state)) {
   state_.space.check();
@@ -31,6 +43,20 @@ Optimizer::~Optimizer() = default;
 Optimizer::Optimizer(Optimizer&&) noexcept = default;
 Optimizer& Optimizer::operator=(Optimizer&&) noexcept = default;
 
+// A proposal that lands on an experiment the optimiser has seen (the incumbent, an optimiser
+// stopping on a training point) is that experiment: returned exactly, so the stored push is reused.
+void Optimizer::snap_to_seen(Eigen::VectorXd& unit, bool& known) const {
+  for (const auto& c : state_.comparisons)
+    for (const Eigen::VectorXd* p : {&c.a, &c.b}) {
+      const Eigen::VectorXd u = state_.space.to_unit(*p);
+      if ((u - unit).cwiseAbs().maxCoeff() < 1e-6) {
+        unit = u;
+        known = true;
+        return;
+      }
+    }
+}
+
 Duel Optimizer::next_duel(const std::vector<Eigen::VectorXd>& pool) {
   const Space& sp = state_.space;
   std::vector<Eigen::VectorXd> pool_unit;
@@ -39,7 +65,8 @@ Duel Optimizer::next_duel(const std::vector<Eigen::VectorXd>& pool) {
     sp.check_point(pool[i], "pool[" + std::to_string(i) + "]");
     pool_unit.push_back(sp.to_unit(pool[i]));
   }
-  if (!pool.empty() && pool.size() < 2) throw std::invalid_argument("pool: needs at least two points");
+  if (!pool.empty() && pool.size() < 2)
+    throw std::invalid_argument("pool: needs at least two points");
   // One random stream per proposal: the duel depends only on (seed, iteration, data, state).
   Rng rng(derive_seed(state_.seed, static_cast<std::uint64_t>(state_.duels_proposed)));
   Duel unit;
@@ -56,8 +83,36 @@ Duel Optimizer::next_duel(const std::vector<Eigen::VectorXd>& pool) {
   } else {
     unit = strategy_->propose(state_, rng, pool_unit);
   }
+  snap_to_seen(unit.a, unit.a_is_known);
+  snap_to_seen(unit.b, unit.b_is_known);
+  // A duel of a point with itself carries no information, and a method that proposes one would
+  // propose it again forever: the second point becomes a uniform random one (pool: another).
+  if ((unit.a - unit.b).cwiseAbs().maxCoeff() < kSamePointTolerance) {
+    if (pool_unit.empty()) {
+      unit.b = uniform_unit(sp.dim(), rng);
+      unit.b_is_known = false;
+    } else {
+      for (const auto& p : pool_unit)
+        if ((p - unit.a).cwiseAbs().maxCoeff() >= kSamePointTolerance) {
+          unit.b = p;
+          break;
+        }
+    }
+  }
   ++state_.duels_proposed;
-  return Duel{sp.from_unit(unit.a), sp.from_unit(unit.b), unit.a_is_known, unit.b_is_known};
+  // Known points are returned in the caller's exact values, not through a unit-box round trip.
+  auto exact = [&](const Eigen::VectorXd& u, bool known) {
+    if (known) {
+      for (const auto& p : pool)
+        if ((sp.to_unit(p) - u).cwiseAbs().maxCoeff() == 0) return p;
+      for (const auto& c : state_.comparisons)
+        for (const Eigen::VectorXd* p : {&c.a, &c.b})
+          if ((sp.to_unit(*p) - u).cwiseAbs().maxCoeff() == 0) return *p;
+    }
+    return sp.from_unit(u);
+  };
+  return Duel{exact(unit.a, unit.a_is_known), exact(unit.b, unit.b_is_known), unit.a_is_known,
+              unit.b_is_known};
 }
 
 void Optimizer::tell(const Eigen::VectorXd& a, const Eigen::VectorXd& b, Outcome outcome) {
@@ -72,7 +127,9 @@ void Optimizer::tell_cost(const Eigen::VectorXd& x, double cost) {
   state_.costs.push_back(CostObservation{x, cost});
 }
 
-Eigen::VectorXd Optimizer::recommend() { return state_.space.from_unit(strategy_->recommend(state_)); }
+Eigen::VectorXd Optimizer::recommend() {
+  return state_.space.from_unit(strategy_->recommend(state_));
+}
 
 Prediction Optimizer::predict(const Eigen::MatrixXd& X) {
   const Space& sp = state_.space;
@@ -82,7 +139,8 @@ Prediction Optimizer::predict(const Eigen::MatrixXd& X) {
   Eigen::MatrixXd U(X.rows(), X.cols());
   for (Eigen::Index r = 0; r < X.rows(); ++r) {
     const Eigen::VectorXd x = X.row(r).transpose();
-    if (!x.allFinite()) throw std::invalid_argument("predict: row " + std::to_string(r) + " has a NaN");
+    if (!x.allFinite())
+      throw std::invalid_argument("predict: row " + std::to_string(r) + " has a NaN");
     U.row(r) = sp.to_unit(x).transpose();
   }
   return strategy_->predict(state_, U);

@@ -29,12 +29,12 @@ struct OptimizerState {
   int duels_proposed = 0;              // drives the per-iteration random streams
 
   // Model caches; empty until the first fit.
-  Eigen::VectorXd lengthscales;   // unit-box units
+  Eigen::VectorXd lengthscales;  // unit-box units
   double outputscale = 0.0;
-  int hyper_fitted_at = -1;       // number of data when the hyperparameters were last fitted
-  Eigen::VectorXd latent_warm;    // last MAP latent over the unique points (Laplace warm start)
-  Eigen::VectorXd chain_state;    // last skew-GP chain state (warm start of the sampler)
-  Eigen::VectorXd incumbent;      // winner-stays methods: current first point (caller's units)
+  int hyper_fitted_at = -1;     // number of data when the hyperparameters were last fitted
+  Eigen::VectorXd latent_warm;  // last MAP latent over the unique points (Laplace warm start)
+  Eigen::VectorXd chain_state;  // last skew-GP chain state (warm start of the sampler)
+  Eigen::VectorXd incumbent;    // winner-stays methods: current first point (caller's units)
 };
 
 class Strategy;
@@ -65,6 +65,7 @@ class Optimizer {
   const std::string& method() const { return state_.method; }
 
  private:
+  void snap_to_seen(Eigen::VectorXd& unit, bool& known) const;
   OptimizerState state_;
   std::unique_ptr<Strategy> strategy_;
 };

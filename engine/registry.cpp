@@ -3,6 +3,10 @@
 #include <stdexcept>
 #include <utility>
 
+#include "strategy/bo_ei_strategy.hpp"
+#include "strategy/ep_muc_strategy.hpp"
+#include "strategy/eubo_strategy.hpp"
+#include "strategy/la_ei_strategy.hpp"
 #include "strategy/random_strategy.hpp"
 #include "strategy/strategy.hpp"
 
@@ -16,7 +20,9 @@ std::unique_ptr<Strategy> make() {
 
 const std::vector<std::pair<std::string, StrategyFactory>>& registry() {
   static const std::vector<std::pair<std::string, StrategyFactory>> methods = {
-      {"random", &make<RandomStrategy>},
+      {"random", &make<RandomStrategy>}, {"bo-ei", &make<BoEiStrategy>},
+      {"la-ei", &make<LaEiStrategy>},    {"ep-muc", &make<EpMucStrategy>},
+      {"eubo", &make<EuboStrategy>},
   };
   return methods;
 }
@@ -42,6 +48,8 @@ bool is_method(const std::string& name) {
   return std::find(names.begin(), names.end(), name) != names.end();
 }
 
-bool uses_costs(const std::string& name) { return name == "bo-ei"; }
+bool uses_costs(const std::string& name) {
+  return name == "bo-ei";
+}
 
 }  // namespace prefpush::engine

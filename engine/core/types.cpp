@@ -54,9 +54,12 @@ void Space::check_point(const Eigen::VectorXd& x, const std::string& what) const
 
 const char* to_string(Outcome o) {
   switch (o) {
-    case Outcome::a_better: return "a_better";
-    case Outcome::b_better: return "b_better";
-    case Outcome::tie: return "tie";
+    case Outcome::a_better:
+      return "a_better";
+    case Outcome::b_better:
+      return "b_better";
+    case Outcome::tie:
+      return "tie";
   }
   return "?";
 }

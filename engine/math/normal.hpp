@@ -10,9 +10,15 @@ inline constexpr double kSqrt2 = std::numbers::sqrt2;
 inline constexpr double kInvSqrt2Pi = 0.3989422804014327;  // 1/sqrt(2 pi)
 inline constexpr double kLogSqrt2Pi = 0.9189385332046727;  // log sqrt(2 pi)
 
-inline double normal_pdf(double z) { return kInvSqrt2Pi * std::exp(-0.5 * z * z); }
-inline double normal_log_pdf(double z) { return -0.5 * z * z - kLogSqrt2Pi; }
-inline double normal_cdf(double z) { return 0.5 * std::erfc(-z / kSqrt2); }
+inline double normal_pdf(double z) {
+  return kInvSqrt2Pi * std::exp(-0.5 * z * z);
+}
+inline double normal_log_pdf(double z) {
+  return -0.5 * z * z - kLogSqrt2Pi;
+}
+inline double normal_cdf(double z) {
+  return 0.5 * std::erfc(-z / kSqrt2);
+}
 
 // log Phi(z); for z < -5 through the continued fraction of the Mills ratio, since erfc loses
 // relative precision (and finally underflows) in the far left tail.

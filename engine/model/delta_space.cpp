@@ -22,16 +22,19 @@ Eigen::MatrixXd difference_prior(const PreferenceData& data, const Kernel& kerne
   return gather_difference(kernel.gram(data.X), data.first, data.second);
 }
 
-std::vector<Eigen::MatrixXd> difference_prior_gradients(const PreferenceData& data, const Kernel& kernel,
+std::vector<Eigen::MatrixXd> difference_prior_gradients(const PreferenceData& data,
+                                                        const Kernel& kernel,
                                                         const Eigen::MatrixXd& M) {
   std::vector<Eigen::MatrixXd> out;
   for (int j = 0; j < kernel.dim(); ++j)
-    out.push_back(gather_difference(kernel.gram_dlog_lengthscale(data.X, j), data.first, data.second));
+    out.push_back(
+        gather_difference(kernel.gram_dlog_lengthscale(data.X, j), data.first, data.second));
   out.push_back(M);  // dK / d log outputscale = K
   return out;
 }
 
-bool robust_cholesky(const Eigen::MatrixXd& A, Eigen::LLT<Eigen::MatrixXd>& llt, double* jitter_used) {
+bool robust_cholesky(const Eigen::MatrixXd& A, Eigen::LLT<Eigen::MatrixXd>& llt,
+                     double* jitter_used) {
   const double scale = A.rows() > 0 ? A.diagonal().mean() : 1.0;
   const double jitters[] = {0.0, 1e-10, 1e-8, 1e-6, 1e-4};
   for (double j : jitters) {

@@ -17,11 +17,13 @@ Eigen::MatrixXd gather_difference(const Eigen::MatrixXd& K, const std::vector<in
 Eigen::MatrixXd difference_prior(const PreferenceData& data, const Kernel& kernel);
 
 // dM / d theta_j for theta = (log lengthscale_1..d, log outputscale).
-std::vector<Eigen::MatrixXd> difference_prior_gradients(const PreferenceData& data, const Kernel& kernel,
+std::vector<Eigen::MatrixXd> difference_prior_gradients(const PreferenceData& data,
+                                                        const Kernel& kernel,
                                                         const Eigen::MatrixXd& M);
 
 // Cholesky of a symmetric positive definite matrix with jitter escalation: none, then
 // 1e-10, 1e-8, 1e-6, 1e-4 times the mean diagonal. Returns false if all fail.
-bool robust_cholesky(const Eigen::MatrixXd& A, Eigen::LLT<Eigen::MatrixXd>& llt, double* jitter_used = nullptr);
+bool robust_cholesky(const Eigen::MatrixXd& A, Eigen::LLT<Eigen::MatrixXd>& llt,
+                     double* jitter_used = nullptr);
 
 }  // namespace prefpush::engine

@@ -9,8 +9,8 @@ namespace prefpush::engine {
 namespace {
 
 // Posterior covariance of Delta from the sites: M - M T^1/2 B^-1 T^1/2 M, B = I + T^1/2 M T^1/2.
-bool posterior_from_sites(const Eigen::MatrixXd& M, const Eigen::VectorXd& tau, Eigen::MatrixXd& Sigma,
-                          Eigen::MatrixXd& S) {
+bool posterior_from_sites(const Eigen::MatrixXd& M, const Eigen::VectorXd& tau,
+                          Eigen::MatrixXd& Sigma, Eigen::MatrixXd& S) {
   const Eigen::VectorXd sw = tau.cwiseMax(0.0).cwiseSqrt();
   Eigen::MatrixXd B = sw.asDiagonal() * M * sw.asDiagonal();
   B.diagonal().array() += 1.0;
@@ -83,11 +83,13 @@ EpResult ep_delta(const Eigen::MatrixXd& M, const std::vector<Outcome>& outcomes
   return r;
 }
 
-EpFit fit_ep(const PreferenceData& data, const Kernel& kernel, double threshold, const EpOptions& options) {
+EpFit fit_ep(const PreferenceData& data, const Kernel& kernel, double threshold,
+             const EpOptions& options) {
   const Eigen::MatrixXd M = difference_prior(data, kernel);
   EpFit fit;
   fit.result = ep_delta(M, data.outcome, threshold, options);
-  fit.posterior = LatentPosterior(kernel, data.X, data.first, data.second, fit.result.beta, fit.result.S);
+  fit.posterior =
+      LatentPosterior(kernel, data.X, data.first, data.second, fit.result.beta, fit.result.S);
   return fit;
 }
 

@@ -23,11 +23,11 @@ struct EpOptions {
 struct EpResult {
   bool converged = false;
   int sweeps = 0;
-  double damping = 1.0;         // final damping factor
-  Eigen::VectorXd site_tau;     // site precisions
-  Eigen::VectorXd site_nu;      // site precision-times-mean
-  Eigen::VectorXd beta;         // mean(x) = q(x)' beta
-  Eigen::MatrixXd S;            // cov(x, y) = k(x, y) - q(x)' S q(y)
+  double damping = 1.0;      // final damping factor
+  Eigen::VectorXd site_tau;  // site precisions
+  Eigen::VectorXd site_nu;   // site precision-times-mean
+  Eigen::VectorXd beta;      // mean(x) = q(x)' beta
+  Eigen::MatrixXd S;         // cov(x, y) = k(x, y) - q(x)' S q(y)
 };
 
 EpResult ep_delta(const Eigen::MatrixXd& M, const std::vector<Outcome>& outcomes, double threshold,
@@ -38,6 +38,7 @@ struct EpFit {
   LatentPosterior posterior;
 };
 
-EpFit fit_ep(const PreferenceData& data, const Kernel& kernel, double threshold, const EpOptions& options = {});
+EpFit fit_ep(const PreferenceData& data, const Kernel& kernel, double threshold,
+             const EpOptions& options = {});
 
 }  // namespace prefpush::engine

@@ -76,8 +76,9 @@ Kernel theta_to_kernel(KernelType type, const Eigen::VectorXd& theta) {
   return Kernel{type, theta.head(d).array().exp(), std::exp(theta[d])};
 }
 
-HyperFitResult fit_preference_hyperparameters(const PreferenceData& data, const Kernel& current, double threshold,
-                                              int starts, Rng& rng, const Eigen::VectorXd& warm_beta) {
+HyperFitResult fit_preference_hyperparameters(const PreferenceData& data, const Kernel& current,
+                                              double threshold, int starts, Rng& rng,
+                                              const Eigen::VectorXd& warm_beta) {
   const int d = static_cast<int>(data.X.cols());
   const HyperBounds b;
   std::vector<double> lower(d + 1), upper(d + 1);
@@ -125,7 +126,8 @@ HyperFitResult fit_preference_hyperparameters(const PreferenceData& data, const 
     }
   }
   best.evaluations = obj.evaluations;
-  if (!std::isfinite(best.log_posterior)) best.kernel = current.lengthscales.size() == d ? current : default_kernel(current.type, d);
+  if (!std::isfinite(best.log_posterior))
+    best.kernel = current.lengthscales.size() == d ? current : default_kernel(current.type, d);
   return best;
 }
 

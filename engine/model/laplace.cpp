@@ -14,7 +14,8 @@ struct Terms {
   double log_lik = 0;
 };
 
-Terms likelihood_terms(const Eigen::VectorXd& delta, const std::vector<Outcome>& outcomes, double threshold) {
+Terms likelihood_terms(const Eigen::VectorXd& delta, const std::vector<Outcome>& outcomes,
+                       double threshold) {
   const Eigen::Index m = delta.size();
   Terms t{Eigen::VectorXd(m), Eigen::VectorXd(m), Eigen::VectorXd(m), 0.0};
   for (Eigen::Index k = 0; k < m; ++k) {
@@ -28,8 +29,8 @@ Terms likelihood_terms(const Eigen::VectorXd& delta, const std::vector<Outcome>&
 }
 
 // Newton objective psi(beta) = -log p(Delta) + beta' M beta / 2 with Delta = M beta.
-double objective(const Eigen::VectorXd& beta, const Eigen::VectorXd& delta, const std::vector<Outcome>& outcomes,
-                 double threshold) {
+double objective(const Eigen::VectorXd& beta, const Eigen::VectorXd& delta,
+                 const std::vector<Outcome>& outcomes, double threshold) {
   double ll = 0;
   for (Eigen::Index k = 0; k < delta.size(); ++k)
     ll += comparison_log_lik(outcomes[k], delta[k], threshold, kProbitScale).log_p;
@@ -38,8 +39,9 @@ double objective(const Eigen::VectorXd& beta, const Eigen::VectorXd& delta, cons
 
 }  // namespace
 
-LaplaceResult laplace_delta(const Eigen::MatrixXd& M, const std::vector<Outcome>& outcomes, double threshold,
-                            const Eigen::VectorXd& warm_beta, const std::vector<Eigen::MatrixXd>* dM) {
+LaplaceResult laplace_delta(const Eigen::MatrixXd& M, const std::vector<Outcome>& outcomes,
+                            double threshold, const Eigen::VectorXd& warm_beta,
+                            const std::vector<Eigen::MatrixXd>* dM) {
   const Eigen::Index m = M.rows();
   LaplaceResult r;
   if (m == 0) {
@@ -146,7 +148,8 @@ LaplaceFit fit_laplace(const PreferenceData& data, const Kernel& kernel, double 
   if (gradient) dM = difference_prior_gradients(data, kernel, M);
   LaplaceFit fit;
   fit.result = laplace_delta(M, data.outcome, threshold, warm_beta, gradient ? &dM : nullptr);
-  fit.posterior = LatentPosterior(kernel, data.X, data.first, data.second, fit.result.beta, fit.result.S);
+  fit.posterior =
+      LatentPosterior(kernel, data.X, data.first, data.second, fit.result.beta, fit.result.S);
   return fit;
 }
 

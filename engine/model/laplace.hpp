@@ -16,18 +16,19 @@ namespace prefpush::engine {
 struct LaplaceResult {
   bool converged = false;
   int iterations = 0;
-  Eigen::VectorXd beta;    // d log p / d Delta at the MAP (= K^-1 u restricted to D')
-  Eigen::VectorXd delta;   // MAP of Delta = M beta
-  Eigen::MatrixXd S;       // W^1/2 B^-1 W^1/2
-  double log_evidence = 0; // Laplace approximation of log p(data | hyperparameters)
+  Eigen::VectorXd beta;      // d log p / d Delta at the MAP (= K^-1 u restricted to D')
+  Eigen::VectorXd delta;     // MAP of Delta = M beta
+  Eigen::MatrixXd S;         // W^1/2 B^-1 W^1/2
+  double log_evidence = 0;   // Laplace approximation of log p(data | hyperparameters)
   Eigen::VectorXd gradient;  // d log_evidence / d theta (when asked)
 };
 
 // Newton MAP in Delta space. `warm_beta` (may be empty or shorter than m: padded with zeros) is a
 // previous solution; the start with the lower objective (warm or zero) is used. dM: derivatives
 // of M for the evidence gradient (nullptr: no gradient).
-LaplaceResult laplace_delta(const Eigen::MatrixXd& M, const std::vector<Outcome>& outcomes, double threshold,
-                            const Eigen::VectorXd& warm_beta, const std::vector<Eigen::MatrixXd>* dM);
+LaplaceResult laplace_delta(const Eigen::MatrixXd& M, const std::vector<Outcome>& outcomes,
+                            double threshold, const Eigen::VectorXd& warm_beta,
+                            const std::vector<Eigen::MatrixXd>* dM);
 
 struct LaplaceFit {
   LaplaceResult result;

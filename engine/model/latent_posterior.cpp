@@ -16,7 +16,8 @@ Eigen::VectorXd LatentPosterior::q(const Eigen::VectorXd& x) const {
   Eigen::VectorXd kx(n);
   for (Eigen::Index i = 0; i < n; ++i) kx[i] = kernel_(x, X_.row(i).transpose());
   Eigen::VectorXd out(static_cast<Eigen::Index>(first_.size()));
-  for (std::size_t k = 0; k < first_.size(); ++k) out[static_cast<Eigen::Index>(k)] = kx[first_[k]] - kx[second_[k]];
+  for (std::size_t k = 0; k < first_.size(); ++k)
+    out[static_cast<Eigen::Index>(k)] = kx[first_[k]] - kx[second_[k]];
   return out;
 }
 
@@ -53,7 +54,8 @@ PointPosterior LatentPosterior::at(const Eigen::VectorXd& x, bool gradient) cons
   return p;
 }
 
-PairPosterior LatentPosterior::pair(const Eigen::VectorXd& x1, const Eigen::VectorXd& x2, bool gradient) const {
+PairPosterior LatentPosterior::pair(const Eigen::VectorXd& x1, const Eigen::VectorXd& x2,
+                                    bool gradient) const {
   PairPosterior p;
   const double prior = kernel_.outputscale;
   const double k12 = kernel_(x1, x2);
@@ -87,7 +89,8 @@ PairPosterior LatentPosterior::pair(const Eigen::VectorXd& x1, const Eigen::Vect
   return p;
 }
 
-void LatentPosterior::predict(const Eigen::MatrixXd& U, Eigen::VectorXd& mean, Eigen::VectorXd& std) const {
+void LatentPosterior::predict(const Eigen::MatrixXd& U, Eigen::VectorXd& mean,
+                              Eigen::VectorXd& std) const {
   mean.resize(U.rows());
   std.resize(U.rows());
   for (Eigen::Index r = 0; r < U.rows(); ++r) {

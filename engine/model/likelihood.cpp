@@ -10,7 +10,7 @@ namespace {
 // log Phi(z) and its first three derivatives in z (h = inverse Mills ratio).
 LogLikDerivs log_cdf_derivs(double z) {
   const double h = inverse_mills(z);
-  const double dh = -h * (z + h);             // h'
+  const double dh = -h * (z + h);                   // h'
   const double d2h = -dh * (z + h) - h * (1 + dh);  // h''
   return {normal_log_cdf(z), h, dh, d2h};
 }
@@ -44,8 +44,8 @@ LogLikDerivs comparison_log_lik(Outcome outcome, double delta_u, double threshol
   const double r1 = std::exp(normal_log_pdf(z1) - log_p);
   const double r2 = std::exp(normal_log_pdf(z2) - log_p);
   const double c = scale;
-  const double p1 = (-r1 + r2) / c;                                  // P'/P
-  const double p2 = (-z1 * r1 + z2 * r2) / (c * c);                  // P''/P
+  const double p1 = (-r1 + r2) / c;                                           // P'/P
+  const double p2 = (-z1 * r1 + z2 * r2) / (c * c);                           // P''/P
   const double p3 = ((1 - z1 * z1) * r1 - (1 - z2 * z2) * r2) / (c * c * c);  // P'''/P
   return {log_p, p1, p2 - p1 * p1, p3 - 3 * p1 * p2 + 2 * p1 * p1 * p1};
 }

@@ -37,7 +37,8 @@ PreferenceData make_preference_data(const std::vector<Comparison>& comparisons, 
     data.outcome.push_back(c.outcome);
   }
   data.X.resize(static_cast<Eigen::Index>(points.size()), space.dim());
-  for (std::size_t i = 0; i < points.size(); ++i) data.X.row(static_cast<Eigen::Index>(i)) = points[i].transpose();
+  for (std::size_t i = 0; i < points.size(); ++i)
+    data.X.row(static_cast<Eigen::Index>(i)) = points[i].transpose();
   return data;
 }
 

@@ -9,6 +9,9 @@
 
 namespace prefpush::engine {
 
+// Points closer than this in the infinity norm of the unit box are one experiment.
+inline constexpr double kSamePointTolerance = 1e-4;
+
 struct PreferenceData {
   Eigen::MatrixXd X;        // n unique points, rows, unit box
   std::vector<int> first;   // comparison k: index of its first point in X
@@ -18,12 +21,12 @@ struct PreferenceData {
   int points() const { return static_cast<int>(X.rows()); }
   int comparisons() const { return static_cast<int>(first.size()); }
   // Index of the unique point within atol of u, or -1.
-  int find(const Eigen::VectorXd& u, double atol = 1e-4) const;
+  int find(const Eigen::VectorXd& u, double atol = kSamePointTolerance) const;
   // D: m x n, +1 at the first point and -1 at the second point of each comparison.
   Eigen::MatrixXd difference_matrix() const;
 };
 
 PreferenceData make_preference_data(const std::vector<Comparison>& comparisons, const Space& space,
-                                    double atol = 1e-4);
+                                    double atol = kSamePointTolerance);
 
 }  // namespace prefpush::engine

@@ -16,7 +16,8 @@ Eigen::VectorXd vec_from(const json& j, const std::string& field) {
   if (!j.is_array()) throw std::invalid_argument(field + ": must be an array of numbers");
   Eigen::VectorXd v(static_cast<Eigen::Index>(j.size()));
   for (std::size_t i = 0; i < j.size(); ++i) {
-    if (!j[i].is_number()) throw std::invalid_argument(field + "[" + std::to_string(i) + "]: must be a number");
+    if (!j[i].is_number())
+      throw std::invalid_argument(field + "[" + std::to_string(i) + "]: must be a number");
     v[static_cast<Eigen::Index>(i)] = j[i].get<double>();
   }
   return v;
@@ -38,11 +39,14 @@ void read_opt(const json& j, const char* key, T& out) {
   if (!j.contains(key)) return;
   const json& v = j.at(key);
   if constexpr (std::is_same_v<T, std::string>) {
-    if (!v.is_string()) throw std::invalid_argument(std::string("options.") + key + ": must be a string");
+    if (!v.is_string())
+      throw std::invalid_argument(std::string("options.") + key + ": must be a string");
   } else if constexpr (std::is_integral_v<T>) {
-    if (!v.is_number_integer()) throw std::invalid_argument(std::string("options.") + key + ": must be an integer");
+    if (!v.is_number_integer())
+      throw std::invalid_argument(std::string("options.") + key + ": must be an integer");
   } else {
-    if (!v.is_number()) throw std::invalid_argument(std::string("options.") + key + ": must be a number");
+    if (!v.is_number())
+      throw std::invalid_argument(std::string("options.") + key + ": must be a number");
   }
   out = v.get<T>();
 }
@@ -71,7 +75,8 @@ MethodOptions options_from_json(const json& j) {
   MethodOptions o;
   const json known = options_to_json(o);
   for (auto it = j.begin(); it != j.end(); ++it)
-    if (!known.contains(it.key())) throw std::invalid_argument("options." + it.key() + ": unknown option");
+    if (!known.contains(it.key()))
+      throw std::invalid_argument("options." + it.key() + ": unknown option");
   read_opt(j, "initial_random_duels", o.initial_random_duels);
   read_opt(j, "kernel", o.kernel);
   read_opt(j, "tie_threshold", o.tie_threshold);
@@ -93,7 +98,8 @@ MethodOptions options_from_json(const json& j) {
 
 json space_to_json(const Space& s) {
   json a = json::array();
-  for (const auto& p : s.params) a.push_back({{"name", p.name}, {"low", p.low}, {"high", p.high}, {"unit", p.unit}});
+  for (const auto& p : s.params)
+    a.push_back({{"name", p.name}, {"low", p.low}, {"high", p.high}, {"unit", p.unit}});
   return a;
 }
 
@@ -117,7 +123,8 @@ Space space_from_json(const json& j) {
 
 json to_json(const OptimizerState& s) {
   json comps = json::array();
-  for (const auto& c : s.comparisons) comps.push_back({{"a", vec(c.a)}, {"b", vec(c.b)}, {"outcome", to_string(c.outcome)}});
+  for (const auto& c : s.comparisons)
+    comps.push_back({{"a", vec(c.a)}, {"b", vec(c.b)}, {"outcome", to_string(c.outcome)}});
   json costs = json::array();
   for (const auto& c : s.costs) costs.push_back({{"x", vec(c.x)}, {"cost", c.cost}});
   return json{{"version", 1},
@@ -138,17 +145,20 @@ json to_json(const OptimizerState& s) {
 
 OptimizerState state_from_json(const json& j) {
   if (!j.is_object()) throw std::invalid_argument("state: must be an object");
-  if (get<int>(j, "version", "state") != 1) throw std::invalid_argument("state.version: unsupported");
+  if (get<int>(j, "version", "state") != 1)
+    throw std::invalid_argument("state.version: unsupported");
   OptimizerState s;
   s.space = space_from_json(j.at("space"));
   s.method = get<std::string>(j, "method", "state");
   s.options = options_from_json(j.at("options"));
   s.seed = get<std::uint64_t>(j, "seed", "state");
   for (const auto& c : j.at("comparisons"))
-    s.comparisons.push_back(Comparison{vec_from(c.at("a"), "comparisons.a"), vec_from(c.at("b"), "comparisons.b"),
-                                       outcome_from_string(get<std::string>(c, "outcome", "comparisons"))});
+    s.comparisons.push_back(
+        Comparison{vec_from(c.at("a"), "comparisons.a"), vec_from(c.at("b"), "comparisons.b"),
+                   outcome_from_string(get<std::string>(c, "outcome", "comparisons"))});
   for (const auto& c : j.at("costs"))
-    s.costs.push_back(CostObservation{vec_from(c.at("x"), "costs.x"), get<double>(c, "cost", "costs")});
+    s.costs.push_back(
+        CostObservation{vec_from(c.at("x"), "costs.x"), get<double>(c, "cost", "costs")});
   s.duels_proposed = get<int>(j, "duels_proposed", "state");
   s.lengthscales = vec_from(j.at("lengthscales"), "lengthscales");
   s.outputscale = get<double>(j, "outputscale", "state");

@@ -1,15 +1,76 @@
 #include "strategy/model_strategy.hpp"
 
+#include <stdexcept>
+
+#include "model/hyperparameters.hpp"
+
 namespace prefpush::engine {
 
-Eigen::VectorXd ModelStrategy::recommend(OptimizerState& state) {
-  if (state.comparisons.empty()) return Eigen::VectorXd::Constant(state.space.dim(), 0.5);
-  const auto& c = state.comparisons.back();
-  return state.space.to_unit(c.outcome == Outcome::b_better ? c.b : c.a);
+const FittedModel& ModelStrategy::model(OptimizerState& state) {
+  const int m = static_cast<int>(state.comparisons.size());
+  if (cache_ && cache_comparisons_ == m) return *cache_;
+  FittedModel f;
+  f.data = make_preference_data(state.comparisons, state.space);
+  const KernelType type = kernel_type_from_string(state.options.kernel);
+  const int d = state.space.dim();
+  Kernel kernel = (state.lengthscales.size() == d && state.outputscale > 0)
+                      ? Kernel{type, state.lengthscales, state.outputscale}
+                      : default_kernel(type, d);
+  const bool stale =
+      state.hyper_fitted_at < 0 || m - state.hyper_fitted_at >= state.options.refit_every;
+  if (stale && f.data.comparisons() > 0) {
+    // Its own random stream, keyed by the data size: the fit does not depend on which call
+    // (next_duel, recommend, predict) triggered it.
+    Rng rng(derive_seed(state.seed, 0x4859504552ULL + static_cast<std::uint64_t>(m)));
+    kernel = fit_preference_hyperparameters(f.data, kernel, state.options.tie_threshold,
+                                            state.options.hyper_starts, rng, state.latent_warm)
+                 .kernel;
+    state.lengthscales = kernel.lengthscales;
+    state.outputscale = kernel.outputscale;
+    state.hyper_fitted_at = m;
+  }
+  f.kernel = kernel;
+  f.laplace = fit_laplace(f.data, kernel, state.options.tie_threshold, state.latent_warm);
+  if (f.laplace.result.converged) state.latent_warm = f.laplace.result.beta;
+  double best = -std::numeric_limits<double>::infinity();
+  for (int i = 0; i < f.data.points(); ++i) {
+    const double mu = f.laplace.posterior.mean(f.data.X.row(i).transpose());
+    if (mu > best) best = mu, f.best_index = i;
+  }
+  cache_ = std::move(f);
+  cache_comparisons_ = m;
+  return *cache_;
 }
 
-Prediction ModelStrategy::predict(OptimizerState&, const Eigen::MatrixXd& unit_points) {
-  return Prediction{Eigen::VectorXd::Zero(unit_points.rows()), Eigen::VectorXd::Ones(unit_points.rows())};
+Eigen::VectorXd ModelStrategy::recommend(OptimizerState& state) {
+  const FittedModel& f = model(state);
+  if (f.best_index < 0) return Eigen::VectorXd::Constant(state.space.dim(), 0.5);
+  return f.data.X.row(f.best_index).transpose();
+}
+
+Prediction ModelStrategy::predict(OptimizerState& state, const Eigen::MatrixXd& unit_points) {
+  const FittedModel& f = model(state);
+  Prediction p;
+  f.laplace.posterior.predict(unit_points, p.mean, p.std);
+  p.mean = -p.mean;  // utility -> cost
+  return p;
+}
+
+std::vector<Eigen::VectorXd> ModelStrategy::pool_without(const std::vector<Eigen::VectorXd>& pool,
+                                                         const Eigen::VectorXd& x) {
+  std::vector<Eigen::VectorXd> out;
+  for (const auto& p : pool)
+    if ((p - x).cwiseAbs().maxCoeff() > 1e-12) out.push_back(p);
+  if (out.empty()) throw std::invalid_argument("pool: needs at least two distinct points");
+  return out;
+}
+
+MaximiseOptions ModelStrategy::maximise_options(const OptimizerState& state, int default_raw,
+                                                int default_restarts) {
+  MaximiseOptions o;
+  o.raw_samples = state.options.raw_samples > 0 ? state.options.raw_samples : default_raw;
+  o.restarts = state.options.restarts > 0 ? state.options.restarts : default_restarts;
+  return o;
 }
 
 }  // namespace prefpush::engine

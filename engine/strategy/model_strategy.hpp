@@ -1,14 +1,44 @@
 #pragma once
-// Base of the preference methods: recommend() and predict() come from the Laplace preference GP
-// fitted to the state's comparisons (PROVISIONAL: model not wired yet).
+// Base of the preference methods: the Laplace preference GP fitted to the state's comparisons,
+// with hyperparameters refitted on the schedule of MethodOptions::refit_every, and recommend() /
+// predict() from its posterior mean (recommendation = best training point by posterior mean,
+// never the last query).
+#include <optional>
+
+#include "kernel/kernel.hpp"
+#include "model/laplace.hpp"
+#include "model/preference_data.hpp"
+#include "optimise/maximise.hpp"
 #include "strategy/strategy.hpp"
 
 namespace prefpush::engine {
+
+struct FittedModel {
+  PreferenceData data;
+  Kernel kernel;
+  LaplaceFit laplace;
+  // Index in data.X of the point with the highest posterior mean utility (-1 without data).
+  int best_index = -1;
+};
 
 class ModelStrategy : public Strategy {
  public:
   Eigen::VectorXd recommend(OptimizerState& state) override;
   Prediction predict(OptimizerState& state, const Eigen::MatrixXd& unit_points) override;
+
+ protected:
+  // Fits (or reuses) the model for the state's current data; updates the state's caches.
+  const FittedModel& model(OptimizerState& state);
+  // Acquisition optimisation settings: the options' values, or these method defaults.
+  static MaximiseOptions maximise_options(const OptimizerState& state, int default_raw,
+                                          int default_restarts);
+  // The pool without x (the first point of a duel); throws when nothing is left to compare with.
+  static std::vector<Eigen::VectorXd> pool_without(const std::vector<Eigen::VectorXd>& pool,
+                                                   const Eigen::VectorXd& x);
+
+ private:
+  std::optional<FittedModel> cache_;
+  int cache_comparisons_ = -1;
 };
 
 }  // namespace prefpush::engine

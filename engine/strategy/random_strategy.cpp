@@ -3,7 +3,8 @@
 
 namespace prefpush::engine {
 
-Duel RandomStrategy::propose(OptimizerState& state, Rng& rng, const std::vector<Eigen::VectorXd>& pool) {
+Duel RandomStrategy::propose(OptimizerState& state, Rng& rng,
+                             const std::vector<Eigen::VectorXd>& pool) {
   const int d = state.space.dim();
   if (!pool.empty()) {
     const std::size_t i = rng.below(pool.size());

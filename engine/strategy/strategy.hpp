@@ -16,7 +16,8 @@ class Strategy {
   virtual ~Strategy() = default;
   // Next duel in unit coordinates. `pool` (unit coordinates, may be empty) restricts both points
   // to recorded experiments.
-  virtual Duel propose(OptimizerState& state, Rng& rng, const std::vector<Eigen::VectorXd>& pool) = 0;
+  virtual Duel propose(OptimizerState& state, Rng& rng,
+                       const std::vector<Eigen::VectorXd>& pool) = 0;
   virtual Eigen::VectorXd recommend(OptimizerState& state) = 0;
   virtual Prediction predict(OptimizerState& state, const Eigen::MatrixXd& unit_points) = 0;
 };

@@ -38,7 +38,9 @@ void exact_moments(const PreferenceData& data, const Kernel& k, double thr, Eige
         u << -L + a * h, -L + b * h, -L + c * h;
         double lw = -0.5 * u.dot(Kinv * u);
         for (int i = 0; i < 3; ++i)
-          lw += comparison_log_lik(data.outcome[i], u[data.first[i]] - u[data.second[i]], thr, kProbitScale).log_p;
+          lw += comparison_log_lik(data.outcome[i], u[data.first[i]] - u[data.second[i]], thr,
+                                   kProbitScale)
+                    .log_p;
         const double w = std::exp(lw);
         Z += w;
         s1 += w * u;
@@ -85,7 +87,8 @@ TEST(PreferencePosterior, EpWithTiesConvergesAndRanksLikeLaplace) {
   data.X << 0.1, 0.2, 0.4, 0.9, 0.8, 0.3, 0.6, 0.6;
   data.first = {0, 1, 2, 3, 0};
   data.second = {1, 2, 3, 0, 2};
-  data.outcome = {Outcome::a_better, Outcome::tie, Outcome::b_better, Outcome::b_better, Outcome::a_better};
+  data.outcome = {Outcome::a_better, Outcome::tie, Outcome::b_better, Outcome::b_better,
+                  Outcome::a_better};
   const Kernel k{KernelType::matern52, Eigen::Vector2d(0.4, 0.4), 2.0};
   const EpFit ep = fit_ep(data, k, 0.5);
   const LaplaceFit la = fit_laplace(data, k, 0.5);
@@ -93,8 +96,12 @@ TEST(PreferencePosterior, EpWithTiesConvergesAndRanksLikeLaplace) {
   // Point 0 won every comparison it took part in: both models rank it first.
   int best_ep = 0, best_la = 0;
   for (int i = 1; i < 4; ++i) {
-    if (ep.posterior.mean(data.X.row(i).transpose()) > ep.posterior.mean(data.X.row(best_ep).transpose())) best_ep = i;
-    if (la.posterior.mean(data.X.row(i).transpose()) > la.posterior.mean(data.X.row(best_la).transpose())) best_la = i;
+    if (ep.posterior.mean(data.X.row(i).transpose()) >
+        ep.posterior.mean(data.X.row(best_ep).transpose()))
+      best_ep = i;
+    if (la.posterior.mean(data.X.row(i).transpose()) >
+        la.posterior.mean(data.X.row(best_la).transpose()))
+      best_la = i;
   }
   EXPECT_EQ(best_ep, 0);
   EXPECT_EQ(best_la, 0);

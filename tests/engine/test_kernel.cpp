@@ -21,7 +21,8 @@ TEST_P(KernelTest, CrossMatchesPointwiseAndIsPositiveDefinite) {
   const Eigen::MatrixXd X = random_points(12, 3, rng);
   const Eigen::MatrixXd K = k.gram(X);
   for (int i = 0; i < 12; ++i)
-    for (int j = 0; j < 12; ++j) EXPECT_NEAR(K(i, j), k(X.row(i).transpose(), X.row(j).transpose()), 1e-12);
+    for (int j = 0; j < 12; ++j)
+      EXPECT_NEAR(K(i, j), k(X.row(i).transpose(), X.row(j).transpose()), 1e-12);
   EXPECT_NEAR(K(0, 0), 1.7, 1e-14);
   Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(K);
   EXPECT_GT(es.eigenvalues().minCoeff(), 0.0);
@@ -60,7 +61,8 @@ TEST_P(KernelTest, LengthscaleGradientMatchesFiniteDifferences) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(BothKernels, KernelTest, ::testing::Values(KernelType::se, KernelType::matern52));
+INSTANTIATE_TEST_SUITE_P(BothKernels, KernelTest,
+                         ::testing::Values(KernelType::se, KernelType::matern52));
 
 TEST(KernelTest, MaternClosedFormAtKnownDistance) {
   Kernel k{KernelType::matern52, Eigen::VectorXd::Constant(1, 0.5), 2.0};

@@ -25,8 +25,9 @@ PreferenceData random_data(int n, int m, int d, std::uint64_t seed, bool ties = 
     const double diff = u(a) - u(b) + 0.3 * rng.normal();
     data.first.push_back(a);
     data.second.push_back(b);
-    data.outcome.push_back(ties && std::abs(diff) < 0.1 ? Outcome::tie
-                                                         : (diff > 0 ? Outcome::a_better : Outcome::b_better));
+    data.outcome.push_back(ties && std::abs(diff) < 0.1
+                               ? Outcome::tie
+                               : (diff > 0 ? Outcome::a_better : Outcome::b_better));
   }
   return data;
 }
@@ -47,7 +48,8 @@ TEST(LaplaceGP, MapSatisfiesStationarityInFunctionSpace) {
   const Eigen::VectorXd kinv_u = K.ldlt().solve(u);
   EXPECT_LT((kinv_u - D.transpose() * g).norm(), 1e-6 * (1 + g.norm()));
   // And the posterior mean at the training points is that MAP.
-  for (int i = 0; i < data.points(); ++i) EXPECT_NEAR(fit.posterior.mean(data.X.row(i).transpose()), u[i], 1e-9);
+  for (int i = 0; i < data.points(); ++i)
+    EXPECT_NEAR(fit.posterior.mean(data.X.row(i).transpose()), u[i], 1e-9);
 }
 
 TEST(LaplaceGP, WarmStartReachesTheSameMap) {
@@ -110,14 +112,16 @@ TEST(LaplaceGP, PredictiveGradientsMatchFiniteDifferences) {
     Eigen::Vector2d a = x1, b = x1;
     a[d] += h;
     b[d] -= h;
-    const PairPosterior pa = fit.posterior.pair(a, x2, false), pb = fit.posterior.pair(b, x2, false);
+    const PairPosterior pa = fit.posterior.pair(a, x2, false),
+                        pb = fit.posterior.pair(b, x2, false);
     EXPECT_NEAR(p.dmean1[d], (pa.mean1 - pb.mean1) / (2 * h), 1e-6);
     EXPECT_NEAR(p.dvar1[d], (pa.var1 - pb.var1) / (2 * h), 1e-6);
     EXPECT_NEAR(p.dcov_dx1[d], (pa.cov - pb.cov) / (2 * h), 1e-6);
     Eigen::Vector2d c = x2, e = x2;
     c[d] += h;
     e[d] -= h;
-    const PairPosterior pc = fit.posterior.pair(x1, c, false), pe = fit.posterior.pair(x1, e, false);
+    const PairPosterior pc = fit.posterior.pair(x1, c, false),
+                        pe = fit.posterior.pair(x1, e, false);
     EXPECT_NEAR(p.dmean2[d], (pc.mean2 - pe.mean2) / (2 * h), 1e-6);
     EXPECT_NEAR(p.dvar2[d], (pc.var2 - pe.var2) / (2 * h), 1e-6);
     EXPECT_NEAR(p.dcov_dx2[d], (pc.cov - pe.cov) / (2 * h), 1e-6);

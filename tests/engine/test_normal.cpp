@@ -9,7 +9,8 @@ namespace prefpush::engine {
 namespace {
 
 TEST(NormalFunctions, LogCdfMatchesDirectFormulaWhereThatIsAccurate) {
-  for (double z = -4.9; z < 8; z += 0.37) EXPECT_NEAR(normal_log_cdf(z), std::log(normal_cdf(z)), 1e-13);
+  for (double z = -4.9; z < 8; z += 0.37)
+    EXPECT_NEAR(normal_log_cdf(z), std::log(normal_cdf(z)), 1e-13);
 }
 
 TEST(NormalFunctions, LogCdfIsContinuousAtTheBranchAndMatchesAsymptoticsFarLeft) {
@@ -17,7 +18,8 @@ TEST(NormalFunctions, LogCdfIsContinuousAtTheBranchAndMatchesAsymptoticsFarLeft)
   EXPECT_NEAR(normal_log_cdf(-5.0 - 1e-9), normal_log_cdf(-5.0 + 1e-9), 2e-8);
   // Phi(z) ~ phi(z)/|z| (1 - 1/z^2 + 3/z^4 - 15/z^6) for z -> -inf; next term 105/z^8.
   for (double z : {-10.0, -20.0, -40.0}) {
-    const double asym = normal_log_pdf(z) - std::log(-z) + std::log(1 - 1 / (z * z) + 3 / std::pow(z, 4) - 15 / std::pow(z, 6));
+    const double asym = normal_log_pdf(z) - std::log(-z) +
+                        std::log(1 - 1 / (z * z) + 3 / std::pow(z, 4) - 15 / std::pow(z, 6));
     EXPECT_NEAR(normal_log_cdf(z), asym, 2 * 105 / std::pow(z, 8));
   }
   EXPECT_TRUE(std::isfinite(normal_log_cdf(-200.0)));
@@ -30,7 +32,7 @@ TEST(NormalFunctions, InverseMillsRatioTendsToMinusZ) {
 }
 
 TEST(NormalFunctions, OwensTAgainstKnownValuesAndIdentities) {
-  EXPECT_NEAR(owens_t(0.0, 1.0), 0.125, 1e-13);            // atan(1)/(2 pi)
+  EXPECT_NEAR(owens_t(0.0, 1.0), 0.125, 1e-13);  // atan(1)/(2 pi)
   EXPECT_NEAR(owens_t(0.0, 0.5), std::atan(0.5) / (2 * std::numbers::pi), 1e-13);
   // T(h, 1) = Phi(h)(1 - Phi(h)) / 2.
   for (double h : {-2.0, -0.3, 0.7, 1.5, 3.0})
@@ -48,7 +50,8 @@ TEST(NormalFunctions, OwensTAgainstKnownValuesAndIdentities) {
 
 TEST(NormalFunctions, QuantileInvertsCdf) {
   for (double p : {1e-10, 0.001, 0.02, 0.3, 0.5, 0.77, 0.975, 1 - 1e-9})
-    EXPECT_NEAR(normal_cdf(normal_quantile(p)), p, 1e-12 * std::max(1.0, p / (1 - p + 1e-300)) + 1e-15);
+    EXPECT_NEAR(normal_cdf(normal_quantile(p)), p,
+                1e-12 * std::max(1.0, p / (1 - p + 1e-300)) + 1e-15);
 }
 
 TEST(PortableRng, SameSeedSameStreamAndSaneMoments) {

@@ -1,0 +1,39 @@
+#include "strategy/ep_muc_strategy.hpp"
+
+#include "acquisition/acquisitions.hpp"
+#include "model/ep.hpp"
+
+namespace prefpush::engine {
+
+Duel EpMucStrategy::propose(OptimizerState& state, Rng& rng,
+                            const std::vector<Eigen::VectorXd>& pool) {
+  const FittedModel& f = model(state);
+  const EpFit ep = fit_ep(f.data, f.kernel, state.options.tie_threshold);
+  const LatentPosterior& post = ep.result.converged ? ep.posterior : f.laplace.posterior;
+  const AcquisitionFn mean = [&](const Eigen::VectorXd& x, Eigen::VectorXd*) {
+    return post.mean(x);
+  };
+  std::vector<Eigen::VectorXd> training;
+  for (int i = 0; i < f.data.points(); ++i) training.push_back(f.data.X.row(i).transpose());
+  const Eigen::VectorXd x1 =
+      pool.empty() ? training[argmax_over(mean, training)] : pool[argmax_over(mean, pool)];
+  // g = (u(x) - u(x1)) / sqrt(2): the latent of P(x beats x1) on the probit scale of the model.
+  const AcquisitionFn muc = [&](const Eigen::VectorXd& x, Eigen::VectorXd* grad) {
+    const PairPosterior p = post.pair(x, x1, grad != nullptr);
+    const double mg = (p.mean1 - p.mean2) / std::sqrt(2.0);
+    const double sg2 = std::max(p.var1 + p.var2 - 2.0 * p.cov, 0.0) / 2.0;
+    const MucTerms t = maximally_uncertain_challenge(mg, sg2);
+    if (grad)
+      *grad = t.d_mg * p.dmean1 / std::sqrt(2.0) + t.d_sg2 * (p.dvar1 - 2.0 * p.dcov_dx1) / 2.0;
+    return t.value;
+  };
+  if (!pool.empty()) {
+    const auto others = pool_without(pool, x1);
+    return Duel{x1, others[argmax_over(muc, others)], true, true};
+  }
+  const MaximiseResult r =
+      maximise_on_box(muc, state.space.dim(), {}, maximise_options(state, 512, 6), rng);
+  return Duel{x1, r.x, true, false};
+}
+
+}  // namespace prefpush::engine

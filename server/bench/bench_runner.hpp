@@ -1,0 +1,56 @@
+#pragma once
+// The simulated-oracle protocol of the reference paper: K random initial duels, then T duels
+// chosen by the method; the oracle prefers the lower cost (optionally with probit noise); the
+// figure of merit is the cumulative minimum of the oracle cost over all experiments so far.
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "core/types.hpp"
+#include "method_options.hpp"
+
+namespace prefpush::bench {
+
+struct BenchConfig {
+  std::string problem;  // pusher, pusher-refined or a test function name
+  std::vector<std::string> methods;
+  int seeds = 3;
+  int init = 12;
+  int iters = 15;
+  int jobs = 1;
+  double oracle_noise = 0.0;      // probit scale on the cost difference; 0 = exact oracle
+  engine::MethodOptions options;  // initial_random_duels is set from `init`
+  void check() const;             // throws std::invalid_argument naming the field
+};
+
+struct RunResult {
+  std::uint64_t seed = 0;
+  std::vector<double> best_cost;        // index k = after k iterations (0..T)
+  std::vector<int> experiments;         // new pushes executed so far (0..T)
+  std::vector<double> suggest_seconds;  // iterations 1..T
+  Eigen::VectorXd recommended;
+  double recommended_cost = 0;  // noise-free cost of the recommendation
+};
+
+struct MethodResult {
+  std::string name;
+  std::vector<RunResult> runs;
+  std::vector<double> mean_best_cost, stderr_best_cost;
+};
+
+struct BenchResult {
+  std::string problem;
+  int dim = 0;
+  BenchConfig config;
+  std::vector<MethodResult> methods;
+};
+
+// Progress lines ("eubo seed 1: iteration 7/15") go to `progress` (may be empty).
+BenchResult run_bench(const BenchConfig& config,
+                      const std::function<void(const std::string&)>& progress);
+
+// Problem names accepted by --problem.
+std::vector<std::string> problem_names();
+
+}  // namespace prefpush::bench
