@@ -17,7 +17,8 @@ struct MethodOptions {
   // Hyperparameters are refitted when the number of comparisons has grown by this many since the
   // last fit (1 = every iteration, as in the BoTorch loops).
   int refit_every = 1;
-  // Starts of the hyperparameter optimisation (the current values are always one of them).
+  // Starts of the hyperparameter optimisation at the first fit and every tenth comparison (the
+  // current values are always one of them); other refits start from the current values only.
   int hyper_starts = 4;
   // Acquisition optimisation: quasi-random raw samples and local restarts (0 = method default).
   int raw_samples = 0;

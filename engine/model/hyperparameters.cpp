@@ -91,7 +91,8 @@ HyperFitResult fit_preference_hyperparameters(const PreferenceData& data, const 
 
   std::vector<Eigen::VectorXd> start_points;
   if (current.lengthscales.size() == d) start_points.push_back(kernel_to_theta(current));
-  start_points.push_back(kernel_to_theta(default_kernel(current.type, d)));
+  if (static_cast<int>(start_points.size()) < starts)
+    start_points.push_back(kernel_to_theta(default_kernel(current.type, d)));
   while (static_cast<int>(start_points.size()) < std::max(starts, 1)) {
     Eigen::VectorXd t(d + 1);
     // Lengthscales log-uniform over [0.1, 2], outputscale from its prior.
@@ -108,7 +109,7 @@ HyperFitResult fit_preference_hyperparameters(const PreferenceData& data, const 
     opt.set_lower_bounds(lower);
     opt.set_upper_bounds(upper);
     opt.set_min_objective(negative_log_posterior, &obj);
-    opt.set_maxeval(80);
+    opt.set_maxeval(60);
     opt.set_ftol_rel(1e-7);
     opt.set_xtol_rel(1e-5);
     std::vector<double> x(d + 1);

@@ -22,8 +22,12 @@ const FittedModel& ModelStrategy::model(OptimizerState& state) {
     // Its own random stream, keyed by the data size: the fit does not depend on which call
     // (next_duel, recommend, predict) triggered it.
     Rng rng(derive_seed(state.seed, 0x4859504552ULL + static_cast<std::uint64_t>(m)));
-    kernel = fit_preference_hyperparameters(f.data, kernel, state.options.tie_threshold,
-                                            state.options.hyper_starts, rng, state.latent_warm)
+    // A refit starts from the current values only (they move little between votes); every
+    // tenth comparison, and at the first fit, all hyper_starts starts are tried again.
+    const bool warm = state.lengthscales.size() == d && m % 10 != 0;
+    const int starts = warm ? 1 : state.options.hyper_starts;
+    kernel = fit_preference_hyperparameters(f.data, kernel, state.options.tie_threshold, starts,
+                                            rng, state.latent_warm)
                  .kernel;
     state.lengthscales = kernel.lengthscales;
     state.outputscale = kernel.outputscale;
