@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include "campaign/input.hpp"
+#include "campaign/points.hpp"
 #include "optimizer.hpp"
 #include "random/rng.hpp"
 #include "serialise/optimizer_json.hpp"
@@ -64,14 +65,6 @@ hw::CostWeights weights_from(const std::string& text) {
 
 engine::Space space_of(const store::CampaignRow& c) {
   return engine::space_from_json(json::parse(c.space_json));
-}
-
-// Same point up to rounding through the unit box (from_unit(to_unit(x)) need not be bit-exact).
-bool same_point(const engine::Space& s, const Eigen::VectorXd& x, const Eigen::VectorXd& y) {
-  if (x.size() != y.size()) return false;
-  for (int i = 0; i < s.dim(); ++i)
-    if (std::abs(x[i] - y[i]) > 1e-9 * (s.params[i].high - s.params[i].low)) return false;
-  return true;
 }
 
 std::vector<engine::Comparison> to_comparisons(const std::vector<store::ComparisonRow>& rows) {

@@ -1,1 +1,12 @@
 # tests of server/
+# Unit: store, auth, points, the REST API in process (httplib::Client against a server on a free
+# loopback port, a fake backend). Slow: the real binary as a child process (SIGKILL and restart,
+# bad flags), the oracle script, 20 concurrent voters, every registered method through the API.
+prefpush_test(test_server_store LABEL unit SOURCES test_store.cpp LIBS prefpush_server)
+prefpush_test(test_server_api LABEL unit SOURCES test_api.cpp LIBS prefpush_server)
+prefpush_test(test_server_process LABEL slow SOURCES test_process.cpp LIBS prefpush_server)
+target_compile_definitions(test_server_process PRIVATE
+  PREFPUSH_BINARY="$<TARGET_FILE:prefpush>"
+  PREFPUSH_ORACLE_SCRIPT="${PROJECT_SOURCE_DIR}/server/scripts/prefpush_oracle.py")
+add_dependencies(test_server_process prefpush)
+prefpush_test(test_server_concurrency LABEL slow SOURCES test_concurrency.cpp LIBS prefpush_server)

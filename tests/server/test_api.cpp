@@ -1,0 +1,582 @@
+// REST API v1 in process: every route, auth and roles, bad input (4xx JSON error, database
+// unchanged), vote idempotency, undo/restore, the worker, remote pool voting, SSE, resume.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <set>
+#include <thread>
+
+#include "http/openapi.hpp"
+#include "optimizer.hpp"
+#include "test_support.hpp"
+
+using namespace prefpush;
+using test::json;
+using test::Reply;
+
+namespace {
+
+void expect_error(const Reply& r, int status, const std::string& code = "") {
+  EXPECT_EQ(r.status, status) << r.text;
+  ASSERT_TRUE(r.body.is_object()) << r.text;
+  ASSERT_TRUE(r.body.contains("error")) << r.text;
+  EXPECT_TRUE(r.body["error"]["code"].is_string());
+  EXPECT_TRUE(r.body["error"]["message"].is_string());
+  if (!code.empty()) {
+    EXPECT_EQ(r.body["error"]["code"], code) << r.text;
+  }
+}
+
+json none_campaign(int budget = 4, int init = 2, std::uint64_t seed = 7) {
+  return json{{"name", "quadratic"},
+              {"backend", "none"},
+              {"method", "random"},
+              {"space", json::array({{{"name", "x"}, {"low", -1.0}, {"high", 1.0}, {"unit", "m"}},
+                                     {{"name", "y"}, {"low", 0.0}, {"high", 2.0}}})},
+              {"init_duels", init},
+              {"budget", budget},
+              {"seed", seed}};
+}
+
+class Api : public ::testing::Test {
+ protected:
+  test::TestServer srv;
+  test::Client c = srv.client();
+
+  std::string make_expert(const std::string& name, const std::string& role = "expert") {
+    auto r = c.post("/api/v1/experts", srv.admin, {{"name", name}, {"role", role}});
+    EXPECT_EQ(r.status, 201) << r.text;
+    return r.body["token"];
+  }
+  std::int64_t make_campaign(const json& body, const std::string& token = "") {
+    auto r = c.post("/api/v1/campaigns", token.empty() ? srv.admin : token, body);
+    EXPECT_EQ(r.status, 201) << r.text;
+    return r.body["id"];
+  }
+  json next(std::int64_t campaign, const std::string& token, bool traj = false) {
+    auto r = c.call("POST",
+                    "/api/v1/campaigns/" + std::to_string(campaign) + "/duels:next?wait=30" +
+                        (traj ? "" : "&trajectories=false"),
+                    token, "");
+    EXPECT_TRUE(r.status == 200 || r.status == 202) << r.text;
+    return r.body;
+  }
+  Reply vote(std::int64_t duel, const std::string& token, const std::string& outcome,
+             const std::string& vote_id) {
+    return c.post("/api/v1/duels/" + std::to_string(duel) + "/vote", token,
+                  {{"outcome", outcome}, {"vote_id", vote_id}});
+  }
+};
+
+}  // namespace
+
+// ------------------------------------------------------------------ meta
+TEST_F(Api, HealthAndOpenApiArePublic) {
+  auto h = c.get("/api/v1/health", "");
+  EXPECT_EQ(h.status, 200);
+  EXPECT_EQ(h.body["status"], "ok");
+  EXPECT_EQ(h.body["methods"].size(), engine::method_names().size());
+  auto o = c.get("/api/v1/openapi.json", "");
+  EXPECT_EQ(o.status, 200);
+  EXPECT_EQ(o.body["openapi"].get<std::string>().substr(0, 2), "3.");
+}
+
+TEST_F(Api, EveryRegisteredRouteIsInTheOpenApiDocument) {
+  const json doc = json::parse(http::openapi_document());
+  ASSERT_FALSE(srv.server->routes().empty());
+  std::set<std::string> registered;
+  for (const auto& r : srv.server->routes()) {
+    std::string m = r.method;
+    for (auto& ch : m) ch = static_cast<char>(std::tolower(ch));
+    ASSERT_TRUE(doc["paths"].contains(r.path)) << r.path << " is not documented";
+    EXPECT_TRUE(doc["paths"][r.path].contains(m)) << r.method << " " << r.path << " not documented";
+    registered.insert(m + " " + r.path);
+  }
+  // ...and the document promises nothing the server does not serve.
+  for (auto p = doc["paths"].begin(); p != doc["paths"].end(); ++p)
+    for (auto m = p.value().begin(); m != p.value().end(); ++m)
+      EXPECT_TRUE(registered.count(m.key() + " " + p.key())) << m.key() << " " << p.key();
+}
+
+TEST_F(Api, MethodsListsTheEngineRegistry) {
+  auto r = c.get("/api/v1/methods", srv.admin);
+  ASSERT_EQ(r.status, 200);
+  ASSERT_EQ(r.body["methods"].size(), engine::method_names().size());
+  EXPECT_EQ(r.body["methods"][0]["name"], engine::method_names()[0]);
+  EXPECT_TRUE(r.body["default_options"].contains("initial_random_duels"));
+}
+
+TEST_F(Api, UnknownRouteIsJson404) {
+  expect_error(c.get("/api/v1/nothing", srv.admin), 404, "not_found");
+}
+
+// ------------------------------------------------------------------ auth and roles
+TEST_F(Api, MissingOrWrongTokenIs401) {
+  expect_error(c.get("/api/v1/campaigns", ""), 401, "unauthenticated");
+  expect_error(c.get("/api/v1/campaigns", "pp_wrong"), 401, "unauthenticated");
+  expect_error(c.get("/api/v1/me", srv.admin + "x"), 401);
+}
+
+TEST_F(Api, AdminCreatesExpertsWhoseTokensWork) {
+  const auto tok = make_expert("alice");
+  auto me = c.get("/api/v1/me", tok);
+  ASSERT_EQ(me.status, 200);
+  EXPECT_EQ(me.body["name"], "alice");
+  EXPECT_EQ(me.body["role"], "expert");
+  auto list = c.get("/api/v1/experts", srv.admin);
+  EXPECT_EQ(list.body["experts"].size(), 2u);
+  auto id = me.body["id"].get<int>();
+  auto t2 = c.post("/api/v1/experts/" + std::to_string(id) + "/tokens", srv.admin, json::object());
+  ASSERT_EQ(t2.status, 201);
+  EXPECT_EQ(c.get("/api/v1/me", t2.body["token"]).body["name"], "alice");
+  expect_error(c.post("/api/v1/experts", srv.admin, {{"name", "alice"}}), 409, "conflict");
+  expect_error(c.post("/api/v1/experts/999/tokens", srv.admin, json::object()), 404);
+}
+
+TEST_F(Api, WrongRoleIs403) {
+  const auto expert = make_expert("bob");
+  const auto remote = make_expert("rita", "remote");
+  expect_error(c.post("/api/v1/experts", expert, {{"name", "x"}}), 403, "permission_denied");
+  expect_error(c.get("/api/v1/experts", expert), 403);
+  expect_error(c.post("/api/v1/campaigns", remote, none_campaign()), 403);
+  const auto id = make_campaign(none_campaign(), expert);  // experts may create campaigns
+  expect_error(c.get("/api/v1/campaigns/" + std::to_string(id), remote), 403);
+  expect_error(
+      c.call("POST", "/api/v1/campaigns/" + std::to_string(id) + "/duels:next", remote, ""), 403);
+  EXPECT_TRUE(c.get("/api/v1/campaigns", remote).body["campaigns"].empty());
+}
+
+TEST_F(Api, ExpertsAreValidated) {
+  const auto before = test::db_snapshot(srv.db);
+  expect_error(c.post("/api/v1/experts", srv.admin, {{"name", "x"}, {"role", "god"}}), 400);
+  expect_error(c.post("/api/v1/experts", srv.admin, {{"name", 3}}), 400);
+  expect_error(c.post("/api/v1/experts", srv.admin, {{"name", "x"}, {"extra", 1}}), 400);
+  expect_error(c.call("POST", "/api/v1/experts", srv.admin, "[1,2"), 400, "invalid_json");
+  EXPECT_EQ(test::db_snapshot(srv.db), before);
+}
+
+// ------------------------------------------------------------------ campaigns
+TEST_F(Api, CreateCampaignAndReadIt) {
+  const auto id = make_campaign(none_campaign(5, 2, 11));
+  auto r = c.get("/api/v1/campaigns/" + std::to_string(id), srv.admin);
+  ASSERT_EQ(r.status, 200);
+  EXPECT_EQ(r.body["name"], "quadratic");
+  EXPECT_EQ(r.body["space"][0]["unit"], "m");
+  EXPECT_EQ(r.body["budget"], 5);
+  EXPECT_EQ(r.body["init_duels"], 2);
+  EXPECT_EQ(r.body["options"]["initial_random_duels"], 2);
+  EXPECT_EQ(r.body["seed"], 11);
+  EXPECT_EQ(r.body["status"], "active");
+  EXPECT_EQ(c.get("/api/v1/campaigns", srv.admin).body["campaigns"].size(), 1u);
+  expect_error(c.get("/api/v1/campaigns/999", srv.admin), 404, "not_found");
+}
+
+TEST_F(Api, SimCampaignDefaultsToTheTauBox) {
+  const auto id = make_campaign({{"name", "sim"}, {"budget", 2}, {"init_duels", 1}});
+  auto r = c.get("/api/v1/campaigns/" + std::to_string(id), srv.admin);
+  EXPECT_EQ(r.body["backend"], "sim");
+  ASSERT_EQ(r.body["space"].size(), 4u);
+  EXPECT_EQ(r.body["space"][2]["name"], "tau_theta");
+  EXPECT_DOUBLE_EQ(r.body["cost_weights"]["a1"].get<double>(), 0.1);
+}
+
+TEST_F(Api, BadCampaignsAre400AndStoreNothing) {
+  make_campaign(none_campaign());
+  srv.idle();
+  const auto before = test::db_snapshot(srv.db);
+  auto bad = [&](json b) { return c.post("/api/v1/campaigns", srv.admin, b); };
+  auto with = [](const char* k, json v) {
+    json b = none_campaign();
+    b[k] = v;
+    return b;
+  };
+  expect_error(c.call("POST", "/api/v1/campaigns", srv.admin, "{\"name\": "), 400, "invalid_json");
+  expect_error(c.call("POST", "/api/v1/campaigns", srv.admin, "[]"), 400, "invalid_json");
+  expect_error(c.call("POST", "/api/v1/campaigns", srv.admin, ""), 400);
+  expect_error(bad(with("budget", "ten")), 400, "invalid_argument");
+  expect_error(bad(with("budget", 0)), 400);
+  expect_error(bad(with("budget", 1.5)), 400);
+  expect_error(bad(with("init_duels", -1)), 400);
+  expect_error(bad(with("budget", 1)), 400);  // below init_duels
+  expect_error(bad(with("method", "no-such-method")), 400);
+  expect_error(bad(with("backend", "warp-drive")), 400);
+  expect_error(bad(with("name", "")), 400);
+  expect_error(bad(with("seed", -3)), 400);
+  expect_error(bad(with("options", {{"kernel", "banana"}})), 400);
+  expect_error(bad(with("options", {{"no_such_option", 1}})), 400);
+  expect_error(bad(with("unknown_field", 1)), 400);
+  expect_error(bad(with("space", json::array())), 400);
+  expect_error(bad(with("space", json::array({{{"name", "x"}, {"low", 2}, {"high", 1}}}))), 400);
+  expect_error(bad(with("space", json::array({{{"name", "x"}, {"low", "a"}, {"high", 1}}}))), 400);
+  expect_error(bad(with("space", json::array({{{"name", "x"}, {"low", 0}, {"high", 1}},
+                                              {{"name", "x"}, {"low", 0}, {"high", 1}}}))),
+               400);
+  json sim = {{"name", "s"}, {"backend", "sim"}, {"space", none_campaign()["space"]}};
+  expect_error(bad(sim), 400);                                // sim takes 4 parameters
+  expect_error(bad(with("cost_weights", {{"a1", 1}})), 400);  // not for backend none
+  EXPECT_EQ(test::db_snapshot(srv.db), before);
+}
+
+TEST_F(Api, OversizedBodyIs413Json) {
+  const auto before = test::db_snapshot(srv.db);
+  json b = none_campaign();
+  b["name"] = std::string(2u << 20, 'x');  // over the 1 MiB limit of the test server
+  auto r = c.post("/api/v1/campaigns", srv.admin, b);
+  expect_error(r, 413, "payload_too_large");
+  EXPECT_EQ(test::db_snapshot(srv.db), before);
+}
+
+// ------------------------------------------------------------------ duels and votes
+TEST_F(Api, NextDuelIsIdempotentPerExpertAndCarriesTrajectories) {
+  const auto id = make_campaign({{"name", "sim"}, {"budget", 3}, {"init_duels", 1}, {"seed", 3}});
+  auto n1 = next(id, srv.admin, true);
+  ASSERT_EQ(n1["status"], "ready") << n1;
+  auto n2 = next(id, srv.admin, true);
+  EXPECT_EQ(n1["duel"]["id"], n2["duel"]["id"]);
+  const json& a = n1["duel"]["a"];
+  EXPECT_EQ(a["status"], "success");
+  EXPECT_EQ(a["trajectory"].size(), 3u);
+  EXPECT_TRUE(a["cost_terms"].contains("j3"));
+  // cost = CostWeights::initial() total of the cost terms
+  const double cost = 0.1 * a["cost_terms"]["j1"].get<double>() +
+                      a["cost_terms"]["j2"].get<double>() + a["cost_terms"]["j3"].get<double>();
+  EXPECT_NEAR(a["cost"].get<double>(), cost, 1e-12);
+  EXPECT_EQ(a["params"].size(), 4u);
+  auto e = c.get("/api/v1/experiments/" + std::to_string(a["id"].get<int>()), srv.admin);
+  ASSERT_EQ(e.status, 200);
+  EXPECT_EQ(e.body["trajectory"].size(), 3u);
+  expect_error(c.get("/api/v1/experiments/999", srv.admin), 404);
+  expect_error(c.get("/api/v1/duels/999", srv.admin), 404);
+  expect_error(c.call("POST", "/api/v1/campaigns/999/duels:next", srv.admin, ""), 404);
+  expect_error(c.call("POST", "/api/v1/campaigns/" + std::to_string(id) + "/duels:next?wait=x",
+                      srv.admin, ""),
+               400);
+  expect_error(c.call("POST", "/api/v1/campaigns/" + std::to_string(id) + "/duels:next", srv.admin,
+                      "{\"a\":1}"),
+               400);
+}
+
+TEST_F(Api, TwoExpertsGetDifferentDuels) {
+  const auto bob = make_expert("bob");
+  const auto id = make_campaign(none_campaign(6, 3));
+  auto a = next(id, srv.admin);
+  auto b = next(id, bob);
+  ASSERT_EQ(a["status"], "ready");
+  ASSERT_EQ(b["status"], "ready") << b;
+  EXPECT_NE(a["duel"]["id"], b["duel"]["id"]);
+}
+
+TEST_F(Api, VoteRetryWithSameVoteIdIsIdempotent) {
+  const auto id = make_campaign(none_campaign());
+  const auto duel = next(id, srv.admin)["duel"]["id"].get<std::int64_t>();
+  auto v1 = vote(duel, srv.admin, "a", "uuid-1");
+  ASSERT_EQ(v1.status, 201) << v1.text;
+  EXPECT_EQ(v1.body["outcome"], "a");
+  EXPECT_EQ(v1.body["expert"], "admin");
+  srv.idle();
+  const auto before = test::db_snapshot(srv.db);
+  auto v2 = vote(duel, srv.admin, "a", "uuid-1");
+  EXPECT_EQ(v2.status, 200);
+  EXPECT_EQ(v2.body["id"], v1.body["id"]);
+  EXPECT_EQ(test::db_snapshot(srv.db), before);
+  expect_error(vote(duel, srv.admin, "b", "uuid-1"), 409, "conflict");  // same id, other vote
+  expect_error(vote(duel, srv.admin, "b", "uuid-2"), 409);              // already voted
+  EXPECT_EQ(test::db_snapshot(srv.db), before);
+  auto log = c.get("/api/v1/campaigns/" + std::to_string(id) + "/votes", srv.admin);
+  EXPECT_EQ(log.body["votes"].size(), 1u);
+}
+
+TEST_F(Api, BadVotesAre4xxAndStoreNothing) {
+  const auto id = make_campaign(none_campaign());
+  const auto duel = next(id, srv.admin)["duel"]["id"].get<std::int64_t>();
+  srv.idle();
+  const auto before = test::db_snapshot(srv.db);
+  const std::string path = "/api/v1/duels/" + std::to_string(duel) + "/vote";
+  expect_error(vote(duel, srv.admin, "A", "v"), 400);
+  expect_error(vote(duel, srv.admin, "a_better", "v"), 400);
+  expect_error(c.post(path, srv.admin, {{"outcome", 1}, {"vote_id", "v"}}), 400);
+  expect_error(c.post(path, srv.admin, {{"outcome", "a"}}), 400);  // vote_id required
+  expect_error(c.post(path, srv.admin, {{"outcome", "a"}, {"vote_id", 5}}), 400);
+  expect_error(c.post(path, srv.admin, {{"outcome", "a"}, {"vote_id", std::string(200, 'v')}}),
+               400);
+  expect_error(c.post(path, srv.admin, {{"outcome", "a"}, {"vote_id", "v"}, {"x", 1}}), 400);
+  expect_error(c.call("POST", path, srv.admin, "{outcome: a}"), 400, "invalid_json");
+  expect_error(c.call("POST", path, srv.admin, "\"a\""), 400, "invalid_json");
+  expect_error(vote(999, srv.admin, "a", "v"), 404);
+  expect_error(c.post("/api/v1/duels/99999999999999999999/vote", srv.admin,
+                      {{"outcome", "a"}, {"vote_id", "v"}}),
+               404);
+  expect_error(c.post(path, "", {{"outcome", "a"}, {"vote_id", "v"}}), 401);
+  EXPECT_EQ(test::db_snapshot(srv.db), before);
+}
+
+TEST_F(Api, UndoAndRestoreAppendRows) {
+  const auto bob = make_expert("bob");
+  const auto id = make_campaign(none_campaign(3, 1));
+  const auto duel = next(id, srv.admin)["duel"]["id"].get<std::int64_t>();
+  const auto vid = vote(duel, srv.admin, "tie", "t1").body["id"].get<std::int64_t>();
+  const std::string vp = "/api/v1/votes/" + std::to_string(vid);
+  expect_error(c.call("DELETE", vp, bob), 403);  // another expert's vote
+  auto u = c.call("DELETE", vp, srv.admin);
+  ASSERT_EQ(u.status, 200) << u.text;
+  EXPECT_FALSE(u.body["active"].get<bool>());
+  EXPECT_EQ(c.call("DELETE", vp, srv.admin).status, 200);  // idempotent: no second undo row
+  // The duel is open again for its expert.
+  EXPECT_EQ(next(id, srv.admin)["duel"]["id"], duel);
+  auto r = c.call("POST", vp + ":restore", srv.admin, "");
+  ASSERT_EQ(r.status, 200) << r.text;
+  EXPECT_TRUE(r.body["active"].get<bool>());
+  auto log = c.get("/api/v1/campaigns/" + std::to_string(id) + "/votes", srv.admin).body["votes"];
+  ASSERT_EQ(log.size(), 3u);
+  EXPECT_EQ(log[0]["kind"], "vote");
+  EXPECT_EQ(log[1]["kind"], "undo");
+  EXPECT_EQ(log[2]["kind"], "restore");
+  EXPECT_EQ(log[1]["target_vote_id"], vid);
+  expect_error(c.call("DELETE", "/api/v1/votes/999", srv.admin), 404);
+  expect_error(c.call("POST", "/api/v1/votes/999:restore", srv.admin, ""), 404);
+  expect_error(
+      c.call("DELETE", "/api/v1/votes/" + std::to_string(log[1]["id"].get<int>()), srv.admin),
+      400);  // an undo record is not a vote
+}
+
+TEST_F(Api, RestoreAfterRevoteIsConflict) {
+  const auto id = make_campaign(none_campaign(3, 1));
+  const auto duel = next(id, srv.admin)["duel"]["id"].get<std::int64_t>();
+  const auto v1 = vote(duel, srv.admin, "a", "r1").body["id"].get<std::int64_t>();
+  c.call("DELETE", "/api/v1/votes/" + std::to_string(v1), srv.admin);
+  ASSERT_EQ(vote(duel, srv.admin, "b", "r2").status, 201);
+  expect_error(c.call("POST", "/api/v1/votes/" + std::to_string(v1) + ":restore", srv.admin, ""),
+               409);
+}
+
+TEST_F(Api, CampaignRunsToCompletionAndReportsProgress) {
+  const int budget = 5;
+  const auto id = make_campaign(none_campaign(budget, 2));
+  std::set<std::int64_t> duels;
+  for (int i = 0; i < budget; ++i) {
+    auto n = next(id, srv.admin);
+    ASSERT_EQ(n["status"], "ready") << n;
+    const auto d = n["duel"]["id"].get<std::int64_t>();
+    duels.insert(d);
+    ASSERT_EQ(vote(d, srv.admin, i % 2 ? "a" : "b", "v" + std::to_string(i)).status, 201);
+  }
+  EXPECT_EQ(duels.size(), static_cast<std::size_t>(budget));
+  EXPECT_EQ(next(id, srv.admin)["status"], "completed");
+  srv.idle();
+  auto camp = c.get("/api/v1/campaigns/" + std::to_string(id), srv.admin).body;
+  EXPECT_EQ(camp["status"], "completed");
+  EXPECT_EQ(camp["progress"]["duels"], budget);
+  EXPECT_EQ(camp["progress"]["primary_votes"], budget);
+  EXPECT_EQ(camp["progress"]["experiments_executed"], 2 * budget);  // random never repeats
+  auto hist = c.get("/api/v1/campaigns/" + std::to_string(id) + "/history", srv.admin).body;
+  ASSERT_EQ(hist["duels"].size(), static_cast<std::size_t>(budget));
+  EXPECT_EQ(hist["duels"][budget - 1]["experiments_executed"], 2 * budget);
+  EXPECT_EQ(hist["duels"][0]["votes"].size(), 1u);
+  EXPECT_EQ(
+      c.get("/api/v1/campaigns/" + std::to_string(id) + "/duels", srv.admin).body["duels"].size(),
+      static_cast<std::size_t>(budget));
+  EXPECT_EQ(c.get("/api/v1/campaigns/" + std::to_string(id) + "/experiments", srv.admin)
+                .body["experiments"]
+                .size(),
+            static_cast<std::size_t>(2 * budget));
+}
+
+TEST_F(Api, ClientReportsCostsForBackendNone) {
+  const auto id = make_campaign(none_campaign());
+  auto duel = next(id, srv.admin)["duel"];
+  const auto eid = duel["a"]["id"].get<std::int64_t>();
+  EXPECT_EQ(duel["a"]["status"], "pending");
+  const std::string p = "/api/v1/experiments/" + std::to_string(eid) + ":report";
+  auto r = c.post(p, srv.admin,
+                  {{"cost", 1.5},
+                   {"cost_terms", {{"j1", 1}, {"j2", 2}, {"j3", 3}}},
+                   {"metrics", {{"overshoot", 0.2}}}});
+  ASSERT_EQ(r.status, 200) << r.text;
+  EXPECT_EQ(r.body["status"], "reported");
+  EXPECT_DOUBLE_EQ(r.body["cost"].get<double>(), 1.5);
+  EXPECT_DOUBLE_EQ(r.body["metrics"]["overshoot"].get<double>(), 0.2);
+  const auto before = test::db_snapshot(srv.db);
+  expect_error(c.post(p, srv.admin, json::object()), 400);
+  expect_error(c.post(p, srv.admin, {{"cost", "cheap"}}), 400);
+  expect_error(c.post(p, srv.admin, {{"metrics", {{"m", "x"}}}}), 400);
+  expect_error(c.post(p, srv.admin, {{"cost_terms", {{"j1", 1}}}}), 400);
+  expect_error(c.post(p, srv.admin, {{"trajectory", {{{"t", "x"}}}}}), 400);
+  expect_error(c.post("/api/v1/experiments/999:report", srv.admin, {{"cost", 1}}), 404);
+  EXPECT_EQ(test::db_snapshot(srv.db), before);
+  // A sim experiment takes no reports.
+  const auto sid = make_campaign({{"name", "s"}, {"budget", 1}, {"init_duels", 1}});
+  const auto se = next(sid, srv.admin)["duel"]["a"]["id"].get<std::int64_t>();
+  expect_error(
+      c.post("/api/v1/experiments/" + std::to_string(se) + ":report", srv.admin, {{"cost", 1}}),
+      409);
+}
+
+TEST_F(Api, ModelSliceAndExport) {
+  const auto id = make_campaign(none_campaign(3, 1));
+  const auto d = next(id, srv.admin)["duel"]["id"].get<std::int64_t>();
+  vote(d, srv.admin, "a", "m1");
+  srv.idle();
+  const std::string base = "/api/v1/campaigns/" + std::to_string(id);
+  auto m = c.get(base + "/model?vary=x&n=5", srv.admin);
+  ASSERT_EQ(m.status, 200) << m.text;
+  EXPECT_EQ(m.body["mean"].size(), 5u);
+  EXPECT_EQ(m.body["std"].size(), 5u);
+  EXPECT_DOUBLE_EQ(m.body["points"][0][0].get<double>(), -1.0);
+  EXPECT_DOUBLE_EQ(m.body["points"][4][0].get<double>(), 1.0);
+  auto m2 = c.get(base + "/model?vary=x,y&n=4&at=0,1", srv.admin);
+  ASSERT_EQ(m2.status, 200) << m2.text;
+  EXPECT_EQ(m2.body["mean"].size(), 16u);
+  expect_error(c.get(base + "/model", srv.admin), 400);
+  expect_error(c.get(base + "/model?vary=z", srv.admin), 400);
+  expect_error(c.get(base + "/model?vary=x&n=1", srv.admin), 400);
+  expect_error(c.get(base + "/model?vary=x&at=5,1", srv.admin), 400);  // outside the box
+  expect_error(c.get(base + "/model?vary=x&at=0", srv.admin), 400);
+  auto ex = c.get(base + "/export", srv.admin);
+  ASSERT_EQ(ex.status, 200);
+  EXPECT_EQ(ex.body["votes"].size(), 1u);
+  EXPECT_EQ(ex.body["experiments"].size(), 4u);
+  EXPECT_TRUE(ex.body["optimizer_state"].contains("method"));
+  auto csv = c.get(base + "/export?format=csv", srv.admin);
+  ASSERT_EQ(csv.status, 200);
+  EXPECT_EQ(csv.text.substr(0, 9), "vote_row,");
+  EXPECT_NE(csv.text.find("\n1,vote,"), std::string::npos);
+  expect_error(c.get(base + "/export?format=xml", srv.admin), 400);
+}
+
+// ------------------------------------------------------------------ remote experts, pool
+TEST_F(Api, RemoteExpertsReplayExistingDuelsThenGetPoolDuels) {
+  const auto id = make_campaign(none_campaign(3, 1));
+  std::vector<std::int64_t> method_duels;
+  for (int i = 0; i < 3; ++i) {
+    const auto d = next(id, srv.admin)["duel"]["id"].get<std::int64_t>();
+    method_duels.push_back(d);
+    vote(d, srv.admin, "a", "l" + std::to_string(i));
+  }
+  srv.idle();
+  const auto remote = make_expert("rita", "remote");
+  const std::string base = "/api/v1/campaigns/" + std::to_string(id);
+  expect_error(c.call("POST", base + "/duels:next", remote, ""), 403);
+  auto open = c.post(base + ":remote", srv.admin, {{"open", true}, {"budget", 2}});
+  ASSERT_EQ(open.status, 200) << open.text;
+  EXPECT_TRUE(open.body["remote"]["open"].get<bool>());
+  expect_error(c.post(base + ":remote", srv.admin, {{"open", "yes"}}), 400);
+  expect_error(c.post(base + ":remote", remote, {{"open", false}}), 403);
+  const int experiments = c.get(base, srv.admin).body["progress"]["experiments_executed"];
+  // First the campaign's own duels, in order.
+  for (int i = 0; i < 3; ++i) {
+    auto n = next(id, remote);
+    ASSERT_EQ(n["status"], "ready") << n;
+    EXPECT_EQ(n["duel"]["id"], method_duels[static_cast<std::size_t>(i)]);
+    EXPECT_EQ(next(id, remote)["duel"]["id"], n["duel"]["id"]);  // idempotent
+    ASSERT_EQ(vote(n["duel"]["id"], remote, "b", "r" + std::to_string(i)).status, 201);
+  }
+  // Then pairs among the stored pushes: nothing new runs.
+  std::set<std::int64_t> stored;
+  const json exps = c.get(base + "/experiments", srv.admin).body["experiments"];
+  for (const auto& e : exps) stored.insert(e["id"].get<std::int64_t>());
+  for (int i = 0; i < 2; ++i) {
+    auto n = next(id, remote);
+    ASSERT_EQ(n["status"], "ready") << n;
+    EXPECT_EQ(n["duel"]["source"], "pool");
+    EXPECT_TRUE(stored.count(n["duel"]["a"]["id"].get<std::int64_t>()));
+    EXPECT_TRUE(stored.count(n["duel"]["b"]["id"].get<std::int64_t>()));
+    EXPECT_TRUE(n["duel"]["a"]["reused"].get<bool>());
+    ASSERT_EQ(vote(n["duel"]["id"], remote, "tie", "p" + std::to_string(i)).status, 201);
+  }
+  EXPECT_EQ(next(id, remote)["status"], "completed");  // remote budget of 2 pool duels
+  srv.idle();
+  auto camp = c.get(base, srv.admin).body;
+  EXPECT_EQ(camp["progress"]["experiments_executed"], experiments);
+  EXPECT_EQ(camp["progress"]["pool_duels"], 2);
+  // The campaign model still sees only the primary votes.
+  EXPECT_EQ(camp["progress"]["primary_votes"], 3);
+  // A local expert may not vote on a remote expert's pool duel; remote sees only its duels.
+  auto duels = c.get(base + "/duels", remote).body["duels"];
+  EXPECT_EQ(duels.size(), 5u);
+  const auto pool_duel = duels[4]["id"].get<std::int64_t>();
+  expect_error(vote(pool_duel, srv.admin, "a", "steal"), 403);
+  EXPECT_EQ(c.get(base + "/votes", remote).body["votes"].size(), 5u);
+}
+
+// ------------------------------------------------------------------ events
+TEST_F(Api, EventsAnnounceVotesAndReadyDuels) {
+  const auto id = make_campaign(none_campaign(3, 1));
+  const auto duel = next(id, srv.admin)["duel"]["id"].get<std::int64_t>();
+  std::atomic<bool> connected{false};
+  std::string received;
+  std::thread listener([&] {
+    httplib::Client sse("127.0.0.1", srv.port);
+    sse.set_read_timeout(60, 0);
+    httplib::Headers h{{"Authorization", "Bearer " + srv.admin}};
+    sse.Get(("/api/v1/campaigns/" + std::to_string(id) + "/events").c_str(), h,
+            [&](const char* data, size_t n) {
+              received.append(data, n);
+              connected = true;
+              return received.find("event: duel-ready") == std::string::npos;
+            });
+  });
+  while (!connected) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  ASSERT_EQ(vote(duel, srv.admin, "a", "e1").status, 201);
+  listener.join();
+  EXPECT_NE(received.find("event: vote-recorded"), std::string::npos) << received;
+  EXPECT_NE(received.find("event: duel-ready"), std::string::npos) << received;
+  EXPECT_NE(received.find("\"duel_id\":" + std::to_string(duel)), std::string::npos);
+  expect_error(c.get("/api/v1/campaigns/" + std::to_string(id) + "/events", ""), 401);
+  expect_error(c.get("/api/v1/campaigns/999/events", srv.admin), 404);
+}
+
+TEST_F(Api, EventsAcceptAccessTokenQueryForEventSource) {
+  const auto id = make_campaign(none_campaign(3, 1));
+  srv.idle();
+  std::string received;
+  httplib::Client sse("127.0.0.1", srv.port);
+  auto r = sse.Get(
+      ("/api/v1/campaigns/" + std::to_string(id) + "/events?access_token=" + srv.admin).c_str(),
+      [&](const char* data, size_t n) {
+        received.append(data, n);
+        return false;  // the first chunk is enough
+      });
+  EXPECT_NE(received.find(": connected"), std::string::npos) << received;
+}
+
+// ------------------------------------------------------------------ resume
+namespace {
+// Runs `votes` votes of a campaign and returns the x of each duel, in order.
+std::vector<std::string> run_votes(test::TestServer& s, std::int64_t id, int votes, int offset) {
+  test::Client c = s.client();
+  std::vector<std::string> seen;
+  for (int i = 0; i < votes; ++i) {
+    auto n =
+        c.call("POST",
+               "/api/v1/campaigns/" + std::to_string(id) + "/duels:next?wait=30&trajectories=false",
+               s.admin, "");
+    EXPECT_EQ(n.body["status"], "ready") << n.text;
+    const auto& d = n.body["duel"];
+    seen.push_back(d["a"]["x"].dump() + d["b"]["x"].dump());
+    const int k = offset + i;
+    c.post("/api/v1/duels/" + std::to_string(d["id"].get<int>()) + "/vote", s.admin,
+           {{"outcome", k % 3 == 0 ? "a" : (k % 3 == 1 ? "b" : "tie")},
+            {"vote_id", "v" + std::to_string(k)}});
+  }
+  return seen;
+}
+}  // namespace
+
+TEST(Resume, RestartedServerProposesTheSameDuels) {
+  const json body = none_campaign(8, 3, 1234);
+  test::TestServer straight;
+  auto c1 = straight.client();
+  const auto id1 =
+      c1.post("/api/v1/campaigns", straight.admin, body).body["id"].get<std::int64_t>();
+  const auto all = run_votes(straight, id1, 8, 0);
+
+  test::TestServer restarted;
+  auto c2 = restarted.client();
+  const auto id2 =
+      c2.post("/api/v1/campaigns", restarted.admin, body).body["id"].get<std::int64_t>();
+  auto part = run_votes(restarted, id2, 4, 0);
+  restarted.restart();  // the admin token survives: it is in the database
+  auto rest = run_votes(restarted, id2, 4, 4);
+  part.insert(part.end(), rest.begin(), rest.end());
+  EXPECT_EQ(part, all);
+}

@@ -1,0 +1,154 @@
+#pragma once
+// In-process server fixture for the HTTP tests: a temporary database, a deterministic fake
+// "sim" backend (a few trajectory samples, cost terms from tau), the admin token, and JSON calls.
+// Eigen (through the server headers) before httplib.h: glibc's <resolv.h>, which httplib
+// includes, defines a macro _res that breaks Eigen's headers.
+#include "http/api_server.hpp"
+
+#include <httplib.h>
+#include <sqlite3.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <memory>
+#include <random>
+#include <string>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+namespace prefpush::test {
+
+using nlohmann::json;
+
+class FakeBackend : public hw::Backend {
+ public:
+  std::string name() const override { return "sim"; }
+  hw::Episode run(const hw::Tau& tau, std::uint64_t seed) override {
+    hw::Episode e;
+    e.tau = tau;
+    e.status = hw::EpisodeStatus::success;
+    e.steps = 3;
+    e.cost = {tau[0] + tau[1], tau[2] * tau[2], tau[3] + static_cast<double>(seed % 7) * 1e-3};
+    for (int i = 0; i < 3; ++i)
+      e.trajectory.push_back({0.1 * i, 0.0, 10.0 * i, 0.0, 0.0, 1.0, 2.0});
+    return e;
+  }
+};
+
+inline std::string temp_dir() {
+  static std::mt19937_64 rng{std::random_device{}()};
+  auto p = std::filesystem::temp_directory_path() /
+           ("prefpush-test-" + std::to_string(::getpid()) + "-" + std::to_string(rng()));
+  std::filesystem::create_directories(p);
+  return p.string();
+}
+
+struct Reply {
+  int status = 0;
+  json body;
+  std::string text;
+};
+
+class Client {
+ public:
+  Client(const std::string& host, int port) : cli_(host, port) {
+    cli_.set_read_timeout(120, 0);
+    cli_.set_connection_timeout(5, 0);
+  }
+  Reply call(const std::string& method, const std::string& path, const std::string& token,
+             const std::string& body = "") {
+    httplib::Headers h;
+    if (!token.empty()) h.emplace("Authorization", "Bearer " + token);
+    httplib::Result r = method == "GET" ? cli_.Get(path.c_str(), h)
+                        : method == "DELETE"
+                            ? cli_.Delete(path.c_str(), h, body, "application/json")
+                            : cli_.Post(path.c_str(), h, body, "application/json");
+    Reply out;
+    if (!r) {
+      out.status = -1;
+      return out;
+    }
+    out.status = r->status;
+    out.text = r->body;
+    out.body = json::parse(r->body, nullptr, false);
+    return out;
+  }
+  Reply get(const std::string& p, const std::string& t) { return call("GET", p, t); }
+  Reply post(const std::string& p, const std::string& t, const json& b) {
+    return call("POST", p, t, b.dump());
+  }
+  httplib::Client& raw() { return cli_; }
+
+ private:
+  httplib::Client cli_;
+};
+
+// Every row of every table, as text: "the database is unchanged" means this is equal.
+inline std::string db_snapshot(const std::string& path) {
+  sqlite3* db = nullptr;
+  sqlite3_open_v2(path.c_str(), &db, SQLITE_OPEN_READONLY, nullptr);
+  std::string out;
+  for (const char* t : {"experts", "tokens", "campaigns", "experiments", "duels", "assignments",
+                        "votes", "expert_models", "schema_migrations"}) {
+    sqlite3_stmt* s = nullptr;
+    const std::string sql = std::string("SELECT * FROM ") + t + " ORDER BY rowid";
+    sqlite3_prepare_v2(db, sql.c_str(), -1, &s, nullptr);
+    out += std::string("#") + t + "\n";
+    while (s && sqlite3_step(s) == SQLITE_ROW) {
+      for (int c = 0; c < sqlite3_column_count(s); ++c) {
+        const unsigned char* v = sqlite3_column_text(s, c);
+        out += v ? reinterpret_cast<const char*>(v) : "NULL";
+        out += "|";
+      }
+      out += "\n";
+    }
+    sqlite3_finalize(s);
+  }
+  sqlite3_close(db);
+  return out;
+}
+
+struct TestServer {
+  std::string dir;
+  std::string db;
+  std::unique_ptr<http::ApiServer> server;
+  std::string admin;
+  int port = 0;
+
+  explicit TestServer(std::string existing_dir = "") {
+    dir = existing_dir.empty() ? temp_dir() : existing_dir;
+    db = dir + "/test.db";
+    start();
+  }
+  void start() {
+    http::ServerConfig cfg;
+    cfg.db_path = db;
+    cfg.port = 0;
+    cfg.http_threads = 48;
+    cfg.max_body_bytes = 1u << 20;
+    cfg.backend_names = {"sim"};
+    cfg.backends = [](const std::string& n) -> std::unique_ptr<hw::Backend> {
+      if (n == "sim") return std::make_unique<FakeBackend>();
+      return nullptr;
+    };
+    server = std::make_unique<http::ApiServer>(cfg);
+    if (auto t = server->service().ensure_admin(std::nullopt)) admin = t->token;
+    server->bind();
+    server->start();
+    port = server->port();
+  }
+  void restart() {
+    server.reset();
+    start();
+  }
+  ~TestServer() {
+    server.reset();
+    std::error_code ec;
+    std::filesystem::remove_all(dir, ec);
+  }
+  Client client() { return Client("127.0.0.1", port); }
+  void idle() { server->service().wait_idle(); }
+};
+
+}  // namespace prefpush::test
