@@ -1,0 +1,190 @@
+#!/usr/bin/env python3
+"""Scripted oracle for prefpush: runs a whole campaign against the REST API, voting by a cost
+function (lower is better). Python 3 standard library only.
+
+  prefpush_oracle.py --url http://127.0.0.1:8080 --token-file prefpush.db.admin-token \
+      --function branin --budget 20 --init 5 --method random
+
+With --backend none (the default for the analytic functions) the script evaluates the function
+itself and reports each cost to the server (POST /experiments/{id}:report); with --backend sim the
+server runs the pushes and the script votes by the stored cost of each push (a simulated expert).
+--module FILE.py:FUNC uses your own function f(params: dict) -> float with --space.
+Progress goes to stderr; a JSON summary to stdout. Exit code 0 when the campaign completed.
+"""
+import argparse
+import importlib.util
+import json
+import math
+import ssl
+import sys
+import time
+import urllib.error
+import urllib.request
+import uuid
+
+# Each function: (space, f(params dict) -> cost)
+FUNCTIONS = {
+    "sphere": ([{"name": "x", "low": -2.0, "high": 2.0}, {"name": "y", "low": -2.0, "high": 2.0}],
+               lambda p: (p["x"] - 0.3) ** 2 + (p["y"] + 0.5) ** 2),
+    "forrester": ([{"name": "x", "low": 0.0, "high": 1.0}],
+                  lambda p: (6 * p["x"] - 2) ** 2 * math.sin(12 * p["x"] - 4)),
+    "branin": ([{"name": "x1", "low": -5.0, "high": 10.0}, {"name": "x2", "low": 0.0, "high": 15.0}],
+               lambda p: (p["x2"] - 5.1 / (4 * math.pi ** 2) * p["x1"] ** 2 + 5 / math.pi * p["x1"] - 6) ** 2
+               + 10 * (1 - 1 / (8 * math.pi)) * math.cos(p["x1"]) + 10),
+}
+
+
+class Api:
+    def __init__(self, url, token, cafile=None, insecure_tls=False, timeout=90):
+        self.url = url.rstrip("/")
+        self.token = token
+        self.timeout = timeout
+        self.ctx = None
+        if self.url.startswith("https"):
+            self.ctx = ssl.create_default_context(cafile=cafile)
+            if insecure_tls:
+                self.ctx.check_hostname = False
+                self.ctx.verify_mode = ssl.CERT_NONE
+
+    def call(self, method, path, body=None, retries=5):
+        data = None if body is None else json.dumps(body).encode()
+        for attempt in range(retries + 1):
+            req = urllib.request.Request(self.url + path, data=data, method=method)
+            req.add_header("Authorization", "Bearer " + self.token)
+            req.add_header("Content-Type", "application/json")
+            if data is None and method == "POST":
+                req.data = b""
+            try:
+                with urllib.request.urlopen(req, timeout=self.timeout, context=self.ctx) as r:
+                    return r.status, json.loads(r.read() or b"null")
+            except urllib.error.HTTPError as e:
+                payload = e.read()
+                try:
+                    err = json.loads(payload)
+                except ValueError:
+                    err = {"error": {"code": str(e.code), "message": payload.decode(errors="replace")}}
+                return e.code, err
+            except (urllib.error.URLError, ConnectionError, TimeoutError) as e:
+                # Network trouble: retry; votes carry a vote_id, so a retry stores nothing twice.
+                if attempt == retries:
+                    raise
+                print(f"oracle: {method} {path}: {e}; retrying", file=sys.stderr)
+                time.sleep(0.5 * (attempt + 1))
+        raise RuntimeError("unreachable")
+
+
+def load_module(spec):
+    path, _, func = spec.partition(":")
+    m = importlib.util.spec_from_file_location("oracle_user_module", path)
+    mod = importlib.util.module_from_spec(m)
+    m.loader.exec_module(mod)
+    return getattr(mod, func or "cost")
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--url", default="http://127.0.0.1:8080")
+    ap.add_argument("--token", help="bearer token (or --token-file, or $PREFPUSH_TOKEN)")
+    ap.add_argument("--token-file")
+    ap.add_argument("--campaign", type=int, help="join an existing campaign instead of creating one")
+    ap.add_argument("--function", default="branin", choices=sorted(FUNCTIONS) + ["sim"],
+                    help="cost function; 'sim' votes by the server's simulated push costs")
+    ap.add_argument("--module", help="FILE.py:FUNC, a function f(params dict) -> cost; needs --space")
+    ap.add_argument("--space", help='JSON list of {"name","low","high"} for --module')
+    ap.add_argument("--backend", choices=["none", "sim"], help="default: sim for --function sim, else none")
+    ap.add_argument("--method", default="random")
+    ap.add_argument("--options", default="{}", help="method options as JSON")
+    ap.add_argument("--budget", type=int, default=20)
+    ap.add_argument("--init", type=int, default=5)
+    ap.add_argument("--seed", type=int, default=0)
+    ap.add_argument("--name", default="oracle")
+    ap.add_argument("--tie-tol", type=float, default=0.0, help="|cost_a - cost_b| <= tol votes tie")
+    ap.add_argument("--cafile", help="CA bundle for an https URL")
+    ap.add_argument("--insecure-tls", action="store_true", help="do not verify the server certificate")
+    a = ap.parse_args(argv)
+
+    import os
+    token = a.token or os.environ.get("PREFPUSH_TOKEN")
+    if not token and a.token_file:
+        with open(a.token_file) as f:
+            token = f.readline().strip()
+    if not token:
+        ap.error("give --token, --token-file or $PREFPUSH_TOKEN")
+    api = Api(a.url, token, a.cafile, a.insecure_tls)
+
+    backend = a.backend or ("sim" if a.function == "sim" else "none")
+    if a.module:
+        if not a.space:
+            ap.error("--module needs --space")
+        space, f = json.loads(a.space), load_module(a.module)
+    elif a.function == "sim":
+        space, f = None, None
+    else:
+        space, f = FUNCTIONS[a.function]
+    if backend == "none" and f is None:
+        ap.error("backend none needs a cost function (--function or --module)")
+
+    if a.campaign:
+        cid = a.campaign
+    else:
+        body = {"name": a.name, "backend": backend, "method": a.method, "options": json.loads(a.options),
+                "init_duels": a.init, "budget": a.budget, "seed": a.seed}
+        if space is not None and backend == "none":
+            body["space"] = space
+        st, c = api.call("POST", "/api/v1/campaigns", body)
+        if st != 201:
+            print(f"oracle: cannot create the campaign: {st} {c}", file=sys.stderr)
+            return 2
+        cid = c["id"]
+        print(f"oracle: campaign {cid} ({a.method}, backend {backend}, budget {a.budget})", file=sys.stderr)
+
+    costs = {}  # experiment id -> cost
+
+    def cost_of(exp):
+        if exp["id"] in costs:
+            return costs[exp["id"]]
+        if backend == "sim" or f is None:
+            c = exp.get("cost")
+            if c is None:
+                raise RuntimeError(f"experiment {exp['id']} has no cost ({exp.get('status')})")
+        else:
+            c = float(f(exp["params"]))
+            if exp.get("cost") is None:
+                st, r = api.call("POST", f"/api/v1/experiments/{exp['id']}:report", {"cost": c})
+                if st != 200:
+                    raise RuntimeError(f"report experiment {exp['id']}: {st} {r}")
+        costs[exp["id"]] = c
+        return c
+
+    votes = 0
+    best = math.inf
+    while True:
+        st, r = api.call("POST", f"/api/v1/campaigns/{cid}/duels:next?wait=30&trajectories=false")
+        if st not in (200, 202):
+            print(f"oracle: duels:next: {st} {r}", file=sys.stderr)
+            return 1
+        if r["status"] == "completed":
+            break
+        if r["status"] != "ready":
+            continue
+        d = r["duel"]
+        ca, cb = cost_of(d["a"]), cost_of(d["b"])
+        best = min(best, ca, cb)
+        outcome = "tie" if abs(ca - cb) <= a.tie_tol else ("a" if ca < cb else "b")
+        st, v = api.call("POST", f"/api/v1/duels/{d['id']}/vote", {"outcome": outcome, "vote_id": str(uuid.uuid4())})
+        if st not in (200, 201):
+            print(f"oracle: vote on duel {d['id']}: {st} {v}", file=sys.stderr)
+            return 1
+        votes += 1
+        print(f"oracle: duel {d['seq']}: cost a={ca:.6g} b={cb:.6g} -> {outcome} (best so far {best:.6g})",
+              file=sys.stderr)
+    st, c = api.call("GET", f"/api/v1/campaigns/{cid}")
+    print(json.dumps({"campaign_id": cid, "status": c.get("status"), "votes": votes,
+                      "best_cost": None if best == math.inf else best,
+                      "recommended": c.get("recommended"),
+                      "experiments_executed": c.get("progress", {}).get("experiments_executed")}))
+    return 0 if c.get("status") == "completed" else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())

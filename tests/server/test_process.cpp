@@ -1,0 +1,232 @@
+// The real binary as a child process on a free loopback port: bad flags, acknowledged votes
+// surviving SIGKILL, the oracle script running a whole campaign, HTTPS.
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <fstream>
+#include <set>
+
+#include "test_support.hpp"
+
+using namespace prefpush;
+using test::json;
+
+namespace {
+
+struct Child {
+  pid_t pid = -1;
+  int port = 0;
+  std::string first_lines;
+};
+
+// Starts `prefpush serve ARGS --port 0` and reads the port from its first stdout line.
+Child start_server(const std::vector<std::string>& args) {
+  int out[2];
+  EXPECT_EQ(::pipe(out), 0);
+  Child c;
+  c.pid = ::fork();
+  if (c.pid == 0) {
+    ::dup2(out[1], 1);
+    ::close(out[0]);
+    ::close(out[1]);
+    std::vector<std::string> all{PREFPUSH_BINARY, "serve", "--port", "0"};
+    all.insert(all.end(), args.begin(), args.end());
+    std::vector<char*> argv;
+    for (auto& a : all) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    ::execv(PREFPUSH_BINARY, argv.data());
+    ::_exit(127);
+  }
+  ::close(out[1]);
+  FILE* f = ::fdopen(out[0], "r");
+  char line[4096];
+  while (std::fgets(line, sizeof line, f)) {
+    c.first_lines += line;
+    const std::string s = line;
+    const auto p = s.find("listening on http");
+    if (p != std::string::npos) {
+      const auto colon = s.rfind(':');
+      c.port = std::stoi(s.substr(colon + 1));
+      break;
+    }
+  }
+  // Keep reading the rest of the banner in the background so the child never blocks on stdout.
+  std::thread([f] {
+    char buf[4096];
+    while (std::fgets(buf, sizeof buf, f)) {
+    }
+    std::fclose(f);
+  }).detach();
+  return c;
+}
+
+int wait_exit(pid_t pid) {
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+}
+
+// Runs a command line, returns its exit code; stdout into *out.
+int run(const std::string& cmd, std::string* out = nullptr) {
+  FILE* p = ::popen(cmd.c_str(), "r");
+  if (!p) return -1;
+  char buf[4096];
+  std::string s;
+  while (std::fgets(buf, sizeof buf, p)) s += buf;
+  if (out) *out = s;
+  const int st = ::pclose(p);
+  return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+}
+
+std::string write_token(const std::string& dir) {
+  const std::string path = dir + "/admin.token";
+  std::ofstream(path) << "pp_test_admin_token_0123456789abcdef\n";
+  return path;
+}
+
+const std::string kAdmin = "pp_test_admin_token_0123456789abcdef";
+
+}  // namespace
+
+TEST(Process, BadFlagsExitWith2) {
+  const std::string bin = PREFPUSH_BINARY;
+  EXPECT_EQ(run(bin + " serve --port abc 2>/dev/null"), 2);
+  EXPECT_EQ(run(bin + " serve --port 70000 2>/dev/null"), 2);
+  EXPECT_EQ(run(bin + " serve --bogus 2>/dev/null"), 2);
+  EXPECT_EQ(run(bin + " serve --db 2>/dev/null"), 2);
+  EXPECT_EQ(run(bin + " serve --tls-cert only.pem 2>/dev/null"), 2);
+  EXPECT_EQ(run(bin + " serve --web /no/such/dir 2>/dev/null"), 2);
+  // Plain HTTP off loopback needs --insecure.
+  std::string err;
+  EXPECT_EQ(run(bin + " serve --host 0.0.0.0 2>&1 >/dev/null", &err), 2);
+  EXPECT_NE(err.find("TLS"), std::string::npos) << err;
+  EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1) << err;
+}
+
+TEST(Process, AcknowledgedVotesSurviveSigkill) {
+  const std::string dir = test::temp_dir();
+  const std::string db = dir + "/crash.db";
+  const std::string tok = write_token(dir);
+  Child s = start_server({"--db", db, "--admin-token-file", tok});
+  ASSERT_GT(s.port, 0) << s.first_lines;
+  std::set<std::int64_t> acked;
+  std::int64_t campaign = 0;
+  {
+    test::Client c("127.0.0.1", s.port);
+    json body = {{"name", "crash"},
+                 {"backend", "none"},
+                 {"space", json::array({{{"name", "x"}, {"low", 0.0}, {"high", 1.0}}})},
+                 {"init_duels", 2},
+                 {"budget", 40},
+                 {"seed", 9}};
+    auto r = c.post("/api/v1/campaigns", kAdmin, body);
+    ASSERT_EQ(r.status, 201) << r.text;
+    campaign = r.body["id"];
+    for (int i = 0; i < 15; ++i) {
+      auto n = c.call("POST",
+                      "/api/v1/campaigns/" + std::to_string(campaign) +
+                          "/duels:next?wait=30&trajectories=false",
+                      kAdmin, "");
+      ASSERT_EQ(n.body["status"], "ready") << n.text;
+      auto v =
+          c.post("/api/v1/duels/" + std::to_string(n.body["duel"]["id"].get<int>()) + "/vote",
+                 kAdmin, {{"outcome", i % 2 ? "a" : "b"}, {"vote_id", "k" + std::to_string(i)}});
+      ASSERT_EQ(v.status, 201) << v.text;
+      acked.insert(v.body["id"].get<std::int64_t>());
+    }
+  }
+  ::kill(s.pid, SIGKILL);  // right after the last acknowledgement
+  EXPECT_EQ(wait_exit(s.pid), 128 + SIGKILL);
+
+  Child again = start_server({"--db", db, "--admin-token-file", tok});
+  ASSERT_GT(again.port, 0) << again.first_lines;
+  {
+    test::Client c("127.0.0.1", again.port);
+    auto log = c.get("/api/v1/campaigns/" + std::to_string(campaign) + "/votes", kAdmin);
+    ASSERT_EQ(log.status, 200) << log.text;
+    std::set<std::int64_t> stored;
+    for (const auto& v : log.body["votes"]) stored.insert(v["id"].get<std::int64_t>());
+    EXPECT_EQ(stored, acked);
+    // The campaign goes on where it stopped.
+    auto n = c.call(
+        "POST",
+        "/api/v1/campaigns/" + std::to_string(campaign) + "/duels:next?wait=30&trajectories=false",
+        kAdmin, "");
+    EXPECT_EQ(n.body["status"], "ready") << n.text;
+    EXPECT_EQ(n.body["duel"]["seq"], 16) << n.text;
+  }
+  ::kill(again.pid, SIGTERM);
+  EXPECT_EQ(wait_exit(again.pid), 0);  // orderly stop on SIGTERM
+  std::error_code ec;
+  std::filesystem::remove_all(dir, ec);
+}
+
+TEST(Process, OracleScriptRunsAWholeCampaign) {
+  if (run("python3 -c 'import sys' 2>/dev/null") != 0) GTEST_SKIP() << "python3 not installed";
+  const std::string dir = test::temp_dir();
+  const std::string tok = write_token(dir);
+  Child s = start_server({"--db", dir + "/oracle.db", "--admin-token-file", tok});
+  ASSERT_GT(s.port, 0) << s.first_lines;
+  const std::string url = "http://127.0.0.1:" + std::to_string(s.port);
+  std::string out;
+  const int rc =
+      run(std::string("python3 ") + PREFPUSH_ORACLE_SCRIPT + " --url " + url + " --token-file " +
+              tok + " --function branin --budget 6 --init 2 --seed 3 2>/dev/null",
+          &out);
+  EXPECT_EQ(rc, 0) << out;
+  const json summary = json::parse(out, nullptr, false);
+  ASSERT_TRUE(summary.is_object()) << out;
+  EXPECT_EQ(summary["status"], "completed");
+  EXPECT_EQ(summary["votes"], 6);
+  EXPECT_EQ(summary["experiments_executed"], 12);
+  // Every experiment got its cost reported by the script.
+  test::Client c("127.0.0.1", s.port);
+  auto exps = c.get(
+      "/api/v1/campaigns/" + std::to_string(summary["campaign_id"].get<int>()) + "/experiments",
+      kAdmin);
+  for (const auto& e : exps.body["experiments"]) EXPECT_EQ(e["status"], "reported");
+  // With the simulator, the script votes by the stored push costs.
+  auto health = c.get("/api/v1/health", "");
+  const auto& b = health.body["backends"];
+  if (std::find(b.begin(), b.end(), "sim") != b.end()) {
+    EXPECT_EQ(run(std::string("python3 ") + PREFPUSH_ORACLE_SCRIPT + " --url " + url +
+                      " --token-file " + tok + " --function sim --budget 3 --init 1 2>/dev/null",
+                  &out),
+              0)
+        << out;
+    EXPECT_EQ(json::parse(out, nullptr, false).value("status", ""), "completed") << out;
+  }
+  ::kill(s.pid, SIGTERM);
+  wait_exit(s.pid);
+  std::error_code ec;
+  std::filesystem::remove_all(dir, ec);
+}
+
+TEST(Process, ServesHttpsWithCertificateAndKey) {
+  if (run("command -v openssl >/dev/null 2>&1") != 0) GTEST_SKIP() << "openssl CLI not installed";
+  const std::string dir = test::temp_dir();
+  ASSERT_EQ(run("openssl req -x509 -newkey rsa:2048 -nodes -subj /CN=127.0.0.1 -days 1 -keyout " +
+                dir + "/key.pem -out " + dir + "/cert.pem >/dev/null 2>&1"),
+            0);
+  const std::string tok = write_token(dir);
+  Child s = start_server({"--db", dir + "/tls.db", "--admin-token-file", tok, "--tls-cert",
+                          dir + "/cert.pem", "--tls-key", dir + "/key.pem"});
+  ASSERT_GT(s.port, 0) << s.first_lines;
+  EXPECT_NE(s.first_lines.find("https://"), std::string::npos) << s.first_lines;
+  httplib::SSLClient c("127.0.0.1", s.port);
+  c.enable_server_certificate_verification(false);
+  auto r = c.Get("/api/v1/health");
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->status, 200);
+  EXPECT_TRUE(json::parse(r->body)["tls"].get<bool>());
+  auto me = c.Get("/api/v1/me", httplib::Headers{{"Authorization", "Bearer " + kAdmin}});
+  ASSERT_TRUE(me);
+  EXPECT_EQ(me->status, 200);
+  ::kill(s.pid, SIGTERM);
+  wait_exit(s.pid);
+  std::error_code ec;
+  std::filesystem::remove_all(dir, ec);
+}
