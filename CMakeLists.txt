@@ -29,7 +29,9 @@ endif()
 
 # Warning flags for project targets only (not for third-party headers, which are SYSTEM).
 add_library(prefpush_warnings INTERFACE)
-target_compile_options(prefpush_warnings INTERFACE -Wall -Wextra -Wpedantic)
+# -Wrestrict is off: GCC 12 reports false positives inside libstdc++'s std::string at -O3
+# (GCC bug 105329), e.g. for "x" + std::to_string(i).
+target_compile_options(prefpush_warnings INTERFACE -Wall -Wextra -Wpedantic -Wno-restrict)
 if(PREFPUSH_WERROR)
   target_compile_options(prefpush_warnings INTERFACE -Werror)
 endif()
