@@ -597,6 +597,37 @@ json Service::duel_view(const ExpertRow& caller, std::int64_t duel_id, bool traj
   return duel_json(*d, space_of(c), trajectories, caller.id);
 }
 
+std::string Service::duel_text(const ExpertRow& caller, std::int64_t duel_id, bool trajectories) {
+  json d;
+  std::optional<std::string> ta, tb;
+  {
+    std::lock_guard lk(store_.mutex());
+    auto row = store_.duel(duel_id);
+    if (!row) throw not_found("duel " + std::to_string(duel_id) + " does not exist");
+    const auto c = campaign_or_404(row->campaign_id);
+    if (is_remote(caller) && !(c.remote_open && store_.is_assigned(duel_id, caller.id)))
+      throw forbidden("duel " + std::to_string(duel_id) + " was not given to you");
+    d = duel_json(*row, space_of(c), false, caller.id);
+    if (trajectories) {
+      ta = store_.trajectory_json(row->a_experiment_id);
+      tb = store_.trajectory_json(row->b_experiment_id);
+    }
+  }
+  if (!trajectories) return d.dump();
+  // The stored trajectory text is JSON already: splice it in rather than parse and re-serialise
+  // tens of kilobytes per answer (outside the store lock).
+  static const std::string kA = "@@prefpush-trajectory-a@@", kB = "@@prefpush-trajectory-b@@";
+  d["a"]["trajectory"] = kA;
+  d["b"]["trajectory"] = kB;
+  std::string text = d.dump();
+  for (const auto& [key, t] : {std::pair{kA, &ta}, std::pair{kB, &tb}}) {
+    const std::string quoted = "\"" + key + "\"";
+    const auto pos = text.find(quoted);
+    if (pos != std::string::npos) text.replace(pos, quoted.size(), *t ? **t : std::string("null"));
+  }
+  return text;
+}
+
 json Service::duels_view(const ExpertRow& caller, std::int64_t campaign_id) {
   check_campaign_access(caller, campaign_id);
   std::lock_guard lk(store_.mutex());
@@ -621,6 +652,7 @@ std::pair<json, bool> Service::vote(const ExpertRow& caller, std::int64_t duel_i
   const std::string client_id = req_string(body, "vote_id", 128, "body");
   json out;
   std::int64_t campaign_id = 0;
+  bool feeds_model = true;
   {
     std::lock_guard lk(store_.mutex());
     if (auto prev = store_.vote_by_client_id(caller.id, client_id)) {
@@ -642,6 +674,10 @@ std::pair<json, bool> Service::vote(const ExpertRow& caller, std::int64_t duel_i
     if (store_.active_vote(duel_id, caller.id))
       throw conflict("you already voted on duel " + std::to_string(duel_id) +
                      "; undo that vote first");
+    // Only a primary vote (the duel's expert) or a remote expert's vote changes a model and
+    // needs the worker; other experts' votes on a method duel are recorded for comparison.
+    feeds_model =
+        is_remote(caller) || !d->assigned_expert_id || *d->assigned_expert_id == caller.id;
     store::Transaction tx(store_.db());
     if (!is_remote(caller) && !d->assigned_expert_id)
       store_.set_assigned_expert(duel_id, caller.id);
@@ -657,7 +693,7 @@ std::pair<json, bool> Service::vote(const ExpertRow& caller, std::int64_t duel_i
     out = vote_json(*store_.vote(id));
   }
   events_.publish(campaign_id, "vote-recorded", out);
-  worker_.trigger(campaign_id);
+  if (feeds_model) worker_.trigger(campaign_id);
   return {out, true};
 }
 

@@ -82,6 +82,8 @@ class Service {
   // next_duel, waiting up to wait_ms for a duel being prepared.
   NextDuel next_duel_wait(const ExpertRow& caller, std::int64_t campaign_id, int wait_ms);
   json duel_view(const ExpertRow& caller, std::int64_t duel_id, bool trajectories);
+  // duel_view as JSON text, with the stored trajectory text spliced in (the hot path).
+  std::string duel_text(const ExpertRow& caller, std::int64_t duel_id, bool trajectories);
   json duels_view(const ExpertRow& caller, std::int64_t campaign_id);
   // Returns the vote and whether it was created (false: a retry with the same vote_id).
   std::pair<json, bool> vote(const ExpertRow& caller, std::int64_t duel_id, const json& body);

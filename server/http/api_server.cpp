@@ -302,8 +302,10 @@ void ApiServer::install_routes() {
         const bool traj = bool_param(req, "trajectories", true);
         const auto n = svc.next_duel_wait(c.caller, c.ids[0], wait_s * 1000);
         if (n.status == "ready") {
-          send_json(res, 200,
-                    json{{"status", "ready"}, {"duel", svc.duel_view(c.caller, *n.duel_id, traj)}});
+          res.status = 200;
+          res.set_content(
+              "{\"status\":\"ready\",\"duel\":" + svc.duel_text(c.caller, *n.duel_id, traj) + "}",
+              "application/json");
         } else if (n.status == "completed") {
           send_json(res, 200, json{{"status", "completed"}, {"duel", nullptr}});
         } else {
@@ -390,7 +392,9 @@ void ApiServer::install_routes() {
 
   // duels, votes, experiments
   add("GET", "/api/v1/duels/{id}", true, any, [&svc](const auto& req, auto& res, const Ctx& c) {
-    send_json(res, 200, svc.duel_view(c.caller, c.ids[0], bool_param(req, "trajectories", true)));
+    res.status = 200;
+    res.set_content(svc.duel_text(c.caller, c.ids[0], bool_param(req, "trajectories", true)),
+                    "application/json");
   });
   add("POST", "/api/v1/duels/{id}/vote", true, any,
       [&svc](const auto& req, auto& res, const Ctx& c) {

@@ -1,8 +1,17 @@
 # One Google Benchmark program per file bench_*.cpp; built, never run by ctest (timings are
 # measured by hand or by .ci/bench, not asserted in tests).
 file(GLOB bench_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench_*.cpp)
+# The server load benchmark is a plain HTTP client program with other libraries (below).
+list(FILTER bench_sources EXCLUDE REGEX "bench_server_load\\.cpp$")
 foreach(src ${bench_sources})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
   target_link_libraries(${name} PRIVATE prefpush_engine prefpush_hw benchmark::benchmark prefpush_warnings)
 endforeach()
+
+add_executable(bench_server_load bench_server_load.cpp)
+target_link_libraries(bench_server_load PRIVATE prefpush_server prefpush_warnings)
+get_target_property(bench_hw_sources prefpush_hw SOURCES)
+if(bench_hw_sources MATCHES "sim_backend\\.cpp")
+  target_compile_definitions(bench_server_load PRIVATE PREFPUSH_HAVE_SIM_BACKEND=1)
+endif()
