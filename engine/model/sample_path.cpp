@@ -83,8 +83,12 @@ Eigen::VectorXd SamplePaths::value(const Eigen::VectorXd& x) const {
 Eigen::VectorXd SamplePaths::value_and_gradient(const Eigen::VectorXd& x,
                                                 Eigen::MatrixXd& gradient) const {
   const Eigen::ArrayXd arg = (frequencies_ * x + phases_).array();
-  // d/dx cos(omega . x + b) = -sin(omega . x + b) omega.
-  gradient.noalias() = frequencies_.transpose() * (-arg.sin()).matrix().asDiagonal() * weights_;
+  // d/dx cos(omega . x + b) = -sin(omega . x + b) omega. The sines are evaluated once into an
+  // array: a diagonal of an unevaluated sin() expression is recomputed inside the product (that
+  // made this function 4x slower than value()).
+  const Eigen::ArrayXd minus_sin = -arg.sin();
+  const Eigen::MatrixXd scaled = frequencies_.transpose() * minus_sin.matrix().asDiagonal();
+  gradient.noalias() = scaled * weights_;  // d x M times M x S: no M x S temporary
   gradient.noalias() += space_.cross_covariance_grad(x) * update_;
   Eigen::VectorXd out = weights_.transpose() * arg.cos().matrix();
   out.noalias() += update_.transpose() * space_.cross_covariance(x.transpose()).transpose();
