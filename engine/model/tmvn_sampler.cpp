@@ -182,6 +182,12 @@ void TmvnSamplerOptions::check() const {
                                 std::to_string(thin));
 }
 
+TmvnSamplerOptions::Kind tmvn_kind_from_string(const std::string& s) {
+  if (s == "gibbs") return TmvnSamplerOptions::Kind::gibbs;
+  if (s == "liness") return TmvnSamplerOptions::Kind::liness;
+  throw std::invalid_argument("sampler: '" + s + "' is not one of gibbs, liness");
+}
+
 TmvnDraws sample_tmvn(const TruncatedMvn& target, const Eigen::VectorXd& start,
                       const TmvnSamplerOptions& options, Rng& rng) {
   options.check();

@@ -13,6 +13,7 @@
 // One "sweep" = one Gibbs pass over all coordinates, or one LinESS step.
 #include <Eigen/Cholesky>
 #include <Eigen/Dense>
+#include <string>
 
 #include "random/rng.hpp"
 
@@ -71,6 +72,9 @@ struct TmvnDraws {
   Eigen::MatrixXd samples;      // samples x t, one draw per row
   Eigen::VectorXd final_state;  // chain state after the last sweep: pass it as the next start
 };
+
+// "gibbs" | "liness" (MethodOptions::sampler); throws std::invalid_argument otherwise.
+TmvnSamplerOptions::Kind tmvn_kind_from_string(const std::string& s);
 
 // Runs the chain from repair(start): burnin sweeps, then samples * thin sweeps keeping every
 // thin-th state. Cost O((burnin + samples * thin) t^2).

@@ -110,6 +110,9 @@ TEST(TmvnSampler, OptionsAreChecked) {
   EXPECT_THROW(options(Kind::gibbs, 0, -1).check(), std::invalid_argument);
   EXPECT_THROW(options(Kind::liness, 0, 10, 0).check(), std::invalid_argument);
   EXPECT_NO_THROW(options(Kind::liness, 0, 0, 1).check());
+  EXPECT_EQ(tmvn_kind_from_string("gibbs"), Kind::gibbs);
+  EXPECT_EQ(tmvn_kind_from_string("liness"), Kind::liness);
+  EXPECT_THROW(tmvn_kind_from_string("hmc"), std::invalid_argument);
 }
 
 TEST(TruncatedMvn, RejectsInvalidTargets) {
