@@ -20,6 +20,8 @@ void MethodOptions::check() const {
   require(std::isfinite(tie_threshold) && tie_threshold > 0 && tie_threshold < 5, "tie_threshold",
           str(tie_threshold), "must be in (0, 5)");
   require(refit_every >= 1, "refit_every", str(refit_every), "must be >= 1");
+  require(refit_every_late >= 1, "refit_every_late", str(refit_every_late), "must be >= 1");
+  require(refit_late_after >= 0, "refit_late_after", str(refit_late_after), "must be >= 0");
   require(hyper_starts >= 1 && hyper_starts <= 64, "hyper_starts", str(hyper_starts),
           "must be in [1, 64]");
   require(raw_samples >= 0 && raw_samples <= 100000, "raw_samples", str(raw_samples),

@@ -14,9 +14,13 @@ struct MethodOptions {
   // Indifference threshold delta of the ordinal probit tie model, in probit units: the expert
   // says "tie" when |u_a - u_b + noise| < delta (see model/likelihood.hpp).
   double tie_threshold = 0.5;
-  // Hyperparameters are refitted when the number of comparisons has grown by this many since the
-  // last fit (1 = every iteration, as in the BoTorch loops).
+  // Hyperparameters are refitted when the number of data (comparisons; costs for bo-ei) has
+  // grown by refit_every since the last fit while there are at most refit_late_after of them,
+  // and by refit_every_late afterwards (Benavoli et al.'s schedule: every iteration up to 30,
+  // then every 10). Between refits the MAP is still refitted to every new vote.
   int refit_every = 1;
+  int refit_every_late = 10;
+  int refit_late_after = 30;
   // Starts of the hyperparameter optimisation at the first fit and every tenth comparison (the
   // current values are always one of them); other refits start from the current values only.
   int hyper_starts = 4;
@@ -37,6 +41,11 @@ struct MethodOptions {
 
   // Throws std::invalid_argument naming the field and the value.
   void check() const;
+  // Whether hyperparameters fitted at `fitted_at` data (-1: never) are due for a refit at `n`.
+  bool refit_due(int n, int fitted_at) const {
+    if (fitted_at < 0) return true;
+    return n - fitted_at >= (n <= refit_late_after ? refit_every : refit_every_late);
+  }
 };
 
 }  // namespace prefpush::engine

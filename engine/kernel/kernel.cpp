@@ -31,6 +31,16 @@ double Kernel::operator()(const Eigen::VectorXd& x, const Eigen::VectorXd& y) co
   return of_r2((x - y).cwiseQuotient(lengthscales).squaredNorm());
 }
 
+Eigen::VectorXd Kernel::column(const Eigen::VectorXd& x, const Eigen::MatrixXd& Y) const {
+  const Eigen::ArrayXd inv2 = lengthscales.array().inverse().square();
+  const Eigen::VectorXd r2 =
+      ((Y.rowwise() - x.transpose()).array().square().rowwise() * inv2.transpose())
+          .rowwise()
+          .sum()
+          .matrix();
+  return r2.unaryExpr([this](double v) { return of_r2(v); });
+}
+
 Eigen::MatrixXd Kernel::cross(const Eigen::MatrixXd& X, const Eigen::MatrixXd& Y) const {
   const Eigen::VectorXd inv = lengthscales.cwiseInverse();
   const Eigen::MatrixXd Xs = X * inv.asDiagonal();
@@ -43,31 +53,28 @@ Eigen::MatrixXd Kernel::cross(const Eigen::MatrixXd& X, const Eigen::MatrixXd& Y
 }
 
 Eigen::MatrixXd Kernel::grad_x(const Eigen::VectorXd& x, const Eigen::MatrixXd& Y) const {
-  const Eigen::VectorXd inv2 = lengthscales.cwiseInverse().cwiseAbs2();
-  Eigen::MatrixXd G(dim(), Y.rows());
-  for (Eigen::Index j = 0; j < Y.rows(); ++j) {
-    const Eigen::VectorXd diff = x - Y.row(j).transpose();
-    const double r2 = diff.cwiseProduct(diff).dot(inv2);
-    G.col(j) = 2.0 * dk_dr2(r2) * diff.cwiseProduct(inv2);
-  }
-  return G;
+  // d k / d x = 2 k'(r2) (x - y) / l^2, for all rows y of Y at once.
+  const Eigen::ArrayXd inv2 = lengthscales.array().inverse().square();
+  const Eigen::ArrayXXd diff = (-(Y.rowwise() - x.transpose())).array();  // n x d: x - y
+  const Eigen::ArrayXd r2 = (diff.square().rowwise() * inv2.transpose()).rowwise().sum();
+  const Eigen::ArrayXd dk = r2.unaryExpr([this](double v) { return 2.0 * dk_dr2(v); });
+  return ((diff.rowwise() * inv2.transpose()).colwise() * dk).matrix().transpose();
 }
 
 Eigen::MatrixXd Kernel::gram_dlog_lengthscale(const Eigen::MatrixXd& X, int j) const {
   const Eigen::Index n = X.rows();
-  const Eigen::VectorXd inv2 = lengthscales.cwiseInverse().cwiseAbs2();
+  const Eigen::VectorXd inv = lengthscales.cwiseInverse();
+  const Eigen::MatrixXd Xs = X * inv.asDiagonal();
+  const Eigen::VectorXd xn = Xs.rowwise().squaredNorm();
+  Eigen::MatrixXd R2 = (-2.0 * Xs * Xs.transpose()).colwise() + xn;
+  R2.rowwise() += xn.transpose();
   Eigen::MatrixXd D(n, n);
-  for (Eigen::Index a = 0; a < n; ++a) {
-    D(a, a) = 0.0;
-    for (Eigen::Index b = a + 1; b < n; ++b) {
-      const Eigen::VectorXd diff = X.row(a) - X.row(b);
-      const double r2 = diff.cwiseProduct(diff).dot(inv2);
+  for (Eigen::Index b = 0; b < n; ++b)
+    for (Eigen::Index a = 0; a < n; ++a) {
       // d r2 / d log l_j = -2 (x_j - y_j)^2 / l_j^2.
-      const double v = dk_dr2(r2) * (-2.0 * diff[j] * diff[j] * inv2[j]);
-      D(a, b) = v;
-      D(b, a) = v;
+      const double dj = Xs(a, j) - Xs(b, j);
+      D(a, b) = a == b ? 0.0 : dk_dr2(std::max(R2(a, b), 0.0)) * (-2.0 * dj * dj);
     }
-  }
   return D;
 }
 

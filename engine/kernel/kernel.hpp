@@ -18,6 +18,8 @@ struct Kernel {
   int dim() const { return static_cast<int>(lengthscales.size()); }
 
   double operator()(const Eigen::VectorXd& x, const Eigen::VectorXd& y) const;
+  // k(x, Y_j) for every row of Y.
+  Eigen::VectorXd column(const Eigen::VectorXd& x, const Eigen::MatrixXd& Y) const;
   // K[i, j] = k(X_i, Y_j).
   Eigen::MatrixXd cross(const Eigen::MatrixXd& X, const Eigen::MatrixXd& Y) const;
   Eigen::MatrixXd gram(const Eigen::MatrixXd& X) const { return cross(X, X); }

@@ -126,8 +126,7 @@ void GpRegression::factor() {
 
 void GpRegression::predict(const Eigen::VectorXd& x, double& mean, double& var,
                            Eigen::VectorXd* dmean, Eigen::VectorXd* dvar) const {
-  Eigen::VectorXd kx(X_.rows());
-  for (Eigen::Index i = 0; i < X_.rows(); ++i) kx[i] = kernel_(x, X_.row(i).transpose());
+  const Eigen::VectorXd kx = kernel_.column(x, X_);
   const Eigen::VectorXd v = llt_.solve(kx);
   mean = y_mean_ + y_sd_ * kx.dot(alpha_);
   var = y_sd_ * y_sd_ * std::max(kernel_.outputscale - kx.dot(v), 0.0);

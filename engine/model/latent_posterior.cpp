@@ -12,9 +12,7 @@ LatentPosterior::LatentPosterior(Kernel kernel, Eigen::MatrixXd X, std::vector<i
       S_(std::move(S)) {}
 
 Eigen::VectorXd LatentPosterior::q(const Eigen::VectorXd& x) const {
-  const Eigen::Index n = X_.rows();
-  Eigen::VectorXd kx(n);
-  for (Eigen::Index i = 0; i < n; ++i) kx[i] = kernel_(x, X_.row(i).transpose());
+  const Eigen::VectorXd kx = kernel_.column(x, X_);
   Eigen::VectorXd out(static_cast<Eigen::Index>(first_.size()));
   for (std::size_t k = 0; k < first_.size(); ++k)
     out[static_cast<Eigen::Index>(k)] = kx[first_[k]] - kx[second_[k]];

@@ -57,6 +57,8 @@ json options_to_json(const MethodOptions& o) {
               {"kernel", o.kernel},
               {"tie_threshold", o.tie_threshold},
               {"refit_every", o.refit_every},
+              {"refit_every_late", o.refit_every_late},
+              {"refit_late_after", o.refit_late_after},
               {"hyper_starts", o.hyper_starts},
               {"raw_samples", o.raw_samples},
               {"restarts", o.restarts},
@@ -81,6 +83,8 @@ MethodOptions options_from_json(const json& j) {
   read_opt(j, "kernel", o.kernel);
   read_opt(j, "tie_threshold", o.tie_threshold);
   read_opt(j, "refit_every", o.refit_every);
+  read_opt(j, "refit_every_late", o.refit_every_late);
+  read_opt(j, "refit_late_after", o.refit_late_after);
   read_opt(j, "hyper_starts", o.hyper_starts);
   read_opt(j, "raw_samples", o.raw_samples);
   read_opt(j, "restarts", o.restarts);

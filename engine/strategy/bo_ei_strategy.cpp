@@ -22,8 +22,7 @@ GpRegression cost_model(OptimizerState& state) {
   const KernelType type = kernel_type_from_string(state.options.kernel);
   Kernel k = state.lengthscales.size() == d ? Kernel{type, state.lengthscales, state.outputscale}
                                             : Kernel{type, Eigen::VectorXd::Constant(d, 0.52), 1.0};
-  const bool stale =
-      state.hyper_fitted_at < 0 || n - state.hyper_fitted_at >= state.options.refit_every;
+  const bool stale = state.options.refit_due(n, state.hyper_fitted_at);
   GpRegression gp(X, y, k, 1e-2, stale);
   if (stale) {
     state.lengthscales = gp.kernel().lengthscales;

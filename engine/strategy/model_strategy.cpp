@@ -16,15 +16,15 @@ const FittedModel& ModelStrategy::model(OptimizerState& state) {
   Kernel kernel = (state.lengthscales.size() == d && state.outputscale > 0)
                       ? Kernel{type, state.lengthscales, state.outputscale}
                       : default_kernel(type, d);
-  const bool stale =
-      state.hyper_fitted_at < 0 || m - state.hyper_fitted_at >= state.options.refit_every;
+  const bool stale = state.options.refit_due(m, state.hyper_fitted_at);
   if (stale && f.data.comparisons() > 0) {
     // Its own random stream, keyed by the data size: the fit does not depend on which call
     // (next_duel, recommend, predict) triggered it.
     Rng rng(derive_seed(state.seed, 0x4859504552ULL + static_cast<std::uint64_t>(m)));
-    // A refit starts from the current values only (they move little between votes); every
-    // tenth comparison, and at the first fit, all hyper_starts starts are tried again.
-    const bool warm = state.lengthscales.size() == d && m % 10 != 0;
+    // A refit starts from the current values only (they move little between votes); at the
+    // first fit, and every tenth comparison up to refit_late_after, all starts are tried.
+    const bool warm =
+        state.lengthscales.size() == d && (m % 10 != 0 || m > state.options.refit_late_after);
     const int starts = warm ? 1 : state.options.hyper_starts;
     kernel = fit_preference_hyperparameters(f.data, kernel, state.options.tie_threshold, starts,
                                             rng, state.latent_warm)

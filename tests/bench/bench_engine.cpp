@@ -12,8 +12,10 @@ namespace {
 using namespace prefpush::engine;
 
 // A state with `m` comparisons of random points on a smooth synthetic cost, as after m votes,
-// with its hyperparameters last fitted one comparison ago (so next_duel refits them).
-OptimizerState state_with(const std::string& method, int m, int dim) {
+// with its hyperparameters last fitted `since` comparisons ago: since = 1 is the iteration that
+// follows a vote (hyperparameters refitted when the schedule says so: every vote up to 30
+// comparisons); since = 10 forces a hyperparameter refit at any m.
+OptimizerState state_with(const std::string& method, int m, int dim, int since) {
   Space s;
   for (int i = 0; i < dim; ++i) s.params.push_back({"x" + std::to_string(i), 0.0, 1.0, ""});
   Optimizer warm(s, method, MethodOptions{}, 1);
@@ -28,32 +30,34 @@ OptimizerState state_with(const std::string& method, int m, int dim) {
   }
   warm.recommend();  // fits hyperparameters and the warm start at m comparisons
   OptimizerState st = warm.state();
-  st.hyper_fitted_at = m - 1;
+  st.hyper_fitted_at = m - since;
   return st;
 }
 
-void NextDuel(benchmark::State& bm, const std::string& method, int dim) {
+void NextDuel(benchmark::State& bm, const std::string& method, int dim, int since) {
   const int m = static_cast<int>(bm.range(0));
-  const OptimizerState st = state_with(method, m, dim);
+  const OptimizerState st = state_with(method, m, dim, since);
   for (auto _ : bm) {
     Optimizer opt(st);
     benchmark::DoNotOptimize(opt.next_duel());
   }
-  bm.SetLabel(method + " " + std::to_string(dim) + "-D");
+  bm.SetLabel(method + " " + std::to_string(dim) + "-D" +
+              (since > 1 ? " with hyperparameter refit" : ""));
 }
 
-#define PREFPUSH_NEXT_DUEL(name, method, dim) \
-  void name(benchmark::State& s) {            \
-    NextDuel(s, method, dim);                 \
-  }                                           \
+#define PREFPUSH_NEXT_DUEL(name, method, dim, since) \
+  void name(benchmark::State& s) {                   \
+    NextDuel(s, method, dim, since);                 \
+  }                                                  \
   BENCHMARK(name)->Arg(15)->Arg(30)->Arg(60)->Arg(120)->Arg(240)->Unit(benchmark::kMillisecond)
 
-PREFPUSH_NEXT_DUEL(Eubo4D, "eubo", 4);
-PREFPUSH_NEXT_DUEL(LaEi4D, "la-ei", 4);
-PREFPUSH_NEXT_DUEL(EpMuc4D, "ep-muc", 4);
-PREFPUSH_NEXT_DUEL(Eubo6D, "eubo", 6);
-PREFPUSH_NEXT_DUEL(LaEi6D, "la-ei", 6);
-PREFPUSH_NEXT_DUEL(EpMuc6D, "ep-muc", 6);
+PREFPUSH_NEXT_DUEL(Eubo4D, "eubo", 4, 1);
+PREFPUSH_NEXT_DUEL(LaEi4D, "la-ei", 4, 1);
+PREFPUSH_NEXT_DUEL(EpMuc4D, "ep-muc", 4, 1);
+PREFPUSH_NEXT_DUEL(Eubo6D, "eubo", 6, 1);
+PREFPUSH_NEXT_DUEL(LaEi6D, "la-ei", 6, 1);
+PREFPUSH_NEXT_DUEL(EpMuc6D, "ep-muc", 6, 1);
+PREFPUSH_NEXT_DUEL(Eubo4DRefit, "eubo", 4, 10);
 
 }  // namespace
 
