@@ -32,6 +32,9 @@ add_library(prefpush_engine STATIC
   strategy/ep_muc_strategy.cpp
   strategy/eubo_strategy.cpp
   strategy/bo_ei_strategy.cpp
+  strategy/skew_strategy.cpp
+  strategy/duel_sampling_strategies.cpp
+  strategy/hallucination_strategies.cpp
 )
 target_include_directories(prefpush_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(prefpush_engine PUBLIC Eigen3::Eigen PkgConfig::NLOPT prefpush_random

@@ -4,8 +4,10 @@
 #include <utility>
 
 #include "strategy/bo_ei_strategy.hpp"
+#include "strategy/duel_sampling_strategies.hpp"
 #include "strategy/ep_muc_strategy.hpp"
 #include "strategy/eubo_strategy.hpp"
+#include "strategy/hallucination_strategies.hpp"
 #include "strategy/la_ei_strategy.hpp"
 #include "strategy/random_strategy.hpp"
 #include "strategy/strategy.hpp"
@@ -20,9 +22,11 @@ std::unique_ptr<Strategy> make() {
 
 const std::vector<std::pair<std::string, StrategyFactory>>& registry() {
   static const std::vector<std::pair<std::string, StrategyFactory>> methods = {
-      {"random", &make<RandomStrategy>}, {"bo-ei", &make<BoEiStrategy>},
-      {"la-ei", &make<LaEiStrategy>},    {"ep-muc", &make<EpMucStrategy>},
-      {"eubo", &make<EuboStrategy>},
+      {"random", &make<RandomStrategy>},    {"bo-ei", &make<BoEiStrategy>},
+      {"la-ei", &make<LaEiStrategy>},       {"ep-muc", &make<EpMucStrategy>},
+      {"eubo", &make<EuboStrategy>},        {"duel-ts", &make<DuelTsStrategy>},
+      {"duel-ucb", &make<DuelUcbStrategy>}, {"eiig", &make<EiigStrategy>},
+      {"hb-ei", &make<HbEiStrategy>},       {"hb-ucb", &make<HbUcbStrategy>},
   };
   return methods;
 }
