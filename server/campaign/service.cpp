@@ -237,8 +237,16 @@ json Service::experts_view() {
 }
 
 std::string Service::expert_name(std::int64_t id) {
+  // Names never change: cache them (called for every vote in a view; store lock held).
+  {
+    std::lock_guard dk(demand_mutex_);
+    if (auto it = expert_names_.find(id); it != expert_names_.end()) return it->second;
+  }
   auto e = store_.expert(id);
-  return e ? e->name : std::string();
+  if (!e) return std::string();
+  std::lock_guard dk(demand_mutex_);
+  expert_names_[id] = e->name;
+  return e->name;
 }
 
 // ================================================================== campaigns
@@ -311,8 +319,8 @@ json Service::create_campaign(const ExpertRow& caller, const json& body) {
     options = engine::options_from_json(*it);  // std::invalid_argument -> 400
   }
   const auto init = opt_int(body, "init_duels", 0, kMaxBudget, "body");
-  if (init && body["options"].is_object() && body["options"].contains("initial_random_duels") &&
-      *init != options.initial_random_duels)
+  if (init && body.contains("options") && body.at("options").is_object() &&
+      body.at("options").contains("initial_random_duels") && *init != options.initial_random_duels)
     throw bad_request("body.init_duels: differs from options.initial_random_duels");
   if (init) options.initial_random_duels = static_cast<int>(*init);
   c.init_duels = options.initial_random_duels;
@@ -688,9 +696,11 @@ std::pair<json, bool> Service::vote(const ExpertRow& caller, std::int64_t duel_i
     v.kind = "vote";
     v.outcome = outcome;
     v.client_vote_id = client_id;
-    const std::int64_t id = store_.insert_vote(v);
+    v.created_at = store::now_iso();
+    v.id = store_.insert_vote(v);
     tx.commit();  // synchronous=FULL: durable before we answer
-    out = vote_json(*store_.vote(id));
+    v.active = true;
+    out = vote_json(v);
   }
   events_.publish(campaign_id, "vote-recorded", out);
   if (feeds_model) worker_.trigger(campaign_id);

@@ -141,6 +141,7 @@ class Service {
   std::map<std::int64_t, std::set<std::int64_t>> pool_waiting_;  // campaign -> remote experts
   std::map<std::int64_t, std::string> worker_errors_;
   std::set<std::int64_t> busy_;  // campaigns whose step is running
+  std::map<std::int64_t, std::string> expert_names_;
 
   Worker worker_;  // last: its threads use the members above
 };

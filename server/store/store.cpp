@@ -381,7 +381,7 @@ std::int64_t Store::insert_vote(const VoteRow& v) {
          "INSERT INTO votes(duel_id, expert_id, kind, outcome, target_vote_id, client_vote_id, "
          "created_at) VALUES (?, ?, ?, ?, ?, ?, ?)")
       .bind_all(v.duel_id, v.expert_id, v.kind, v.outcome, v.target_vote_id, v.client_vote_id,
-                now_iso())
+                v.created_at.empty() ? now_iso() : v.created_at)
       .run();
   return db_.last_insert_rowid();
 }
