@@ -12,7 +12,8 @@ struct MethodOptions {
   // "se" (squared exponential, ARD) or "matern52" (Matérn 5/2, ARD).
   std::string kernel = "se";
   // Indifference threshold delta of the ordinal probit tie model, in probit units: the expert
-  // says "tie" when |u_a - u_b + noise| < delta (see model/likelihood.hpp).
+  // says "tie" when |u_a - u_b + noise| < delta. Used once the data hold a tie; before that the
+  // model is the plain probit (see model/likelihood.hpp, effective_threshold).
   double tie_threshold = 0.5;
   // Hyperparameters are refitted when the number of data (comparisons; costs for bo-ei) has
   // grown by refit_every since the last fit while there are at most refit_late_after of them,

@@ -28,6 +28,12 @@ double log_interval_prob(double z1, double z2) {
 
 }  // namespace
 
+double effective_threshold(const std::vector<Outcome>& outcomes, double configured) {
+  for (Outcome o : outcomes)
+    if (o == Outcome::tie) return configured;
+  return 0.0;
+}
+
 LogLikDerivs comparison_log_lik(Outcome outcome, double delta_u, double threshold, double scale) {
   if (outcome != Outcome::tie) {
     const double s = (outcome == Outcome::a_better) ? 1.0 : -1.0;

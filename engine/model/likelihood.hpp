@@ -12,6 +12,8 @@
 // learns that the two utilities are close. All three are log-concave in Delta, so the Laplace
 // Hessian stays positive semi-definite and Newton is safe. EP uses the same functions with
 // c = sqrt(2 + cavity variance) (the probit integrates against a Gaussian in closed form).
+#include <vector>
+
 #include "core/types.hpp"
 
 namespace prefpush::engine {
@@ -22,6 +24,13 @@ struct LogLikDerivs {
   double d2 = 0;     // d^2 log P / d Delta^2   (<= 0)
   double d3 = 0;     // d^3 log P / d Delta^3
 };
+
+// The threshold the models use: the configured one when the data hold a tie, else 0. Without
+// ties the model is then exactly the standard probit of Chu & Ghahramani / BoTorch; a fixed
+// delta > 0 on tie-free data would claim that every strict vote saw a difference of at least
+// delta, and a noise-free oracle answering on nearly equal points would drive the outputscale
+// up and the lengthscales down without bound (seen on forrester: outputscale 2 -> 47).
+double effective_threshold(const std::vector<Outcome>& outcomes, double configured);
 
 LogLikDerivs comparison_log_lik(Outcome outcome, double delta_u, double threshold, double scale);
 

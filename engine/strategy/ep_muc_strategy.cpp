@@ -8,7 +8,7 @@ namespace prefpush::engine {
 Duel EpMucStrategy::propose(OptimizerState& state, Rng& rng,
                             const std::vector<Eigen::VectorXd>& pool) {
   const FittedModel& f = model(state);
-  const EpFit ep = fit_ep(f.data, f.kernel, state.options.tie_threshold);
+  const EpFit ep = fit_ep(f.data, f.kernel, f.threshold);
   const LatentPosterior& post = ep.result.converged ? ep.posterior : f.laplace.posterior;
   const AcquisitionFn mean = [&](const Eigen::VectorXd& x, Eigen::VectorXd*) {
     return post.mean(x);

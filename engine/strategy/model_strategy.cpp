@@ -3,6 +3,7 @@
 #include <stdexcept>
 
 #include "model/hyperparameters.hpp"
+#include "model/likelihood.hpp"
 
 namespace prefpush::engine {
 
@@ -11,6 +12,7 @@ const FittedModel& ModelStrategy::model(OptimizerState& state) {
   if (cache_ && cache_comparisons_ == m) return *cache_;
   FittedModel f;
   f.data = make_preference_data(state.comparisons, state.space);
+  f.threshold = effective_threshold(f.data.outcome, state.options.tie_threshold);
   const KernelType type = kernel_type_from_string(state.options.kernel);
   const int d = state.space.dim();
   Kernel kernel = (state.lengthscales.size() == d && state.outputscale > 0)
@@ -26,15 +28,15 @@ const FittedModel& ModelStrategy::model(OptimizerState& state) {
     const bool warm =
         state.lengthscales.size() == d && (m % 10 != 0 || m > state.options.refit_late_after);
     const int starts = warm ? 1 : state.options.hyper_starts;
-    kernel = fit_preference_hyperparameters(f.data, kernel, state.options.tie_threshold, starts,
-                                            rng, state.latent_warm)
-                 .kernel;
+    kernel =
+        fit_preference_hyperparameters(f.data, kernel, f.threshold, starts, rng, state.latent_warm)
+            .kernel;
     state.lengthscales = kernel.lengthscales;
     state.outputscale = kernel.outputscale;
     state.hyper_fitted_at = m;
   }
   f.kernel = kernel;
-  f.laplace = fit_laplace(f.data, kernel, state.options.tie_threshold, state.latent_warm);
+  f.laplace = fit_laplace(f.data, kernel, f.threshold, state.latent_warm);
   if (f.laplace.result.converged) state.latent_warm = f.laplace.result.beta;
   double best = -std::numeric_limits<double>::infinity();
   for (int i = 0; i < f.data.points(); ++i) {

@@ -16,6 +16,7 @@ namespace prefpush::engine {
 struct FittedModel {
   PreferenceData data;
   Kernel kernel;
+  double threshold = 0;  // indifference threshold in use (model/likelihood.hpp)
   LaplaceFit laplace;
   // Index in data.X of the point with the highest posterior mean utility (-1 without data).
   int best_index = -1;

@@ -33,7 +33,7 @@ Duel SkewStrategy::propose(OptimizerState& state, Rng& rng,
     second.row(i) = state.space.to_unit(state.comparisons[i].b).transpose();
     outcomes.push_back(state.comparisons[i].outcome);
   }
-  const DuelSpace space(f.kernel, first, second, outcomes, state.options.tie_threshold);
+  const DuelSpace space(f.kernel, first, second, outcomes, f.threshold);
   const TruncatedMvn target(space.covariance_llt(), space.lower(), space.upper());
   TmvnSamplerOptions so;
   so.kind = tmvn_kind_from_string(state.options.sampler);

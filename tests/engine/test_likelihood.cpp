@@ -47,3 +47,18 @@ TEST(Likelihood, ProbitClosedForm) {
 
 }  // namespace
 }  // namespace prefpush::engine
+
+namespace prefpush::engine {
+namespace {
+
+TEST(Likelihood, ThresholdIsUsedOnlyOnceTheDataHoldATie) {
+  EXPECT_EQ(effective_threshold({Outcome::a_better, Outcome::b_better}, 0.5), 0.0);
+  EXPECT_EQ(effective_threshold({Outcome::a_better, Outcome::tie}, 0.5), 0.5);
+  EXPECT_EQ(effective_threshold({}, 0.5), 0.0);
+  // With delta = 0 the strict outcomes are the plain probit of Chu & Ghahramani.
+  EXPECT_NEAR(std::exp(comparison_log_lik(Outcome::a_better, 0.7, 0.0, kProbitScale).log_p),
+              normal_cdf(0.7 / kProbitScale), 1e-15);
+}
+
+}  // namespace
+}  // namespace prefpush::engine
