@@ -59,6 +59,19 @@ PREFPUSH_NEXT_DUEL(LaEi6D, "la-ei", 6, 1);
 PREFPUSH_NEXT_DUEL(EpMuc6D, "ep-muc", 6, 1);
 PREFPUSH_NEXT_DUEL(Eubo4DRefit, "eubo", 4, 10);
 
+// Skew-GP methods (issue targets at 30 comparisons: hb-* <= 50 ms, the others <= 500 ms).
+#define PREFPUSH_NEXT_DUEL_SKEW(name, method) \
+  void name(benchmark::State& s) {            \
+    NextDuel(s, method, 4, 1);                \
+  }                                           \
+  BENCHMARK(name)->Arg(30)->Arg(120)->Unit(benchmark::kMillisecond)
+
+PREFPUSH_NEXT_DUEL_SKEW(DuelTs4D, "duel-ts");
+PREFPUSH_NEXT_DUEL_SKEW(DuelUcb4D, "duel-ucb");
+PREFPUSH_NEXT_DUEL_SKEW(Eiig4D, "eiig");
+PREFPUSH_NEXT_DUEL_SKEW(HbEi4D, "hb-ei");
+PREFPUSH_NEXT_DUEL_SKEW(HbUcb4D, "hb-ucb");
+
 }  // namespace
 
 BENCHMARK_MAIN();
