@@ -45,9 +45,4 @@ target_link_libraries(prefpush_server PUBLIC prefpush_engine prefpush_engine_jso
                                       PRIVATE prefpush_warnings)
 target_link_libraries(prefpush_cli PUBLIC prefpush_server)
 
-# The simulator backend, once hw/ compiles it (hw/backend/sim_backend.cpp, another issue).
-get_target_property(prefpush_hw_sources prefpush_hw SOURCES)
-if(prefpush_hw_sources MATCHES "sim_backend\\.cpp")
-  target_compile_definitions(prefpush_cli PRIVATE PREFPUSH_HAVE_SIM_BACKEND=1)
-endif()
 target_compile_definitions(prefpush_cli PRIVATE PREFPUSH_SOURCE_WEB_DIR="${PROJECT_SOURCE_DIR}/web")

@@ -15,9 +15,7 @@
 #include "cli/commands.hpp"
 #include "http/api_server.hpp"
 
-#ifdef PREFPUSH_HAVE_SIM_BACKEND
 #include "backend/sim_backend.hpp"
-#endif
 
 namespace prefpush::cli {
 namespace {
@@ -137,13 +135,11 @@ int run_serve(int argc, char** argv) {
     admin_token = line;
   }
 
-#ifdef PREFPUSH_HAVE_SIM_BACKEND
   cfg.backend_names = {"sim"};
   cfg.backends = [](const std::string& name) -> std::unique_ptr<hw::Backend> {
     if (name == "sim") return std::make_unique<hw::SimBackend>();
     return nullptr;
   };
-#endif
 
   // SIGINT/SIGTERM end the server in order; block them before any thread starts.
   sigset_t signals;

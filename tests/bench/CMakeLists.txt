@@ -11,7 +11,3 @@ endforeach()
 
 add_executable(bench_server_load bench_server_load.cpp)
 target_link_libraries(bench_server_load PRIVATE prefpush_server prefpush_warnings)
-get_target_property(bench_hw_sources prefpush_hw SOURCES)
-if(bench_hw_sources MATCHES "sim_backend\\.cpp")
-  target_compile_definitions(bench_server_load PRIVATE PREFPUSH_HAVE_SIM_BACKEND=1)
-endif()

@@ -21,9 +21,7 @@
 #include <thread>
 #include <vector>
 
-#ifdef PREFPUSH_HAVE_SIM_BACKEND
 #include "backend/sim_backend.hpp"
-#endif
 
 using namespace prefpush;
 using nlohmann::json;
@@ -118,16 +116,11 @@ int main(int argc, char** argv) {
   cfg.db_path = (dir / "bench.db").string();
   cfg.port = 0;
   cfg.http_threads = clients + 16;
-#ifdef PREFPUSH_HAVE_SIM_BACKEND
   cfg.backend_names = {"sim"};
   cfg.backends = [](const std::string& n) -> std::unique_ptr<hw::Backend> {
     if (n == "sim") return std::make_unique<hw::SimBackend>();
     return nullptr;
   };
-  const bool sim = true;
-#else
-  const bool sim = false;
-#endif
   auto server = std::make_unique<http::ApiServer>(cfg);
   const std::string admin = server->service().ensure_admin(std::nullopt)->token;
   server->bind();
@@ -190,10 +183,6 @@ int main(int argc, char** argv) {
   // Prepared duels:next: campaign B, every client first takes its duel (not measured), then asks
   // again and again (the idempotent answer a tablet gets on reload).
   json b = {{"name", "next"}, {"budget", clients + 1}, {"init_duels", clients + 1}, {"seed", 2}};
-  if (!sim) {
-    b["backend"] = "none";
-    b["space"] = a["space"];
-  }
   const int cb =
       json::parse(setup.Post("/api/v1/campaigns", ah, b.dump(), "application/json")->body)["id"];
   const std::string next_path = "/api/v1/campaigns/" + std::to_string(cb) + "/duels:next";
@@ -217,8 +206,8 @@ int main(int argc, char** argv) {
   };
   auto next_plain =
       phase("duels:next prepared, no trajectories", port, clients, requests, next_call(false));
-  auto next_traj = phase(std::string("duels:next prepared, trajectories") + (sim ? " (sim)" : ""),
-                         port, clients, requests, next_call(true));
+  auto next_traj = phase(std::string("duels:next prepared, trajectories (sim)"), port, clients,
+                         requests, next_call(true));
   report(votes);
   report(next_plain);
   report(next_traj);
