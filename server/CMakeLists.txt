@@ -28,6 +28,7 @@ embed_text_files(OUT ${prefpush_generated}/http/openapi_embedded.hpp
 
 add_library(prefpush_server STATIC
   store/db.cpp
+  store/group_commit.cpp
   store/migrations.cpp
   store/store.cpp
   campaign/events.cpp

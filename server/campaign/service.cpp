@@ -124,6 +124,7 @@ Service::Service(store::Store& store, EventHub& events, ServiceConfig config)
     : store_(store),
       events_(events),
       config_(std::move(config)),
+      votes_commit_(store.db(), store.mutex()),
       worker_(config_.worker_threads, [this](std::int64_t c) { step(c); }) {}
 
 Service::~Service() {
@@ -661,12 +662,15 @@ std::pair<json, bool> Service::vote(const ExpertRow& caller, std::int64_t duel_i
   json out;
   std::int64_t campaign_id = 0;
   bool feeds_model = true;
-  {
-    std::lock_guard lk(store_.mutex());
+  bool retry = false;
+  // Runs with the store mutex held, in the transaction the vote shares with concurrent ones.
+  votes_commit_.run([&] {
     if (auto prev = store_.vote_by_client_id(caller.id, client_id)) {
       if (prev->duel_id != duel_id || prev->outcome != outcome)
         throw conflict("vote_id '" + client_id + "' was already used for another vote");
-      return {vote_json(*prev), false};  // a retry: nothing new is stored
+      out = vote_json(*prev);  // a retry: nothing new is stored
+      retry = true;
+      return;
     }
     auto d = store_.duel(duel_id);
     if (!d) throw not_found("duel " + std::to_string(duel_id) + " does not exist");
@@ -686,7 +690,6 @@ std::pair<json, bool> Service::vote(const ExpertRow& caller, std::int64_t duel_i
     // needs the worker; other experts' votes on a method duel are recorded for comparison.
     feeds_model =
         is_remote(caller) || !d->assigned_expert_id || *d->assigned_expert_id == caller.id;
-    store::Transaction tx(store_.db());
     if (!is_remote(caller) && !d->assigned_expert_id)
       store_.set_assigned_expert(duel_id, caller.id);
     store_.insert_assignment(duel_id, caller.id);
@@ -698,10 +701,10 @@ std::pair<json, bool> Service::vote(const ExpertRow& caller, std::int64_t duel_i
     v.client_vote_id = client_id;
     v.created_at = store::now_iso();
     v.id = store_.insert_vote(v);
-    tx.commit();  // synchronous=FULL: durable before we answer
     v.active = true;
     out = vote_json(v);
-  }
+  });  // returns after the commit (synchronous=FULL): durable before we answer
+  if (retry) return {out, false};
   events_.publish(campaign_id, "vote-recorded", out);
   if (feeds_model) worker_.trigger(campaign_id);
   return {out, true};

@@ -22,6 +22,7 @@
 #include "campaign/worker.hpp"
 #include "core/types.hpp"
 #include "http/auth.hpp"
+#include "store/group_commit.hpp"
 #include "store/store.hpp"
 
 namespace prefpush::campaign {
@@ -143,7 +144,8 @@ class Service {
   std::set<std::int64_t> busy_;  // campaigns whose step is running
   std::map<std::int64_t, std::string> expert_names_;
 
-  Worker worker_;  // last: its threads use the members above
+  store::GroupCommit votes_commit_;  // votes: one transaction and one fsync per burst
+  Worker worker_;                    // last: its threads use the members above
 };
 
 }  // namespace prefpush::campaign

@@ -76,6 +76,9 @@ Stats phase(const std::string& name, int port, int clients, int requests, F one)
     th.emplace_back([&, i] {
       httplib::Client cli("127.0.0.1", port);
       cli.set_keep_alive(true);
+      // Without TCP_NODELAY the client's separate header and body writes of a POST meet the
+      // server's delayed ACK: a fixed ~40 ms per vote that says nothing about the server.
+      cli.set_tcp_nodelay(true);
       cli.set_read_timeout(30, 0);
       ++ready;
       while (!go) std::this_thread::yield();
