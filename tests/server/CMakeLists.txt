@@ -10,3 +10,4 @@ target_compile_definitions(test_server_process PRIVATE
   PREFPUSH_ORACLE_SCRIPT="${PROJECT_SOURCE_DIR}/server/scripts/prefpush_oracle.py")
 add_dependencies(test_server_process prefpush)
 prefpush_test(test_server_concurrency LABEL slow SOURCES test_concurrency.cpp LIBS prefpush_server)
+prefpush_test(test_server_group_commit LABEL unit SOURCES test_group_commit.cpp LIBS prefpush_server)
