@@ -26,6 +26,7 @@ add_library(prefpush_engine STATIC
   method_options.cpp
   optimizer.cpp
   registry.cpp
+  strategy/strategy.cpp
   strategy/model_strategy.cpp
   strategy/random_strategy.cpp
   strategy/la_ei_strategy.cpp

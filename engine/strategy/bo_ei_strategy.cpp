@@ -58,10 +58,7 @@ Duel BoEiStrategy::propose(OptimizerState& state, Rng& rng,
     return e.value;
   };
   if (!pool.empty()) {
-    std::vector<Eigen::VectorXd> others;
-    for (const auto& p : pool)
-      if ((p - x1).cwiseAbs().maxCoeff() > 1e-12) others.push_back(p);
-    if (others.empty()) throw std::invalid_argument("pool: needs at least two distinct points");
+    const auto others = pool_without(pool, x1);
     return Duel{x1, others[argmax_over(ei, others)], true, true};
   }
   MaximiseOptions o;

@@ -62,15 +62,6 @@ Prediction ModelStrategy::predict(OptimizerState& state, const Eigen::MatrixXd& 
   return p;
 }
 
-std::vector<Eigen::VectorXd> ModelStrategy::pool_without(const std::vector<Eigen::VectorXd>& pool,
-                                                         const Eigen::VectorXd& x) {
-  std::vector<Eigen::VectorXd> out;
-  for (const auto& p : pool)
-    if ((p - x).cwiseAbs().maxCoeff() > 1e-12) out.push_back(p);
-  if (out.empty()) throw std::invalid_argument("pool: needs at least two distinct points");
-  return out;
-}
-
 MaximiseOptions ModelStrategy::maximise_options(const OptimizerState& state, int default_raw,
                                                 int default_restarts) {
   MaximiseOptions o;

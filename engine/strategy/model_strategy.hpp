@@ -33,9 +33,6 @@ class ModelStrategy : public Strategy {
   // Acquisition optimisation settings: the options' values, or these method defaults.
   static MaximiseOptions maximise_options(const OptimizerState& state, int default_raw,
                                           int default_restarts);
-  // The pool without x (the first point of a duel); throws when nothing is left to compare with.
-  static std::vector<Eigen::VectorXd> pool_without(const std::vector<Eigen::VectorXd>& pool,
-                                                   const Eigen::VectorXd& x);
 
  private:
   std::optional<FittedModel> cache_;

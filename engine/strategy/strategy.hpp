@@ -22,6 +22,11 @@ class Strategy {
   virtual Prediction predict(OptimizerState& state, const Eigen::MatrixXd& unit_points) = 0;
 };
 
+// The pool without x (the first point of a duel); throws std::invalid_argument when nothing is
+// left to compare with.
+std::vector<Eigen::VectorXd> pool_without(const std::vector<Eigen::VectorXd>& pool,
+                                          const Eigen::VectorXd& x);
+
 using StrategyFactory = std::unique_ptr<Strategy> (*)();
 
 // Registry lookup (registry.cpp); throws std::invalid_argument for an unknown name.

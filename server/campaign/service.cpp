@@ -711,40 +711,17 @@ std::pair<json, bool> Service::vote(const ExpertRow& caller, std::int64_t duel_i
 }
 
 json Service::undo_vote(const ExpertRow& caller, std::int64_t vote_id) {
-  json out;
-  std::int64_t campaign_id = 0;
-  bool changed = false;
-  {
-    std::lock_guard lk(store_.mutex());
-    auto v = store_.vote(vote_id);
-    if (!v) throw not_found("vote " + std::to_string(vote_id) + " does not exist");
-    if (v->kind != "vote")
-      throw bad_request("vote " + std::to_string(vote_id) + " is an " + v->kind +
-                        " record, not a vote");
-    if (v->expert_id != caller.id && caller.role != "admin")
-      throw forbidden("vote " + std::to_string(vote_id) + " belongs to another expert");
-    campaign_id = store_.duel(v->duel_id)->campaign_id;
-    if (v->active) {
-      store::Transaction tx(store_.db());
-      store::VoteRow u;
-      u.duel_id = v->duel_id;
-      u.expert_id = caller.id;
-      u.kind = "undo";
-      u.target_vote_id = vote_id;
-      store_.insert_vote(u);
-      tx.commit();
-      changed = true;
-    }
-    out = vote_json(*store_.vote(vote_id));
-  }
-  if (changed) {
-    events_.publish(campaign_id, "vote-undone", out);
-    worker_.trigger(campaign_id);
-  }
-  return out;
+  return append_vote_mark(caller, vote_id, "undo");
 }
 
 json Service::restore_vote(const ExpertRow& caller, std::int64_t vote_id) {
+  return append_vote_mark(caller, vote_id, "restore");
+}
+
+// Undo and restore are new rows of the append-only log that point at the vote; nothing is deleted.
+json Service::append_vote_mark(const ExpertRow& caller, std::int64_t vote_id,
+                               const std::string& kind) {
+  const bool undo = kind == "undo";
   json out;
   std::int64_t campaign_id = 0;
   bool changed = false;
@@ -758,24 +735,24 @@ json Service::restore_vote(const ExpertRow& caller, std::int64_t vote_id) {
     if (v->expert_id != caller.id && caller.role != "admin")
       throw forbidden("vote " + std::to_string(vote_id) + " belongs to another expert");
     campaign_id = store_.duel(v->duel_id)->campaign_id;
-    if (!v->active) {
-      if (store_.active_vote(v->duel_id, v->expert_id))
+    if (v->active == undo) {  // undo an active vote, restore an undone one; else nothing to do
+      if (!undo && store_.active_vote(v->duel_id, v->expert_id))
         throw conflict("the expert has voted again on duel " + std::to_string(v->duel_id) +
                        "; undo that vote before restoring this one");
       store::Transaction tx(store_.db());
-      store::VoteRow r;
-      r.duel_id = v->duel_id;
-      r.expert_id = caller.id;
-      r.kind = "restore";
-      r.target_vote_id = vote_id;
-      store_.insert_vote(r);
+      store::VoteRow mark;
+      mark.duel_id = v->duel_id;
+      mark.expert_id = caller.id;
+      mark.kind = kind;
+      mark.target_vote_id = vote_id;
+      store_.insert_vote(mark);
       tx.commit();
       changed = true;
     }
     out = vote_json(*store_.vote(vote_id));
   }
   if (changed) {
-    events_.publish(campaign_id, "vote-restored", out);
+    events_.publish(campaign_id, undo ? "vote-undone" : "vote-restored", out);
     worker_.trigger(campaign_id);
   }
   return out;

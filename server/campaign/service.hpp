@@ -127,6 +127,7 @@ class Service {
   std::int64_t insert_pending(std::int64_t id, std::vector<PendingExperiment>& pending);
   json experiment_json(const store::ExperimentRow& e, const engine::Space& space, bool trajectory);
   json vote_json(const store::VoteRow& v);
+  json append_vote_mark(const ExpertRow& caller, std::int64_t vote_id, const std::string& kind);
   json duel_json(const store::DuelRow& d, const engine::Space& space, bool trajectories,
                  std::optional<std::int64_t> viewer);
   std::string expert_name(std::int64_t id);
