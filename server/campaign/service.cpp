@@ -11,6 +11,7 @@
 #include "campaign/input.hpp"
 #include "campaign/points.hpp"
 #include "optimizer.hpp"
+#include "pusher/params.hpp"
 #include "random/rng.hpp"
 #include "serialise/optimizer_json.hpp"
 #include "store/time.hpp"
@@ -295,19 +296,27 @@ json Service::create_campaign(const ExpertRow& caller, const json& body) {
           req_number(p, "high", where), opt_string(p, "unit", 32, where).value_or("")});
     }
   } else if (c.backend == "sim") {
-    // The seed paper's box: tau_x, tau_y in [1, 4] s; tau_theta, tau_d in [0.1, 2] s.
-    space.params = {{"tau_x", 1.0, 4.0, "s"},
-                    {"tau_y", 1.0, 4.0, "s"},
-                    {"tau_theta", 0.1, 2.0, "s"},
-                    {"tau_d", 0.1, 2.0, "s"}};
+    // The simulator's admissible box (the seed paper's ranges, hw::PusherParams).
+    const hw::PusherParams box;
+    const char* names[] = {"tau_x", "tau_y", "tau_theta", "tau_d"};
+    for (std::size_t i = 0; i < 4; ++i)
+      space.params.push_back({names[i], box.tau_min[i], box.tau_max[i], "s"});
   } else {
     throw bad_request("body.space: required for backend '" + c.backend + "'");
   }
-  if (c.backend == "sim" && space.dim() != 4)
-    throw bad_request(
-        "body.space: the sim backend takes 4 parameters (tau_x, tau_y, tau_theta, "
-        "tau_d), got " +
-        std::to_string(space.dim()));
+  if (c.backend == "sim") {
+    if (space.dim() != 4)
+      throw bad_request(
+          "body.space: the sim backend takes 4 parameters (tau_x, tau_y, tau_theta, tau_d), got " +
+          std::to_string(space.dim()));
+    // A push outside the simulator's box would be refused at run time: refuse the campaign now.
+    const hw::PusherParams box;
+    for (std::size_t i = 0; i < 4; ++i)
+      if (space.params[i].low < box.tau_min[i] || space.params[i].high > box.tau_max[i])
+        throw bad_request("body.space[" + std::to_string(i) + "] (" + space.params[i].name +
+                          "): the sim backend accepts [" + std::to_string(box.tau_min[i]) + ", " +
+                          std::to_string(box.tau_max[i]) + "]");
+  }
   c.method = opt_string(body, "method", 64, "body").value_or("random");
   if (!engine::is_method(c.method)) {
     std::string known;

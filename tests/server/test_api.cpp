@@ -212,7 +212,14 @@ TEST_F(Api, BadCampaignsAre400AndStoreNothing) {
                                               {{"name", "x"}, {"low", 0}, {"high", 1}}}))),
                400);
   json sim = {{"name", "s"}, {"backend", "sim"}, {"space", none_campaign()["space"]}};
-  expect_error(bad(sim), 400);                                // sim takes 4 parameters
+  expect_error(bad(sim), 400);  // sim takes 4 parameters
+  json wide = {{"name", "s"},
+               {"backend", "sim"},
+               {"space", json::array({{{"name", "tau_x"}, {"low", 0.5}, {"high", 4}},
+                                      {{"name", "tau_y"}, {"low", 1}, {"high", 4}},
+                                      {{"name", "tau_theta"}, {"low", 0.1}, {"high", 2}},
+                                      {{"name", "tau_d"}, {"low", 0.1}, {"high", 2}}})}};
+  expect_error(bad(wide), 400);                               // tau_x below the simulator's box
   expect_error(bad(with("cost_weights", {{"a1", 1}})), 400);  // not for backend none
   EXPECT_EQ(test::db_snapshot(srv.db), before);
 }
@@ -379,6 +386,35 @@ TEST_F(Api, CampaignRunsToCompletionAndReportsProgress) {
                 .body["experiments"]
                 .size(),
             static_cast<std::size_t>(2 * budget));
+}
+
+TEST_F(Api, WinnerStaysMethodReusesTheStoredPushOfItsIncumbent) {
+  // hb-ei keeps the winner as first point: after the random duels every duel runs one new push.
+  const int budget = 5, init = 2;
+  const auto id = make_campaign({{"name", "reuse"},
+                                 {"method", "hb-ei"},
+                                 {"budget", budget},
+                                 {"init_duels", init},
+                                 {"seed", 1}});
+  for (int i = 0; i < budget; ++i) {
+    auto n = next(id, srv.admin);
+    ASSERT_EQ(n["status"], "ready") << n;
+    if (i >= init) {
+      EXPECT_TRUE(n["duel"]["a"]["reused"].get<bool>()) << "duel " << i;
+    }
+    ASSERT_EQ(vote(n["duel"]["id"], srv.admin, "a", "w" + std::to_string(i)).status, 201);
+  }
+  srv.idle();
+  auto hist = c.get("/api/v1/campaigns/" + std::to_string(id) + "/history", srv.admin).body;
+  ASSERT_EQ(hist["duels"].size(), static_cast<std::size_t>(budget));
+  EXPECT_EQ(hist["duels"][budget - 1]["experiments_executed"], 2 * init + (budget - init));
+  EXPECT_EQ(hist["duels"][budget - 1]["experiments_reused"], budget - init);
+  auto camp = c.get("/api/v1/campaigns/" + std::to_string(id), srv.admin).body;
+  EXPECT_EQ(camp["progress"]["experiments_executed"], 2 * init + (budget - init));
+  EXPECT_EQ(c.get("/api/v1/campaigns/" + std::to_string(id) + "/experiments", srv.admin)
+                .body["experiments"]
+                .size(),
+            static_cast<std::size_t>(2 * init + (budget - init)));
 }
 
 TEST_F(Api, ClientReportsCostsForBackendNone) {
