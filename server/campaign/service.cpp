@@ -860,6 +860,27 @@ json Service::report_experiment(const ExpertRow& caller, std::int64_t id, const 
   return experiment_view(caller, id, false);
 }
 
+json Service::claim_experiment(const ExpertRow& caller, std::int64_t id) {
+  require_role(caller, {"admin", "expert"});
+  std::int64_t campaign_id = 0;
+  {
+    std::lock_guard lk(store_.mutex());
+    auto e = store_.experiment(id);
+    if (!e) throw not_found("experiment " + std::to_string(id) + " does not exist");
+    if (e->backend != "none")
+      throw conflict("experiment " + std::to_string(id) + " is run by the " + e->backend +
+                     " backend, not by an external runner");
+    campaign_id = e->campaign_id;
+    store::Transaction tx(store_.db());
+    if (!store_.claim_experiment(id, caller.id))
+      throw conflict("experiment " + std::to_string(id) + " is " + e->status + ", not pending");
+    tx.commit();
+  }
+  events_.publish(campaign_id, "experiment-claimed",
+                  json{{"experiment_id", id}, {"expert_id", caller.id}});
+  return experiment_view(caller, id, false);
+}
+
 // ================================================================== history, model, export
 json Service::history_view(const ExpertRow& caller, std::int64_t campaign_id) {
   check_campaign_access(caller, campaign_id);

@@ -96,6 +96,9 @@ class Service {
   json experiment_view(const ExpertRow& caller, std::int64_t id, bool trajectory);
   json experiments_view(const ExpertRow& caller, std::int64_t campaign_id);
   json report_experiment(const ExpertRow& caller, std::int64_t id, const json& body);
+  // Backend none: an external runner takes a pending experiment (pending -> running; 409 when
+  // another runner has it or it is done).
+  json claim_experiment(const ExpertRow& caller, std::int64_t id);
   json history_view(const ExpertRow& caller, std::int64_t campaign_id);
   // Posterior of the campaign model on a 1-D or 2-D slice through `at` (default: recommendation).
   json model_view(const ExpertRow& caller, std::int64_t campaign_id, const std::string& vary, int n,

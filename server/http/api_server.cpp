@@ -415,6 +415,11 @@ void ApiServer::install_routes() {
         send_json(res, 200,
                   svc.experiment_view(c.caller, c.ids[0], bool_param(req, "trajectory", true)));
       });
+  add("POST", "/api/v1/experiments/{id}:claim", true, staff,
+      [&svc](const auto& req, auto& res, const Ctx& c) {
+        if (!parse_body(req, true).empty()) throw bad_request("body: :claim takes no fields");
+        send_json(res, 200, svc.claim_experiment(c.caller, c.ids[0]));
+      });
   add("POST", "/api/v1/experiments/{id}:report", true, staff,
       [&svc](const auto& req, auto& res, const Ctx& c) {
         send_json(res, 200, svc.report_experiment(c.caller, c.ids[0], parse_body(req, false)));

@@ -253,6 +253,15 @@ std::vector<ExperimentRow> Store::experiments(std::int64_t campaign_id) {
   return out;
 }
 
+bool Store::claim_experiment(std::int64_t id, std::int64_t expert) {
+  db_.prepare(
+         "UPDATE experiments SET status = 'running', claimed_by = ?, claimed_at = ? "
+         "WHERE id = ? AND status = 'pending'")
+      .bind_all(expert, now_iso(), id)
+      .run();
+  return db_.changes() == 1;
+}
+
 void Store::update_experiment_report(std::int64_t id, const ExperimentRow& e,
                                      const std::optional<std::string>& trajectory) {
   db_.prepare(

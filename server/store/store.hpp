@@ -46,6 +46,8 @@ class Store {
   std::optional<ExperimentRow> experiment(std::int64_t id);
   std::optional<std::string> trajectory_json(std::int64_t experiment_id);
   std::vector<ExperimentRow> experiments(std::int64_t campaign_id);
+  // pending -> running for `expert`; false when the experiment is not pending.
+  bool claim_experiment(std::int64_t id, std::int64_t expert);
   void update_experiment_report(std::int64_t id, const ExperimentRow& e,
                                 const std::optional<std::string>& trajectory);
 

@@ -447,6 +447,30 @@ TEST_F(Api, ClientReportsCostsForBackendNone) {
       409);
 }
 
+TEST_F(Api, ExternalRunnerClaimsAPendingExperimentOnce) {
+  const auto bob = make_expert("runner-2");
+  const auto id = make_campaign(none_campaign());
+  auto duel = next(id, srv.admin)["duel"];
+  const std::string e =
+      "/api/v1/experiments/" + std::to_string(duel["a"]["id"].get<std::int64_t>());
+  auto r = c.post(e + ":claim", srv.admin, json::object());
+  ASSERT_EQ(r.status, 200) << r.text;
+  EXPECT_EQ(r.body["status"], "running");
+  const auto before = test::db_snapshot(srv.db);
+  expect_error(c.post(e + ":claim", bob, json::object()), 409);    // another runner has it
+  expect_error(c.post(e + ":claim", srv.admin, {{"x", 1}}), 400);  // takes no fields
+  expect_error(c.post("/api/v1/experiments/999:claim", bob, json::object()), 404);
+  EXPECT_EQ(test::db_snapshot(srv.db), before);
+  ASSERT_EQ(c.post(e + ":report", srv.admin, {{"cost", 2.0}}).status, 200);
+  expect_error(c.post(e + ":claim", bob, json::object()), 409);  // done
+  // Pushes of the sim backend are not for external runners.
+  const auto sid = make_campaign({{"name", "s"}, {"budget", 1}, {"init_duels", 1}});
+  const auto se = next(sid, srv.admin)["duel"]["a"]["id"].get<std::int64_t>();
+  expect_error(
+      c.post("/api/v1/experiments/" + std::to_string(se) + ":claim", srv.admin, json::object()),
+      409);
+}
+
 TEST_F(Api, ModelSliceAndExport) {
   const auto id = make_campaign(none_campaign(3, 1));
   const auto d = next(id, srv.admin)["duel"]["id"].get<std::int64_t>();
