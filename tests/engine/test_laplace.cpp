@@ -137,3 +137,42 @@ TEST(LaplaceGP, PredictiveGradientsMatchFiniteDifferences) {
 
 }  // namespace
 }  // namespace prefpush::engine
+
+namespace prefpush::engine {
+namespace {
+
+TEST(PreferenceData, NearDuplicatesAreConsolidatedAndTheCallersLogIsUntouched) {
+  Space s;
+  s.params = {{"a", 0, 10, ""}, {"b", -1, 1, ""}};
+  std::vector<Comparison> log;
+  const Eigen::Vector2d inc(5.0, 0.0), near(5.0 + 1e-5, 0.0), other(1.0, 0.5), far(9.0, -0.5);
+  log.push_back({inc, other, Outcome::a_better});
+  log.push_back({near, far, Outcome::a_better});  // the incumbent again, re-entered with rounding
+  log.push_back({far, far, Outcome::tie});        // a point against itself: no information
+  const std::vector<Comparison> copy = log;
+  const PreferenceData d = make_preference_data(log, s);
+  EXPECT_EQ(d.points(), 3);
+  EXPECT_EQ(d.comparisons(), 2);
+  EXPECT_EQ(d.first[0], d.first[1]);  // both comparisons refer to the same incumbent
+  for (std::size_t i = 0; i < log.size(); ++i) {
+    EXPECT_EQ(log[i].a, copy[i].a);
+    EXPECT_EQ(log[i].b, copy[i].b);
+  }
+}
+
+TEST(DeltaSpace, CholeskyEscalatesJitterOnASingularMatrix) {
+  // Rank one: plain Cholesky fails; a relative jitter makes it positive definite.
+  const Eigen::Vector3d v(1.0, 2.0, 3.0);
+  const Eigen::MatrixXd A = v * v.transpose();
+  Eigen::LLT<Eigen::MatrixXd> llt;
+  double jitter = -1;
+  ASSERT_TRUE(robust_cholesky(A, llt, &jitter));
+  EXPECT_GT(jitter, 0.0);
+  EXPECT_LT(jitter, 1e-3 * A.diagonal().mean());
+  const Eigen::MatrixXd B = Eigen::MatrixXd::Identity(3, 3) * 2.0;
+  ASSERT_TRUE(robust_cholesky(B, llt, &jitter));
+  EXPECT_EQ(jitter, 0.0);
+}
+
+}  // namespace
+}  // namespace prefpush::engine
