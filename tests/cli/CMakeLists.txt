@@ -3,3 +3,6 @@ prefpush_test(test_cli_simulate LABEL unit SOURCES test_simulate_cli.cpp
   LIBS prefpush_hw nlohmann_json::nlohmann_json)
 target_compile_definitions(test_cli_simulate PRIVATE PREFPUSH_BINARY="$<TARGET_FILE:prefpush>")
 add_dependencies(test_cli_simulate prefpush)
+prefpush_test(test_cli_bench LABEL slow SOURCES test_bench_cli.cpp LIBS nlohmann_json::nlohmann_json)
+target_compile_definitions(test_cli_bench PRIVATE PREFPUSH_BINARY="$<TARGET_FILE:prefpush>")
+add_dependencies(test_cli_bench prefpush)
