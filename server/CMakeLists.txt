@@ -37,6 +37,7 @@ add_library(prefpush_server STATIC
   http/auth.cpp
   http/openapi.cpp
   http/api_server.cpp
+  json/trajectory_json.cpp
 )
 target_include_directories(prefpush_server PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${prefpush_generated})
 target_link_libraries(prefpush_server PUBLIC prefpush_engine prefpush_engine_json prefpush_hw

@@ -30,7 +30,4 @@ double inverse_mills(double z);
 // Owen's T function T(h, a) = 1/(2 pi) int_0^a exp(-h^2 (1 + x^2) / 2) / (1 + x^2) dx, a >= 0.
 double owens_t(double h, double a);
 
-// Standard normal quantile (Acklam's rational approximation refined by one Halley step).
-double normal_quantile(double p);
-
 }  // namespace prefpush::engine

@@ -18,12 +18,10 @@ struct Objective {
   KernelType type;
   double threshold;
   Eigen::VectorXd warm;
-  int evaluations = 0;
 };
 
 double negative_log_posterior(unsigned n, const double* x, double* grad, void* raw) {
   auto* obj = static_cast<Objective*>(raw);
-  ++obj->evaluations;
   const Eigen::VectorXd theta = Eigen::Map<const Eigen::VectorXd>(x, n);
   const Kernel k = theta_to_kernel(obj->type, theta);
   const Eigen::MatrixXd M = difference_prior(*obj->data, k);
@@ -126,7 +124,6 @@ HyperFitResult fit_preference_hyperparameters(const PreferenceData& data, const 
       best.kernel = theta_to_kernel(current.type, Eigen::Map<Eigen::VectorXd>(x.data(), d + 1));
     }
   }
-  best.evaluations = obj.evaluations;
   if (!std::isfinite(best.log_posterior))
     best.kernel = current.lengthscales.size() == d ? current : default_kernel(current.type, d);
   return best;

@@ -30,7 +30,6 @@ Kernel default_kernel(KernelType type, int dim);
 struct HyperFitResult {
   Kernel kernel;
   double log_posterior = 0;  // evidence + log prior at the optimum
-  int evaluations = 0;
 };
 
 // `current` (may have empty lengthscales) is always one of the starts.

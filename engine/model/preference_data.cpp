@@ -2,12 +2,6 @@
 
 namespace prefpush::engine {
 
-int PreferenceData::find(const Eigen::VectorXd& u, double atol) const {
-  for (Eigen::Index i = 0; i < X.rows(); ++i)
-    if ((X.row(i).transpose() - u).cwiseAbs().maxCoeff() < atol) return static_cast<int>(i);
-  return -1;
-}
-
 Eigen::MatrixXd PreferenceData::difference_matrix() const {
   Eigen::MatrixXd D = Eigen::MatrixXd::Zero(comparisons(), points());
   for (int k = 0; k < comparisons(); ++k) {

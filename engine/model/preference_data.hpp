@@ -20,8 +20,6 @@ struct PreferenceData {
 
   int points() const { return static_cast<int>(X.rows()); }
   int comparisons() const { return static_cast<int>(first.size()); }
-  // Index of the unique point within atol of u, or -1.
-  int find(const Eigen::VectorXd& u, double atol = kSamePointTolerance) const;
   // D: m x n, +1 at the first point and -1 at the second point of each comparison.
   Eigen::MatrixXd difference_matrix() const;
 };

@@ -10,6 +10,7 @@
 
 #include "campaign/input.hpp"
 #include "campaign/points.hpp"
+#include "json/trajectory_json.hpp"
 #include "optimizer.hpp"
 #include "pusher/params.hpp"
 #include "random/rng.hpp"
@@ -82,19 +83,6 @@ std::vector<engine::CostObservation> to_costs(const std::vector<store::Experimen
   for (const auto& e : exps)
     if (e.cost) out.push_back(engine::CostObservation{parse_point(e.params_json), *e.cost});
   return out;
-}
-
-json trajectory_to_json(const std::vector<hw::TrajectorySample>& tr) {
-  json a = json::array();
-  for (const auto& s : tr)
-    a.push_back({{"t", s.t},
-                 {"x", s.x},
-                 {"y", s.y},
-                 {"theta", s.theta},
-                 {"d", s.d},
-                 {"ux", s.ux},
-                 {"uy", s.uy}});
-  return a;
 }
 
 // The per-expert seed of a remote expert's pool model.
@@ -1203,7 +1191,7 @@ std::int64_t Service::resolve_point(const store::CampaignRow& c, const Eigen::Ve
       e.j2 = ep.cost.j2;
       e.j3 = ep.cost.j3;
       e.cost = weights_from(c.weights_json).total(ep.cost);
-      p.trajectory = trajectory_to_json(ep.trajectory).dump();
+      p.trajectory = json_io::trajectory_json(ep.trajectory).dump();
     } catch (const std::invalid_argument& ex) {
       e.status = "error";
       e.error = ex.what();

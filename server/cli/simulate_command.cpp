@@ -14,6 +14,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli/commands.hpp"
+#include "json/trajectory_json.hpp"
 #include "pusher/params.hpp"
 #include "pusher/simulate.hpp"
 
@@ -137,15 +138,6 @@ Options parse_options(int argc, char** argv) {
 
 nlohmann::ordered_json to_json(const hw::Episode& ep, const hw::CostWeights& w, std::uint64_t seed,
                                bool noiseless) {
-  nlohmann::ordered_json traj = nlohmann::ordered_json::array();
-  for (const auto& s : ep.trajectory)
-    traj.push_back({{"t", s.t},
-                    {"x", s.x},
-                    {"y", s.y},
-                    {"theta", s.theta},
-                    {"d", s.d},
-                    {"ux", s.ux},
-                    {"uy", s.uy}});
   nlohmann::ordered_json out;
   out["tau"] = ep.tau;
   out["status"] = hw::to_string(ep.status);
@@ -157,7 +149,7 @@ nlohmann::ordered_json to_json(const hw::Episode& ep, const hw::CostWeights& w, 
   out["weights"] = {w.a1, w.a2, w.a3};
   out["seed"] = seed;
   out["noiseless"] = noiseless;
-  out["trajectory"] = std::move(traj);
+  out["trajectory"] = json_io::trajectory_json(ep.trajectory);
   return out;
 }
 

@@ -48,12 +48,6 @@ TEST(NormalFunctions, OwensTAgainstKnownValuesAndIdentities) {
   EXPECT_NEAR(owens_t(h, a), s * (a / n) / (2 * std::numbers::pi), 1e-9);
 }
 
-TEST(NormalFunctions, QuantileInvertsCdf) {
-  for (double p : {1e-10, 0.001, 0.02, 0.3, 0.5, 0.77, 0.975, 1 - 1e-9})
-    EXPECT_NEAR(normal_cdf(normal_quantile(p)), p,
-                1e-12 * std::max(1.0, p / (1 - p + 1e-300)) + 1e-15);
-}
-
 TEST(PortableRng, SameSeedSameStreamAndSaneMoments) {
   Rng a(42), b(42);
   for (int i = 0; i < 100; ++i) EXPECT_EQ(a.next_u64(), b.next_u64());
