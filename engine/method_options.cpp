@@ -16,6 +16,8 @@ std::string str(double v) {
 void MethodOptions::check() const {
   require(initial_random_duels >= 0, "initial_random_duels", str(initial_random_duels),
           "must be >= 0");
+  require(initial_design == "knockout" || initial_design == "halton" || initial_design == "uniform",
+          "initial_design", initial_design, "must be 'knockout', 'halton' or 'uniform'");
   require(kernel == "se" || kernel == "matern52", "kernel", kernel, "must be 'se' or 'matern52'");
   require(std::isfinite(tie_threshold) && tie_threshold > 0 && tie_threshold < 5, "tie_threshold",
           str(tie_threshold), "must be in (0, 5)");

@@ -7,8 +7,16 @@
 namespace prefpush::engine {
 
 struct MethodOptions {
-  // Duels of uniformly random points proposed before the method takes over.
+  // Random duels proposed before the method takes over, and their design. The points come from a
+  // Halton sequence with a random shift drawn from the seed, so they cover the box evenly
+  // (independent uniform draws clump, and left forrester's global basin unvisited in some seeds).
+  //   "knockout" (default): the first duel is points 0 and 1, every later one the running winner
+  //     against the next point (Benavoli et al.'s protocol): K duels cost K + 1 pushes and end with
+  //     the best initial push known, which is where winner-stays methods start.
+  //   "halton": disjoint pairs of Halton points (2K pushes).
+  //   "uniform": disjoint pairs of independent uniform points (Takeno et al.'s protocol).
   int initial_random_duels = 0;
+  std::string initial_design = "knockout";
   // "se" (squared exponential, ARD) or "matern52" (Matérn 5/2, ARD).
   std::string kernel = "se";
   // Indifference threshold delta of the ordinal probit tie model, in probit units: the expert

@@ -3,6 +3,7 @@
 #include <stdexcept>
 
 #include "model/preference_data.hpp"
+#include "optimise/quasi_random.hpp"
 #include "strategy/strategy.hpp"
 
 namespace prefpush::engine {
@@ -11,6 +12,23 @@ Eigen::VectorXd uniform_unit(int dim, Rng& rng) {
   Eigen::VectorXd u(dim);
   for (int i = 0; i < dim; ++i) u[i] = rng.uniform();
   return u;
+}
+
+// Initial duel k (unit box), see MethodOptions::initial_design. One shifted Halton design per seed:
+// the initial set is space-filling and each duel depends only on (seed, k, the votes so far).
+Duel initial_duel(const OptimizerState& state, int k, Rng& rng) {
+  const int dim = state.space.dim();
+  if (state.options.initial_design == "uniform")
+    return Duel{uniform_unit(dim, rng), uniform_unit(dim, rng), false, false};
+  Rng design_rng(derive_seed(state.seed, 0x1417D5E5ULL));
+  const Eigen::MatrixXd h = shifted_halton(2 * state.options.initial_random_duels, dim, design_rng);
+  if (state.options.initial_design == "knockout" && k > 0) {
+    // The running winner; a tie keeps the first point, the one that was already there.
+    const Comparison& c = state.comparisons.back();
+    const Eigen::VectorXd& w = c.outcome == Outcome::b_better ? c.b : c.a;
+    return Duel{state.space.to_unit(w), h.row(k + 1).transpose(), true, false};
+  }
+  return Duel{h.row(2 * k).transpose(), h.row(2 * k + 1).transpose(), false, false};
 }
 }  // namespace
 
@@ -73,7 +91,7 @@ Duel Optimizer::next_duel(const std::vector<Eigen::VectorXd>& pool) {
   const int initial = state_.options.initial_random_duels;
   if (static_cast<int>(state_.comparisons.size()) < initial) {
     if (pool_unit.empty()) {
-      unit = Duel{uniform_unit(sp.dim(), rng), uniform_unit(sp.dim(), rng), false, false};
+      unit = initial_duel(state_, static_cast<int>(state_.comparisons.size()), rng);
     } else {
       const std::size_t i = rng.below(pool_unit.size());
       std::size_t j = rng.below(pool_unit.size() - 1);

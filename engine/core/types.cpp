@@ -7,6 +7,9 @@ namespace prefpush::engine {
 
 void Space::check() const {
   if (params.empty()) throw std::invalid_argument("space: needs at least one parameter");
+  // The quasi-random designs (optimise/quasi_random.hpp) have 24 bases, and EUBO optimises both
+  // points of a duel jointly in 2 * dim dimensions.
+  if (params.size() > 12) throw std::invalid_argument("space: at most 12 parameters");
   for (std::size_t i = 0; i < params.size(); ++i) {
     const auto& p = params[i];
     const std::string field = "space[" + std::to_string(i) + "]";

@@ -5,18 +5,19 @@
 #include <nlopt.hpp>
 
 #include "model/delta_space.hpp"
+#include "model/lengthscale_prior.hpp"
 
 namespace prefpush::engine {
 namespace {
-constexpr double kLsAlpha = 2.4, kLsRate = 2.7;  // same lengthscale prior as the preference GP
-
 double log_prior(const Eigen::VectorXd& th, Eigen::VectorXd* g) {
   const Eigen::Index d = th.size() - 2;
   double lp = 0;
   if (g) g->setZero(th.size());
+  const LengthscalePrior prior(static_cast<int>(d));
   for (Eigen::Index j = 0; j < d; ++j) {
-    lp += (kLsAlpha - 1) * th[j] - kLsRate * std::exp(th[j]);
-    if (g) (*g)[j] = (kLsAlpha - 1) - kLsRate * std::exp(th[j]);
+    double dj = 0;
+    lp += prior.log_density(th[j], &dj);
+    if (g) (*g)[j] = dj;
   }
   const double zo = th[d] / 1.0, zn = (th[d + 1] - std::log(1e-2)) /
                                       2.0;  // outputscale ~ LN(0,1), noise ~ LN(log 0.01, 2)
@@ -89,7 +90,8 @@ GpRegression::GpRegression(const Eigen::MatrixXd& X, const Eigen::VectorXd& y, K
     double best = std::numeric_limits<double>::infinity();
     std::vector<std::vector<double>> starts(2, std::vector<double>(d + 2));
     for (int j = 0; j < d; ++j)
-      starts[0][j] = std::log(kernel_.lengthscales[j]), starts[1][j] = std::log(0.52);
+      starts[0][j] = std::log(kernel_.lengthscales[j]),
+      starts[1][j] = std::log(LengthscalePrior(d).mode());
     starts[0][d] = std::log(kernel_.outputscale), starts[1][d] = 0.0;
     starts[0][d + 1] = std::log(noise_), starts[1][d + 1] = std::log(1e-2);
     for (auto x : starts) {

@@ -6,12 +6,12 @@
 
 #include "model/delta_space.hpp"
 #include "model/laplace.hpp"
+#include "model/lengthscale_prior.hpp"
 
 namespace prefpush::engine {
 namespace {
-constexpr double kLsAlpha = 2.4, kLsRate = 2.7;
 const double kOsLogMean = std::log(2.0);
-constexpr double kOsLogSd = 1.5;
+constexpr double kOsLogSd = 0.75;
 
 struct Objective {
   const PreferenceData* data;
@@ -46,11 +46,11 @@ double log_hyperprior(const Eigen::VectorXd& theta, Eigen::VectorXd* grad) {
   const Eigen::Index d = theta.size() - 1;
   double lp = 0;
   if (grad) grad->resize(theta.size());
+  const LengthscalePrior prior(static_cast<int>(d));
   for (Eigen::Index j = 0; j < d; ++j) {
-    // Gamma density in the lengthscale l = exp(theta): (alpha - 1) log l - rate * l.
-    const double l = std::exp(theta[j]);
-    lp += (kLsAlpha - 1.0) * theta[j] - kLsRate * l;
-    if (grad) (*grad)[j] = (kLsAlpha - 1.0) - kLsRate * l;
+    double dj = 0;
+    lp += prior.log_density(theta[j], &dj);
+    if (grad) (*grad)[j] = dj;
   }
   const double z = (theta[d] - kOsLogMean) / kOsLogSd;
   lp += -0.5 * z * z;
@@ -59,7 +59,7 @@ double log_hyperprior(const Eigen::VectorXd& theta, Eigen::VectorXd* grad) {
 }
 
 Kernel default_kernel(KernelType type, int dim) {
-  return Kernel{type, Eigen::VectorXd::Constant(dim, (kLsAlpha - 1.0) / kLsRate), 2.0};
+  return Kernel{type, Eigen::VectorXd::Constant(dim, LengthscalePrior(dim).mode()), 2.0};
 }
 
 Eigen::VectorXd kernel_to_theta(const Kernel& k) {

@@ -3,11 +3,14 @@
 // over theta = (log lengthscales, log outputscale), with NLopt's L-BFGS and the analytic gradient,
 // from several starts (the current values, the prior mode, random draws from the priors).
 //
-// Priors on the unit box: lengthscale ~ Gamma(2.4, rate 2.7) as BoTorch's PairwiseGP (mode 0.52);
-// lengthscales below 5% of the box are refused (the evidence otherwise overfits a cluster of
-// near-duplicate points around the incumbent); outputscale ~ LogNormal(log 2, 1.5): with the probit
-// noise fixed at sigma = 1 the outputscale sets how sure the model is of each vote, and a broad
-// prior keeps it off the bounds.
+// Priors on the unit box: lengthscale as in model/lengthscale_prior.hpp; lengthscales below 5% of
+// the box are refused (the evidence otherwise overfits a cluster of near-duplicate points around
+// the incumbent). Outputscale ~ LogNormal(log 2, 0.75): with the probit noise fixed at sigma = 1 it
+// sets how sure the model is of each vote. Votes without contradictions can always be separated,
+// so their evidence keeps growing with the outputscale and only the prior stops it: at a log-sd of
+// 1.5 it climbed to 10-20 on branin, every lost duel saturated the probit, and the Laplace
+// posterior kept the loser's prior variance, so the acquisition proposed the same loser again and
+// again. 0.75 still lets a noisy expert's votes pull it to 0.45 or push it to 9 (two sd).
 #include <Eigen/Dense>
 
 #include "kernel/kernel.hpp"

@@ -54,6 +54,7 @@ void read_opt(const json& j, const char* key, T& out) {
 
 json options_to_json(const MethodOptions& o) {
   return json{{"initial_random_duels", o.initial_random_duels},
+              {"initial_design", o.initial_design},
               {"kernel", o.kernel},
               {"tie_threshold", o.tie_threshold},
               {"refit_every", o.refit_every},
@@ -80,6 +81,7 @@ MethodOptions options_from_json(const json& j) {
     if (!known.contains(it.key()))
       throw std::invalid_argument("options." + it.key() + ": unknown option");
   read_opt(j, "initial_random_duels", o.initial_random_duels);
+  read_opt(j, "initial_design", o.initial_design);
   read_opt(j, "kernel", o.kernel);
   read_opt(j, "tie_threshold", o.tie_threshold);
   read_opt(j, "refit_every", o.refit_every);

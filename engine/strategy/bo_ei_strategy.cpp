@@ -5,6 +5,7 @@
 #include "acquisition/acquisitions.hpp"
 #include "model/gp_regression.hpp"
 #include "model/hyperparameters.hpp"
+#include "model/lengthscale_prior.hpp"
 #include "optimise/maximise.hpp"
 
 namespace prefpush::engine {
@@ -20,8 +21,9 @@ GpRegression cost_model(OptimizerState& state) {
     y[i] = state.costs[i].cost;
   }
   const KernelType type = kernel_type_from_string(state.options.kernel);
-  Kernel k = state.lengthscales.size() == d ? Kernel{type, state.lengthscales, state.outputscale}
-                                            : Kernel{type, Eigen::VectorXd::Constant(d, 0.52), 1.0};
+  Kernel k = state.lengthscales.size() == d
+                 ? Kernel{type, state.lengthscales, state.outputscale}
+                 : Kernel{type, Eigen::VectorXd::Constant(d, LengthscalePrior(d).mode()), 1.0};
   const bool stale = state.options.refit_due(n, state.hyper_fitted_at);
   GpRegression gp(X, y, k, 1e-2, stale);
   if (stale) {

@@ -15,8 +15,22 @@ Duel EpMucStrategy::propose(OptimizerState& state, Rng& rng,
   };
   std::vector<Eigen::VectorXd> training;
   for (int i = 0; i < f.data.points(); ++i) training.push_back(f.data.X.row(i).transpose());
-  const Eigen::VectorXd x1 =
+  // x1 = argmax of the posterior mean over the box, started from the best training point: Fauvel
+  // and Chalk's "identify" step. HB's re-implementation takes the best training point itself; then
+  // x1 stayed on a point with many wins after a neighbour had beaten it, and on forrester the
+  // method stopped refining (README, "Regret against random", has both).
+  Eigen::VectorXd x1 =
       pool.empty() ? training[argmax_over(mean, training)] : pool[argmax_over(mean, pool)];
+  if (pool.empty()) {
+    const AcquisitionFn mean_with_gradient = [&](const Eigen::VectorXd& x, Eigen::VectorXd* grad) {
+      const PointPosterior p = post.at(x, grad != nullptr);
+      if (grad) *grad = p.dmean;
+      return p.mean;
+    };
+    x1 = maximise_on_box(mean_with_gradient, state.space.dim(), {x1},
+                         maximise_options(state, 512, 6), rng)
+             .x;
+  }
   // g = (u(x) - u(x1)) / sqrt(2): the latent of P(x beats x1) on the probit scale of the model.
   const AcquisitionFn muc = [&](const Eigen::VectorXd& x, Eigen::VectorXd* grad) {
     const PairPosterior p = post.pair(x, x1, grad != nullptr);
@@ -33,7 +47,7 @@ Duel EpMucStrategy::propose(OptimizerState& state, Rng& rng,
   }
   const MaximiseResult r =
       maximise_on_box(muc, state.space.dim(), {}, maximise_options(state, 512, 6), rng);
-  return Duel{x1, r.x, true, false};
+  return Duel{x1, r.x, false, false};  // x1 is snapped to a seen point if it is one
 }
 
 }  // namespace prefpush::engine

@@ -1,4 +1,4 @@
-# tests of cli/: the built prefpush binary is run as a child process.
+# tests of cli/: the built prefpush binary is run as a child process, and the bench protocol.
 prefpush_test(test_cli_simulate LABEL unit SOURCES test_simulate_cli.cpp
   LIBS prefpush_hw nlohmann_json::nlohmann_json)
 target_compile_definitions(test_cli_simulate PRIVATE PREFPUSH_BINARY="$<TARGET_FILE:prefpush>")
@@ -6,3 +6,5 @@ add_dependencies(test_cli_simulate prefpush)
 prefpush_test(test_cli_bench LABEL slow SOURCES test_bench_cli.cpp LIBS nlohmann_json::nlohmann_json)
 target_compile_definitions(test_cli_bench PRIVATE PREFPUSH_BINARY="$<TARGET_FILE:prefpush>")
 add_dependencies(test_cli_bench prefpush)
+prefpush_test(test_regret_against_random LABEL slow SOURCES test_regret_against_random.cpp
+  LIBS prefpush_cli)

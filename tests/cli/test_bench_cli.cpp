@@ -42,7 +42,7 @@ TEST(BenchCli, JsonFollowsTheContractAndDoesNotDependOnJobs) {
       ASSERT_EQ(r["best_cost"].size(), 4u);  // iterations 0..3
       ASSERT_EQ(r["experiments"].size(), 4u);
       ASSERT_EQ(r["suggest_seconds"].size(), 3u);
-      EXPECT_EQ(r["experiments"][0], 4);  // 2 random duels = 4 fresh points
+      EXPECT_EQ(r["experiments"][0], 3);  // 2 knockout duels = 3 fresh points
       for (int k = 1; k < 4; ++k)
         EXPECT_LE(r["best_cost"][k].get<double>(), r["best_cost"][k - 1].get<double>());
       EXPECT_EQ(r["recommended"].size(), 1u);
@@ -56,8 +56,8 @@ TEST(BenchCli, JsonFollowsTheContractAndDoesNotDependOnJobs) {
     }
   }
   // Winner stays: hb-ei runs one new push per iteration, random two.
-  EXPECT_EQ(ja["methods"][2]["runs"][0]["experiments"][3], 4 + 3);
-  EXPECT_EQ(ja["methods"][0]["runs"][0]["experiments"][3], 4 + 6);
+  EXPECT_EQ(ja["methods"][2]["runs"][0]["experiments"][3], 3 + 3);
+  EXPECT_EQ(ja["methods"][0]["runs"][0]["experiments"][3], 3 + 6);
   // The same seed gives every method the same initial duels.
   EXPECT_EQ(ja["methods"][0]["runs"][1]["best_cost"][0],
             ja["methods"][1]["runs"][1]["best_cost"][0]);

@@ -374,10 +374,12 @@ TEST_F(Api, CampaignRunsToCompletionAndReportsProgress) {
   EXPECT_EQ(camp["status"], "completed");
   EXPECT_EQ(camp["progress"]["duels"], budget);
   EXPECT_EQ(camp["progress"]["primary_votes"], budget);
-  EXPECT_EQ(camp["progress"]["experiments_executed"], 2 * budget);  // random never repeats
+  // The two knockout duels push 3 points, then random pushes two new points per duel.
+  const int pushes = 3 + 2 * (budget - 2);
+  EXPECT_EQ(camp["progress"]["experiments_executed"], pushes);
   auto hist = c.get("/api/v1/campaigns/" + std::to_string(id) + "/history", srv.admin).body;
   ASSERT_EQ(hist["duels"].size(), static_cast<std::size_t>(budget));
-  EXPECT_EQ(hist["duels"][budget - 1]["experiments_executed"], 2 * budget);
+  EXPECT_EQ(hist["duels"][budget - 1]["experiments_executed"], pushes);
   EXPECT_EQ(hist["duels"][0]["votes"].size(), 1u);
   EXPECT_EQ(
       c.get("/api/v1/campaigns/" + std::to_string(id) + "/duels", srv.admin).body["duels"].size(),
@@ -385,11 +387,12 @@ TEST_F(Api, CampaignRunsToCompletionAndReportsProgress) {
   EXPECT_EQ(c.get("/api/v1/campaigns/" + std::to_string(id) + "/experiments", srv.admin)
                 .body["experiments"]
                 .size(),
-            static_cast<std::size_t>(2 * budget));
+            static_cast<std::size_t>(pushes));
 }
 
 TEST_F(Api, WinnerStaysMethodReusesTheStoredPushOfItsIncumbent) {
-  // hb-ei keeps the winner as first point: after the random duels every duel runs one new push.
+  // The knockout initial duels and hb-ei both keep the winner as first point: after the first duel
+  // every duel runs one new push.
   const int budget = 5, init = 2;
   const auto id = make_campaign({{"name", "reuse"},
                                  {"method", "hb-ei"},
@@ -399,7 +402,7 @@ TEST_F(Api, WinnerStaysMethodReusesTheStoredPushOfItsIncumbent) {
   for (int i = 0; i < budget; ++i) {
     auto n = next(id, srv.admin);
     ASSERT_EQ(n["status"], "ready") << n;
-    if (i >= init) {
+    if (i >= 1) {
       EXPECT_TRUE(n["duel"]["a"]["reused"].get<bool>()) << "duel " << i;
     }
     ASSERT_EQ(vote(n["duel"]["id"], srv.admin, "a", "w" + std::to_string(i)).status, 201);
@@ -407,14 +410,14 @@ TEST_F(Api, WinnerStaysMethodReusesTheStoredPushOfItsIncumbent) {
   srv.idle();
   auto hist = c.get("/api/v1/campaigns/" + std::to_string(id) + "/history", srv.admin).body;
   ASSERT_EQ(hist["duels"].size(), static_cast<std::size_t>(budget));
-  EXPECT_EQ(hist["duels"][budget - 1]["experiments_executed"], 2 * init + (budget - init));
-  EXPECT_EQ(hist["duels"][budget - 1]["experiments_reused"], budget - init);
+  EXPECT_EQ(hist["duels"][budget - 1]["experiments_executed"], budget + 1);
+  EXPECT_EQ(hist["duels"][budget - 1]["experiments_reused"], budget - 1);
   auto camp = c.get("/api/v1/campaigns/" + std::to_string(id), srv.admin).body;
-  EXPECT_EQ(camp["progress"]["experiments_executed"], 2 * init + (budget - init));
+  EXPECT_EQ(camp["progress"]["experiments_executed"], budget + 1);
   EXPECT_EQ(c.get("/api/v1/campaigns/" + std::to_string(id) + "/experiments", srv.admin)
                 .body["experiments"]
                 .size(),
-            static_cast<std::size_t>(2 * init + (budget - init)));
+            static_cast<std::size_t>(budget + 1));
 }
 
 TEST_F(Api, ClientReportsCostsForBackendNone) {

@@ -181,7 +181,7 @@ TEST(Process, OracleScriptRunsAWholeCampaign) {
   ASSERT_TRUE(summary.is_object()) << out;
   EXPECT_EQ(summary["status"], "completed");
   EXPECT_EQ(summary["votes"], 6);
-  EXPECT_EQ(summary["experiments_executed"], 12);
+  EXPECT_EQ(summary["experiments_executed"], 3 + 2 * 4);  // 2 knockout duels, then 4 random ones
   // Every experiment got its cost reported by the script.
   test::Client c("127.0.0.1", s.port);
   auto exps = c.get(
