@@ -54,11 +54,15 @@ EpResult ep_delta(const Eigen::MatrixXd& M, const std::vector<Outcome>& outcomes
       const double dtau = tau_k - r.site_tau[k];
       change = std::max({change, std::abs(dtau) / (1 + std::abs(tau_k)),
                          std::abs(nu_k - r.site_nu[k]) / (1 + std::abs(nu_k))});
+      // Rank-one update of Sigma; mu = Sigma nu follows in O(m): with s the old column k,
+      // s' nu = mu[k], so mu' = mu - c s mu[k] + dnu Sigma'.col(k).
       const Eigen::VectorXd s = Sigma.col(k);
-      Sigma.noalias() -= (dtau / (1.0 + dtau * s[k])) * s * s.transpose();
+      const double c = dtau / (1.0 + dtau * s[k]);
+      Sigma.noalias() -= c * s * s.transpose();
+      mu -= (c * mu[k]) * s;
+      mu += (nu_k - r.site_nu[k]) * Sigma.col(k);
       r.site_tau[k] = tau_k;
       r.site_nu[k] = nu_k;
-      mu = Sigma * r.site_nu;
     }
     Eigen::MatrixXd S;
     if (!posterior_from_sites(M, r.site_tau, Sigma, S)) break;

@@ -17,7 +17,8 @@ namespace prefpush::engine {
 
 struct EpOptions {
   int max_sweeps = 200;
-  double tolerance = 1e-8;  // on the largest change of the site parameters in a sweep
+  double tolerance = 1e-6;  // on the largest change of the site parameters in a sweep (1e-8 took
+                            // a quarter more sweeps at 240 comparisons for no visible change)
 };
 
 struct EpResult {
