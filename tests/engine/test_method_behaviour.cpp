@@ -1,0 +1,145 @@
+// Behaviour of the initial design and of the choices where the engine departs from a reference
+// implementation (README, "Regret against random"; each was seen to go wrong without it).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+
+#include "model/ep.hpp"
+#include "model/likelihood.hpp"
+#include "model/preference_data.hpp"
+#include "optimizer.hpp"
+#include "serialise/optimizer_json.hpp"
+#include "testfunc/test_functions.hpp"
+
+namespace prefpush::engine {
+namespace {
+
+Space unit_line() {
+  Space s;
+  s.params = {{"x", 0, 1, ""}};
+  return s;
+}
+
+// Largest gap between neighbours of the points on the circle [0, 1) (the design is shifted mod 1).
+double largest_circular_gap(std::vector<double> x) {
+  std::sort(x.begin(), x.end());
+  double gap = 1.0 - x.back() + x.front();
+  for (std::size_t i = 1; i < x.size(); ++i) gap = std::max(gap, x[i] - x[i - 1]);
+  return gap;
+}
+
+// The 2K points of K initial duels, each voted for the lower x.
+std::vector<double> initial_points(const std::string& design, int duels, std::uint64_t seed) {
+  MethodOptions o;
+  o.initial_random_duels = duels;
+  o.initial_design = design;
+  Optimizer opt(unit_line(), "random", o, seed);
+  std::vector<double> x;
+  for (int k = 0; k < duels; ++k) {
+    const Duel d = opt.next_duel();
+    if (!d.a_is_known) x.push_back(d.a[0]);
+    if (!d.b_is_known) x.push_back(d.b[0]);
+    opt.tell(d.a, d.b, d.a[0] < d.b[0] ? Outcome::a_better : Outcome::b_better);
+  }
+  return x;
+}
+
+TEST(InitialDesign, KnockoutPitsTheRunningWinnerAgainstANewPoint) {
+  const TestFunction& f = test_function("branin");
+  MethodOptions o;
+  o.initial_random_duels = 5;
+  ASSERT_EQ(o.initial_design, "knockout");  // the default
+  Optimizer opt(f.space, "eubo", o, 7);
+  std::vector<Eigen::VectorXd> seen;
+  Eigen::VectorXd winner;
+  for (int k = 0; k < 5; ++k) {
+    const Duel d = opt.next_duel();
+    if (k == 0) {
+      EXPECT_FALSE(d.a_is_known || d.b_is_known);
+      seen.push_back(d.a);
+    } else {
+      EXPECT_TRUE(d.a_is_known) << k;
+      EXPECT_EQ(d.a, winner) << k;  // exactly, in the caller's units
+    }
+    EXPECT_FALSE(d.b_is_known) << k;
+    for (const auto& p : seen) EXPECT_NE(p, d.b) << k;
+    seen.push_back(d.b);
+    const bool a_wins = f.f(d.a) < f.f(d.b);
+    winner = a_wins ? d.a : d.b;
+    opt.tell(d.a, d.b, a_wins ? Outcome::a_better : Outcome::b_better);
+  }
+  EXPECT_EQ(seen.size(), 6u);  // K duels, K + 1 pushes
+  // The method starts from the best initial point.
+  double best = 1e300;
+  for (const auto& p : seen) best = std::min(best, f.f(p));
+  EXPECT_EQ(f.f(winner), best);
+}
+
+TEST(InitialDesign, HaltonPointsCoverTheLineWhereUniformOnesClump) {
+  // 10 shifted Halton points leave no gap wider than 3/16 for any shift; 10 uniform points do,
+  // for some of these seeds (forrester's global basin is 0.26 wide).
+  double worst_uniform = 0;
+  for (std::uint64_t seed = 0; seed < 20; ++seed) {
+    EXPECT_LE(largest_circular_gap(initial_points("knockout", 9, seed)), 0.1875 + 1e-12) << seed;
+    EXPECT_LE(largest_circular_gap(initial_points("halton", 5, seed)), 0.1875 + 1e-12) << seed;
+    const std::vector<double> u = initial_points("uniform", 5, seed);
+    ASSERT_EQ(u.size(), 10u);
+    worst_uniform = std::max(worst_uniform, largest_circular_gap(u));
+  }
+  EXPECT_GT(worst_uniform, 0.26);
+}
+
+TEST(InitialDesign, OptionIsCheckedAndSerialised) {
+  MethodOptions o;
+  o.initial_design = "sobol";
+  EXPECT_THROW(o.check(), std::invalid_argument);
+  try {
+    o.check();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("initial_design"), std::string::npos);
+  }
+  o.initial_design = "uniform";
+  EXPECT_EQ(options_from_json(options_to_json(o)).initial_design, "uniform");
+  EXPECT_THROW(options_from_json(nlohmann::json{{"initial_design", "sobol"}}),
+               std::invalid_argument);
+}
+
+// Votes on the line: 0.30 beat every other point once; its latent is uncertain.
+Optimizer voted_line(const std::string& method) {
+  Optimizer opt(unit_line(), method, {}, 5);
+  const auto at = [](double x) { return Eigen::VectorXd::Constant(1, x); };
+  for (double loser : {0.0, 0.1, 0.55, 0.7, 0.85, 1.0})
+    opt.tell(at(0.30), at(loser), Outcome::a_better);
+  return opt;
+}
+
+TEST(LaEi, DoesNotProposeANearCopyOfTheIncumbent) {
+  // EI against the incumbent's mean alone rates x = x1 at 0.4 sd(u(x1)) and proposes a point
+  // 0.014 from x1 here; on the joint posterior the improvement at x1 is exactly zero (0.10 away).
+  Optimizer opt = voted_line("la-ei");
+  const Duel d = opt.next_duel();
+  EXPECT_EQ(d.a[0], 0.30);
+  EXPECT_GT(std::abs(d.b[0] - d.a[0]), 0.05);
+}
+
+TEST(EpMuc, FirstPointMaximisesTheEpMeanOverTheBox) {
+  Optimizer opt = voted_line("ep-muc");
+  const Duel d = opt.next_duel();
+  const OptimizerState& s = opt.state();
+  const PreferenceData data = make_preference_data(s.comparisons, s.space);
+  const Kernel k{kernel_type_from_string(s.options.kernel), s.lengthscales, s.outputscale};
+  const EpFit ep = fit_ep(data, k, effective_threshold(data.outcome, s.options.tie_threshold));
+  ASSERT_TRUE(ep.result.converged);
+  const double at_x1 = ep.posterior.mean(s.space.to_unit(d.a));
+  double grid_best = -1e300, grid_argmax = 0;
+  for (int i = 0; i <= 1000; ++i) {
+    const double m = ep.posterior.mean(Eigen::VectorXd::Constant(1, i / 1000.0));
+    if (m > grid_best) grid_best = m, grid_argmax = i / 1000.0;
+  }
+  EXPECT_GE(at_x1, grid_best - 1e-9);
+  EXPECT_NEAR(d.a[0], grid_argmax, 2e-3);
+  EXPECT_NE(d.a[0], 0.30);  // not restricted to the training points
+}
+
+}  // namespace
+}  // namespace prefpush::engine
