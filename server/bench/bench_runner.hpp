@@ -1,5 +1,5 @@
 #pragma once
-// The simulated-oracle protocol of the reference paper: K random initial duels, then T duels
+// The simulated-oracle protocol of the reference paper: K initial duels, then T duels
 // chosen by the method; the oracle prefers the lower cost (optionally with probit noise); the
 // figure of merit is the cumulative minimum of the oracle cost over all experiments so far.
 #include <cstdint>

@@ -21,7 +21,7 @@ constexpr const char* kUsage =
     "levy4\n"
     "  --methods       comma-separated: random, bo-ei, la-ei, ep-muc, eubo, ... (see the README)\n"
     "  --seeds N       seeds 0..N-1 (the same for every method)\n"
-    "  --init K        K random initial duels (2K uniform points)\n"
+    "  --init K        K initial duels (default design: knockout over K + 1 Halton points)\n"
     "  --iters T       T duels chosen by the method\n"
     "  --json FILE     write the JSON result to FILE instead of stdout\n"
     "  --jobs N        run (method, seed) pairs on N threads; results do not depend on N\n"
