@@ -8,9 +8,9 @@
 // the incumbent). Outputscale ~ LogNormal(log 2, 0.75): with the probit noise fixed at sigma = 1 it
 // sets how sure the model is of each vote. Votes without contradictions can always be separated,
 // so their evidence keeps growing with the outputscale and only the prior stops it: at a log-sd of
-// 1.5 it climbed to 10-20 on branin, every lost duel saturated the probit, and the Laplace
-// posterior kept the loser's prior variance, so the acquisition proposed the same loser again and
-// again. 0.75 still lets a noisy expert's votes pull it to 0.45 or push it to 9 (two sd).
+// 1.5 it climbed past 10 within 20 duels on branin, every lost duel saturated the probit, and the
+// Laplace posterior kept the loser's prior variance, so the acquisition proposed the same loser
+// again and again. 0.75 still lets a noisy expert's votes pull it to 0.45 or push it to 9 (two sd).
 #include <Eigen/Dense>
 
 #include "kernel/kernel.hpp"

@@ -29,8 +29,8 @@ Duel EuboStrategy::propose(OptimizerState& state, Rng& rng,
   const FittedModel& f = model(state);
   // EUBO reads the EP posterior (hyperparameters still from the Laplace evidence): after a clear
   // loss the probit saturates, Laplace keeps the loser's prior variance, and E[max] rewarded that
-  // variance by proposing the same far loser again (on branin, 8 times in 10 iterations). EP's
-  // moment matching shrinks it. Laplace stays the fallback if EP does not converge.
+  // variance by proposing the same far loser again and again (seen on branin). EP's moment
+  // matching shrinks it. Laplace stays the fallback if EP does not converge.
   const EpFit ep = fit_ep(f.data, f.kernel, f.threshold);
   const LatentPosterior& post = ep.result.converged ? ep.posterior : f.laplace.posterior;
   const int d = state.space.dim();
