@@ -29,6 +29,8 @@ void MethodOptions::check() const {
   require(raw_samples >= 0 && raw_samples <= 100000, "raw_samples", str(raw_samples),
           "must be in [0, 100000]");
   require(restarts >= 0 && restarts <= 256, "restarts", str(restarts), "must be in [0, 256]");
+  require(eubo_posterior == "ep" || eubo_posterior == "laplace", "eubo_posterior", eubo_posterior,
+          "must be 'ep' or 'laplace'");
   require(std::isfinite(ucb_quantile) && ucb_quantile > 0.5 && ucb_quantile < 1, "ucb_quantile",
           str(ucb_quantile), "must be in (0.5, 1)");
   require(std::isfinite(ucb_beta_sqrt) && ucb_beta_sqrt >= 0 && ucb_beta_sqrt <= 100,

@@ -36,6 +36,8 @@ struct MethodOptions {
   // Acquisition optimisation: quasi-random raw samples and local restarts (0 = method default).
   int raw_samples = 0;
   int restarts = 0;
+  // Posterior EUBO reads: "ep" (default, see eubo_strategy.cpp) or "laplace" (BoTorch's).
+  std::string eubo_posterior = "ep";
   // DuelUCB quantile of f(x) - f(x1); HB-UCB beta^(1/2); EIIG weight kappa of log p.
   double ucb_quantile = 0.95;
   double ucb_beta_sqrt = 2.0;

@@ -63,6 +63,7 @@ json options_to_json(const MethodOptions& o) {
               {"hyper_starts", o.hyper_starts},
               {"raw_samples", o.raw_samples},
               {"restarts", o.restarts},
+              {"eubo_posterior", o.eubo_posterior},
               {"ucb_quantile", o.ucb_quantile},
               {"ucb_beta_sqrt", o.ucb_beta_sqrt},
               {"eiig_kappa", o.eiig_kappa},
@@ -90,6 +91,7 @@ MethodOptions options_from_json(const json& j) {
   read_opt(j, "hyper_starts", o.hyper_starts);
   read_opt(j, "raw_samples", o.raw_samples);
   read_opt(j, "restarts", o.restarts);
+  read_opt(j, "eubo_posterior", o.eubo_posterior);
   read_opt(j, "ucb_quantile", o.ucb_quantile);
   read_opt(j, "ucb_beta_sqrt", o.ucb_beta_sqrt);
   read_opt(j, "eiig_kappa", o.eiig_kappa);

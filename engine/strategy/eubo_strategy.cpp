@@ -1,6 +1,8 @@
 #include "strategy/eubo_strategy.hpp"
 
+#include <optional>
 #include "acquisition/acquisitions.hpp"
+
 #include "model/ep.hpp"
 
 namespace prefpush::engine {
@@ -27,12 +29,13 @@ double eubo_of_pair(const LatentPosterior& post, const Eigen::VectorXd& x1,
 Duel EuboStrategy::propose(OptimizerState& state, Rng& rng,
                            const std::vector<Eigen::VectorXd>& pool) {
   const FittedModel& f = model(state);
-  // EUBO reads the EP posterior (hyperparameters still from the Laplace evidence): after a clear
-  // loss the probit saturates, Laplace keeps the loser's prior variance, and E[max] rewarded that
-  // variance by proposing the same far loser again and again (seen on branin). EP's moment
-  // matching shrinks it. Laplace stays the fallback if EP does not converge.
-  const EpFit ep = fit_ep(f.data, f.kernel, f.threshold);
-  const LatentPosterior& post = ep.result.converged ? ep.posterior : f.laplace.posterior;
+  // By default EUBO reads the EP posterior (hyperparameters still from the Laplace evidence):
+  // after a clear loss the probit saturates, Laplace keeps the loser's prior variance, and E[max]
+  // rewarded that variance by proposing the same far loser again and again (seen on branin). EP's
+  // moment matching shrinks it. Laplace stays the fallback if EP does not converge.
+  std::optional<EpFit> ep;
+  if (state.options.eubo_posterior == "ep") ep = fit_ep(f.data, f.kernel, f.threshold);
+  const LatentPosterior& post = ep && ep->result.converged ? ep->posterior : f.laplace.posterior;
   const int d = state.space.dim();
   if (!pool.empty()) {
     double best = -std::numeric_limits<double>::infinity();

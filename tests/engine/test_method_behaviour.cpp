@@ -89,7 +89,7 @@ TEST(InitialDesign, HaltonPointsCoverTheLineWhereUniformOnesClump) {
   EXPECT_GT(worst_uniform, 0.26);
 }
 
-TEST(InitialDesign, OptionIsCheckedAndSerialised) {
+TEST(MethodOptions, NewChoicesAreCheckedAndSerialised) {
   MethodOptions o;
   o.initial_design = "sobol";
   EXPECT_THROW(o.check(), std::invalid_argument);
@@ -101,6 +101,10 @@ TEST(InitialDesign, OptionIsCheckedAndSerialised) {
   o.initial_design = "uniform";
   EXPECT_EQ(options_from_json(options_to_json(o)).initial_design, "uniform");
   EXPECT_THROW(options_from_json(nlohmann::json{{"initial_design", "sobol"}}),
+               std::invalid_argument);
+  o.eubo_posterior = "laplace";
+  EXPECT_EQ(options_from_json(options_to_json(o)).eubo_posterior, "laplace");
+  EXPECT_THROW(options_from_json(nlohmann::json{{"eubo_posterior", "mcmc"}}),
                std::invalid_argument);
 }
 
