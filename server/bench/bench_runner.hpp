@@ -12,6 +12,12 @@
 
 namespace prefpush::bench {
 
+inline engine::MethodOptions contract_options() {
+  engine::MethodOptions o;
+  o.initial_design = "uniform";
+  return o;
+}
+
 struct BenchConfig {
   std::string problem;  // pusher, pusher-refined or a test function name
   std::vector<std::string> methods;
@@ -19,9 +25,11 @@ struct BenchConfig {
   int init = 12;
   int iters = 15;
   int jobs = 1;
-  double oracle_noise = 0.0;      // probit scale on the cost difference; 0 = exact oracle
-  engine::MethodOptions options;  // initial_random_duels is set from `init`
-  void check() const;             // throws std::invalid_argument naming the field
+  double oracle_noise = 0.0;  // probit scale on the cost difference; 0 = exact oracle
+  // initial_random_duels is set from `init`. The bench keeps the CLI contract's initial design,
+  // K pairs of 2K uniform points (architecture.md), unless the options name another one.
+  engine::MethodOptions options = contract_options();
+  void check() const;  // throws std::invalid_argument naming the field
 };
 
 struct RunResult {

@@ -21,7 +21,8 @@ constexpr const char* kUsage =
     "levy4\n"
     "  --methods       comma-separated: random, bo-ei, la-ei, ep-muc, eubo, ... (see the README)\n"
     "  --seeds N       seeds 0..N-1 (the same for every method)\n"
-    "  --init K        K initial duels (default design: knockout over K + 1 Halton points)\n"
+    "  --init K        K random initial duels (2K uniform points; other designs: --options\n"
+    "                  '{\"initial_design\": \"knockout\"}' (K + 1 points) or \"halton\")\n"
     "  --iters T       T duels chosen by the method\n"
     "  --json FILE     write the JSON result to FILE instead of stdout\n"
     "  --jobs N        run (method, seed) pairs on N threads; results do not depend on N\n"
@@ -145,6 +146,8 @@ int run_bench(int argc, char** argv) {
         } catch (const nlohmann::json::exception&) {
           throw std::invalid_argument("--options: not valid JSON");
         }
+        if (j.is_object() && !j.contains("initial_design"))
+          j["initial_design"] = bench::contract_options().initial_design;
         cfg.options = engine::options_from_json(j);
       } else
         throw std::invalid_argument("unknown flag '" + flag + "'");

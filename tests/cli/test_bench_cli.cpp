@@ -42,7 +42,7 @@ TEST(BenchCli, JsonFollowsTheContractAndDoesNotDependOnJobs) {
       ASSERT_EQ(r["best_cost"].size(), 4u);  // iterations 0..3
       ASSERT_EQ(r["experiments"].size(), 4u);
       ASSERT_EQ(r["suggest_seconds"].size(), 3u);
-      EXPECT_EQ(r["experiments"][0], 3);  // 2 knockout duels = 3 fresh points
+      EXPECT_EQ(r["experiments"][0], 4);  // the contract: 2 random duels = 4 fresh points
       for (int k = 1; k < 4; ++k)
         EXPECT_LE(r["best_cost"][k].get<double>(), r["best_cost"][k - 1].get<double>());
       EXPECT_EQ(r["recommended"].size(), 1u);
@@ -56,11 +56,21 @@ TEST(BenchCli, JsonFollowsTheContractAndDoesNotDependOnJobs) {
     }
   }
   // Winner stays: hb-ei runs one new push per iteration, random two.
-  EXPECT_EQ(ja["methods"][2]["runs"][0]["experiments"][3], 3 + 3);
-  EXPECT_EQ(ja["methods"][0]["runs"][0]["experiments"][3], 3 + 6);
+  EXPECT_EQ(ja["methods"][2]["runs"][0]["experiments"][3], 4 + 3);
+  EXPECT_EQ(ja["methods"][0]["runs"][0]["experiments"][3], 4 + 6);
   // The same seed gives every method the same initial duels.
   EXPECT_EQ(ja["methods"][0]["runs"][1]["best_cost"][0],
             ja["methods"][1]["runs"][1]["best_cost"][0]);
+}
+
+TEST(BenchCli, OptionsChooseTheKnockoutInitialDesign) {
+  std::vector<std::string> args = kSmall;
+  args.insert(args.end(), {"--options", "{\"initial_design\": \"knockout\"}"});
+  const Result r = bench(args);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  for (const auto& m : j["methods"])
+    for (const auto& run : m["runs"]) EXPECT_EQ(run["experiments"][0], 3);  // 2 duels, 3 points
 }
 
 TEST(BenchCli, BadArgumentsAreRefused) {
@@ -75,6 +85,7 @@ TEST(BenchCli, BadArgumentsAreRefused) {
       {"--problem", "branin", "--methods", "eubo", "--oracle-noise", "nan"},
       {"--problem", "branin", "--methods", "eubo", "--options", "{\"no_such_option\": 1}"},
       {"--problem", "branin", "--methods", "eubo", "--options", "not json"},
+      {"--problem", "branin", "--methods", "eubo", "--options", "{\"initial_design\": \"x\"}"},
       {"--problem", "branin", "--methods", "eubo", "--frobnicate", "1"},
       {"--problem", "branin", "--methods", "eubo", "--jobs"},
   };

@@ -1,7 +1,8 @@
 // Issue criterion: with fixed seeds, every method beats `random` in mean regret over 10 seeds on
 // forrester and branin after 20 iterations. Run through the bench runner, i.e. exactly
 //   prefpush bench --problem forrester --init 9  --seeds 10 --iters 20 --methods <all ten>
-//   prefpush bench --problem branin    --init 11 --seeds 10 --iters 20 --methods <all ten>
+//                  --options '{"initial_design": "knockout"}'
+//   prefpush bench --problem branin    --init 11 ... (the same)
 // (knockout initial duels: 10 initial points on forrester as Benavoli et al., 12 on branin as the
 // 3d duels of Takeno et al.). Both regrets are asserted: of the best push so far (the paper's
 // cumulative minimum cost) and of the final recommendation (what the expert is left with).
@@ -41,6 +42,7 @@ void expect_every_method_beats_random(const std::string& problem, int init) {
   cfg.init = init;
   cfg.iters = 20;
   cfg.jobs = 2;
+  cfg.options.initial_design = "knockout";
   const BenchResult res = prefpush::bench::run_bench(cfg, {});
   const double minimum = prefpush::engine::test_function(problem).minimum;
   Regret random;
