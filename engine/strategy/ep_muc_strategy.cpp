@@ -19,8 +19,9 @@ Duel EpMucStrategy::propose(OptimizerState& state, Rng& rng,
   // and Chalk's "identify" step. HB's re-implementation takes the best training point itself; then
   // x1 stayed on a point with many wins after a neighbour had beaten it, and on forrester the
   // method stopped refining (README, "Regret against random", has both).
-  Eigen::VectorXd x1 =
-      pool.empty() ? training[argmax_over(mean, training)] : pool[argmax_over(mean, pool)];
+  Eigen::VectorXd x1 = !pool.empty()      ? pool[argmax_over(mean, pool)]
+                       : training.empty() ? f.best_point(state.space.dim())
+                                          : training[argmax_over(mean, training)];
   if (pool.empty()) {
     const AcquisitionFn mean_with_gradient = [&](const Eigen::VectorXd& x, Eigen::VectorXd* grad) {
       const PointPosterior p = post.at(x, grad != nullptr);

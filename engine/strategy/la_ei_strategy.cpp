@@ -8,7 +8,7 @@ Duel LaEiStrategy::propose(OptimizerState& state, Rng& rng,
                            const std::vector<Eigen::VectorXd>& pool) {
   const FittedModel& f = model(state);
   const LatentPosterior& post = f.laplace.posterior;
-  Eigen::VectorXd x1 = f.data.X.row(f.best_index).transpose();
+  Eigen::VectorXd x1 = f.best_point(state.space.dim());
   if (!pool.empty())
     x1 = pool[argmax_over([&](const Eigen::VectorXd& x, Eigen::VectorXd*) { return post.mean(x); },
                           pool)];

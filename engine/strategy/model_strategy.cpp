@@ -50,8 +50,7 @@ const FittedModel& ModelStrategy::model(OptimizerState& state) {
 
 Eigen::VectorXd ModelStrategy::recommend(OptimizerState& state) {
   const FittedModel& f = model(state);
-  if (f.best_index < 0) return Eigen::VectorXd::Constant(state.space.dim(), 0.5);
-  return f.data.X.row(f.best_index).transpose();
+  return f.best_point(state.space.dim());
 }
 
 Prediction ModelStrategy::predict(OptimizerState& state, const Eigen::MatrixXd& unit_points) {

@@ -20,6 +20,11 @@ struct FittedModel {
   LaplaceFit laplace;
   // Index in data.X of the point with the highest posterior mean utility (-1 without data).
   int best_index = -1;
+  // That point, or the centre of the box when there are no data yet (no initial duels).
+  Eigen::VectorXd best_point(int dim) const {
+    if (best_index < 0) return Eigen::VectorXd::Constant(dim, 0.5);
+    return data.X.row(best_index).transpose();
+  }
 };
 
 class ModelStrategy : public Strategy {

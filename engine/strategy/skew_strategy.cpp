@@ -14,7 +14,7 @@ Eigen::VectorXd winner_stays_incumbent(const OptimizerState& state, const Fitted
       return state.space.to_unit(c.b);
     return state.space.to_unit(c.a);
   }
-  return model.data.X.row(model.best_index).transpose();
+  return model.best_point(state.space.dim());
 }
 
 MaximiseOptions SkewStrategy::optimiser(const OptimizerState& state) const {

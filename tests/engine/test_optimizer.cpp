@@ -69,6 +69,22 @@ TEST_P(EveryMethod, PoolModeProposesPoolPoints) {
   EXPECT_TRUE(in_pool(d.b));
 }
 
+TEST_P(EveryMethod, ProposesWithoutAnyDataOrInitialDuels) {
+  // init_duels 0 is valid: the method's own rule must cope with no votes at all (bo-ei, which
+  // models costs, says clearly that it has none).
+  const TestFunction& f = test_function("branin");
+  Optimizer opt(f.space, GetParam(), {}, 2);
+  if (uses_costs(GetParam())) {
+    EXPECT_THROW(opt.next_duel(), std::logic_error);
+    return;
+  }
+  drive(opt, f, 3);
+  EXPECT_EQ(opt.state().comparisons.size(), 3u);
+  const Duel d = opt.next_duel();
+  EXPECT_NO_THROW(f.space.check_point(d.a, "a"));
+  EXPECT_NO_THROW(f.space.check_point(d.b, "b"));
+}
+
 INSTANTIATE_TEST_SUITE_P(Registry, EveryMethod, ::testing::ValuesIn(method_names()),
                          [](const auto& info) {
                            std::string n = info.param;
