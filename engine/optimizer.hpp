@@ -73,7 +73,7 @@ class Optimizer {
 // Names of the registered methods, in the order of architecture.md.
 std::vector<std::string> method_names();
 bool is_method(const std::string& name);
-// Methods that model preferences (all but "random" and "bo-ei").
+// Methods that see the scalar costs (tell_cost): only the reference "bo-ei".
 bool uses_costs(const std::string& name);
 
 }  // namespace prefpush::engine

@@ -34,6 +34,9 @@ EpResult ep_delta(const Eigen::MatrixXd& M, const std::vector<Outcome>& outcomes
   Eigen::MatrixXd Sigma = M;
   Eigen::VectorXd mu = Eigen::VectorXd::Zero(m);
   double previous_change = std::numeric_limits<double>::infinity();
+  // S and Sigma of the current sites, refreshed after every sweep; the last refresh is the result.
+  Eigen::MatrixXd S;
+  bool refreshed = false, factored = false;
   for (int sweep = 0; sweep < options.max_sweeps && m > 0; ++sweep) {
     r.sweeps = sweep + 1;
     double change = 0;
@@ -64,8 +67,9 @@ EpResult ep_delta(const Eigen::MatrixXd& M, const std::vector<Outcome>& outcomes
       r.site_tau[k] = tau_k;
       r.site_nu[k] = nu_k;
     }
-    Eigen::MatrixXd S;
-    if (!posterior_from_sites(M, r.site_tau, Sigma, S)) break;
+    refreshed = true;
+    factored = posterior_from_sites(M, r.site_tau, Sigma, S);
+    if (!factored) break;
     mu = Sigma * r.site_nu;
     if (change < options.tolerance) {
       r.converged = true;
@@ -76,8 +80,8 @@ EpResult ep_delta(const Eigen::MatrixXd& M, const std::vector<Outcome>& outcomes
     previous_change = change;
   }
   if (m == 0) r.converged = true;
-  Eigen::MatrixXd S;
-  if (!posterior_from_sites(M, r.site_tau, Sigma, S)) {
+  if (!refreshed) factored = posterior_from_sites(M, r.site_tau, Sigma, S);
+  if (!factored) {
     r.converged = false;
     S = Eigen::MatrixXd::Zero(m, m);
   }

@@ -54,7 +54,8 @@ double objective(unsigned n, const double* x, double* grad, void* raw) {
 double GpRegression::log_marginal(const Eigen::MatrixXd& X, const Eigen::VectorXd& ys,
                                   const Kernel& k, double noise, Eigen::VectorXd* grad) {
   const Eigen::Index n = X.rows();
-  Eigen::MatrixXd K = k.gram(X);
+  const Eigen::MatrixXd K0 = k.gram(X);
+  Eigen::MatrixXd K = K0;
   K.diagonal().array() += noise;
   Eigen::LLT<Eigen::MatrixXd> llt;
   if (!robust_cholesky(K, llt)) return -std::numeric_limits<double>::infinity();
@@ -67,7 +68,7 @@ double GpRegression::log_marginal(const Eigen::MatrixXd& X, const Eigen::VectorX
     grad->resize(k.dim() + 2);
     for (int j = 0; j < k.dim(); ++j)
       (*grad)[j] = 0.5 * Q.cwiseProduct(k.gram_dlog_lengthscale(X, j)).sum();
-    (*grad)[k.dim()] = 0.5 * Q.cwiseProduct(k.gram(X)).sum();
+    (*grad)[k.dim()] = 0.5 * Q.cwiseProduct(K0).sum();
     (*grad)[k.dim() + 1] = 0.5 * noise * Q.trace();
   }
   return v;

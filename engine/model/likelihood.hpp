@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "core/types.hpp"
+#include "math/normal.hpp"
 
 namespace prefpush::engine {
 
@@ -34,6 +35,6 @@ double effective_threshold(const std::vector<Outcome>& outcomes, double configur
 
 LogLikDerivs comparison_log_lik(Outcome outcome, double delta_u, double threshold, double scale);
 
-inline constexpr double kProbitScale = 1.4142135623730951;  // sqrt(2)
+inline constexpr double kProbitScale = kSqrt2;
 
 }  // namespace prefpush::engine

@@ -34,15 +34,18 @@ Eigen::MatrixXd ConditionalPosterior::covariance(const Eigen::MatrixXd& X) const
   return 0.5 * (C + C.transpose());
 }
 
-ConditionalPosterior::PointMoments ConditionalPosterior::at(const Eigen::VectorXd& x) const {
+ConditionalPosterior::PointMoments ConditionalPosterior::at(const Eigen::VectorXd& x,
+                                                            bool gradient) const {
   const Eigen::VectorXd c = space_.cross_covariance(x.transpose()).transpose();  // t
-  const Eigen::MatrixXd G = space_.cross_covariance_grad(x);                     // d x t
   const Eigen::VectorXd s = space_.solve(c);                                     // K_v^{-1} c
   PointMoments m;
   m.mean = weights_.transpose() * c;
-  m.mean_grad = G * weights_;
   m.variance = std::max(space_.kernel().of_r2(0.0) - c.dot(s), 0.0);
-  m.variance_grad = -2.0 * G * s;
+  if (gradient) {
+    const Eigen::MatrixXd G = space_.cross_covariance_grad(x);  // d x t
+    m.mean_grad = G * weights_;
+    m.variance_grad = -2.0 * G * s;
+  }
   return m;
 }
 

@@ -28,14 +28,15 @@ class ConditionalPosterior {
   // Cov[u(X) | v]   (n x n).
   Eigen::MatrixXd covariance(const Eigen::MatrixXd& X) const;
 
-  // Everything at one point, with gradients in x (for acquisition optimisation): O(t (S + d)).
+  // Everything at one point, with gradients in x when asked (acquisition optimisation; the raw
+  // samples need none): O(t (S + d)).
   struct PointMoments {
     Eigen::VectorXd mean;       // length S
     Eigen::MatrixXd mean_grad;  // d x S, column s = d mean_s / dx
     double variance = 0.0;
     Eigen::VectorXd variance_grad;  // length d
   };
-  PointMoments at(const Eigen::VectorXd& x) const;
+  PointMoments at(const Eigen::VectorXd& x, bool gradient = true) const;
 
  private:
   DuelSpace space_;

@@ -74,9 +74,8 @@ json options_to_json(const MethodOptions& o) {
               {"rff_features", o.rff_features}};
 }
 
-MethodOptions options_from_json(const json& j) {
+MethodOptions options_from_json(const json& j, MethodOptions o) {
   if (!j.is_object()) throw std::invalid_argument("options: must be an object");
-  MethodOptions o;
   const json known = options_to_json(o);
   for (auto it = j.begin(); it != j.end(); ++it)
     if (!known.contains(it.key()))

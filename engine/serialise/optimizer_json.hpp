@@ -12,8 +12,8 @@ nlohmann::json to_json(const OptimizerState& state);
 OptimizerState state_from_json(const nlohmann::json& j);
 
 nlohmann::json options_to_json(const MethodOptions& o);
-// Unknown keys are refused; missing keys keep their defaults.
-MethodOptions options_from_json(const nlohmann::json& j);
+// Unknown keys are refused; missing keys keep their values in `base` (the defaults).
+MethodOptions options_from_json(const nlohmann::json& j, MethodOptions base = {});
 
 nlohmann::json space_to_json(const Space& s);
 Space space_from_json(const nlohmann::json& j);

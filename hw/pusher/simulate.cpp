@@ -19,9 +19,8 @@ TrajectorySample sample_of(double t, const PusherState& x) {
 
 Episode simulate_episode(const Tau& tau, const PusherParams& params, std::uint64_t seed) {
   params.check();
-  PusherParams::check_tau_usable(tau);
   const PusherModel model(params);
-  CascadedController controller(tau, params);
+  CascadedController controller(tau, params);  // refuses an unusable tau
   // The draws happen in a fixed order (x_0: x, y, theta, d; then per step: u_x, u_y, x, y,
   // theta), so an episode depends on nothing but (tau, params, seed).
   Rng rng(seed);

@@ -7,7 +7,6 @@
 #include <stdexcept>
 #include <thread>
 
-#include "backend/sim_backend.hpp"
 #include "math/normal.hpp"
 #include "optimizer.hpp"
 #include "pusher/params.hpp"
@@ -60,7 +59,8 @@ RunResult run_one(const BenchConfig& cfg, const Problem& problem, const std::str
   options.initial_random_duels = cfg.init;
   engine::Optimizer opt(problem.space, method, options, seed);
   std::vector<Experiment> experiments;
-  // Experiment i has noise seed derive_seed(seed, i): the same initial pushes for every method.
+  // Experiment i has noise seed derive_seed(seed ^ 0x5eed, i): the same initial pushes for every
+  // method.
   auto evaluate = [&](const Eigen::VectorXd& x, bool known) {
     if (known)
       for (const auto& e : experiments)
@@ -101,7 +101,6 @@ RunResult run_one(const BenchConfig& cfg, const Problem& problem, const std::str
                  std::to_string(best));
     }
   }
-  if (cfg.init == 0 && r.best_cost.empty()) r.best_cost.push_back(best);
   r.recommended = opt.recommend();
   r.recommended_cost = problem.noise_free_cost(r.recommended);
   return r;
@@ -178,7 +177,7 @@ BenchResult run_bench(const BenchConfig& cfg,
   for (int m = 0; m < nm; ++m) {
     MethodResult mr;
     mr.name = cfg.methods[m];
-    mr.runs = runs[m];
+    mr.runs = std::move(runs[m]);
     const std::size_t T = mr.runs[0].best_cost.size();
     for (std::size_t k = 0; k < T; ++k) {
       double s = 0, s2 = 0;

@@ -593,16 +593,6 @@ json Service::duel_json(const store::DuelRow& d, const engine::Space& space, boo
       {"my_vote", mine}};
 }
 
-json Service::duel_view(const ExpertRow& caller, std::int64_t duel_id, bool trajectories) {
-  std::lock_guard lk(store_.mutex());
-  auto d = store_.duel(duel_id);
-  if (!d) throw not_found("duel " + std::to_string(duel_id) + " does not exist");
-  const auto c = campaign_or_404(d->campaign_id);
-  if (is_remote(caller) && !(c.remote_open && store_.is_assigned(duel_id, caller.id)))
-    throw forbidden("duel " + std::to_string(duel_id) + " was not given to you");
-  return duel_json(*d, space_of(c), trajectories, caller.id);
-}
-
 std::string Service::duel_text(const ExpertRow& caller, std::int64_t duel_id, bool trajectories) {
   json d;
   std::optional<std::string> ta, tb;
@@ -934,7 +924,7 @@ json Service::model_view(const ExpertRow& caller, std::int64_t campaign_id, cons
     space = space_of(c);
     state = engine::state_from_json(json::parse(*c.state_json));
     state.comparisons = to_comparisons(store_.primary_comparisons(campaign_id));
-    state.costs = to_costs(store_.experiments(campaign_id));
+    if (engine::uses_costs(c.method)) state.costs = to_costs(store_.experiments(campaign_id));
     if (c.recommended_json) center = parse_point(*c.recommended_json);
   }
   if (center.size() != space.dim()) {

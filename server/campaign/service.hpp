@@ -82,8 +82,7 @@ class Service {
   NextDuel next_duel(const ExpertRow& caller, std::int64_t campaign_id);
   // next_duel, waiting up to wait_ms for a duel being prepared.
   NextDuel next_duel_wait(const ExpertRow& caller, std::int64_t campaign_id, int wait_ms);
-  json duel_view(const ExpertRow& caller, std::int64_t duel_id, bool trajectories);
-  // duel_view as JSON text, with the stored trajectory text spliced in (the hot path).
+  // One duel as JSON text, with the stored trajectory text spliced in (the hot path).
   std::string duel_text(const ExpertRow& caller, std::int64_t duel_id, bool trajectories);
   json duels_view(const ExpertRow& caller, std::int64_t campaign_id);
   // Returns the vote and whether it was created (false: a retry with the same vote_id).

@@ -146,9 +146,7 @@ int run_bench(int argc, char** argv) {
         } catch (const nlohmann::json::exception&) {
           throw std::invalid_argument("--options: not valid JSON");
         }
-        if (j.is_object() && !j.contains("initial_design"))
-          j["initial_design"] = bench::contract_options().initial_design;
-        cfg.options = engine::options_from_json(j);
+        cfg.options = engine::options_from_json(j, bench::contract_options());
       } else
         throw std::invalid_argument("unknown flag '" + flag + "'");
     }

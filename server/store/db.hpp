@@ -78,7 +78,6 @@ class Db {
   void exec_script(const std::string& sql);
   std::int64_t last_insert_rowid() const;
   int changes() const;
-  sqlite3* handle() { return db_; }
 
  private:
   sqlite3* db_ = nullptr;

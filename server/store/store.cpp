@@ -164,12 +164,6 @@ std::int64_t Store::insert_token(std::int64_t expert_id, const std::string& sha2
   return db_.last_insert_rowid();
 }
 
-bool Store::token_exists(const std::string& sha256_hex) {
-  Stmt s = db_.prepare("SELECT 1 FROM tokens WHERE sha256 = ?");
-  s.bind(1, sha256_hex);
-  return s.step();
-}
-
 int Store::count_role(const std::string& role) {
   Stmt s = db_.prepare("SELECT COUNT(*) FROM experts WHERE role = ?");
   s.bind(1, role);

@@ -29,7 +29,6 @@ class Store {
   std::vector<ExpertRow> experts();
   std::optional<ExpertRow> expert_by_token_sha256(const std::string& sha256_hex);
   std::int64_t insert_token(std::int64_t expert_id, const std::string& sha256_hex);
-  bool token_exists(const std::string& sha256_hex);
   int count_role(const std::string& role);
 
   // campaigns
