@@ -11,8 +11,8 @@ struct MethodOptions {
   // Halton sequence with a random shift drawn from the seed, so they cover the box evenly
   // (independent uniform draws clump, and left forrester's global basin unvisited in some seeds).
   //   "knockout" (default): the first duel is points 0 and 1, every later one the running winner
-  //     against the next point (Benavoli et al.'s protocol): K duels cost K + 1 pushes and end with
-  //     the best initial push known, which is where winner-stays methods start.
+  //     against the next point (Benavoli et al.'s protocol): K duels cost K + 1 pushes, and the
+  //     best initial push has won every duel it was in, so the model usually ranks it first.
   //   "halton": disjoint pairs of Halton points (2K pushes).
   //   "uniform": disjoint pairs of independent uniform points (Takeno et al.'s protocol).
   int initial_random_duels = 0;

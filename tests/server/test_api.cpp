@@ -143,7 +143,10 @@ TEST_F(Api, WrongRoleIs403) {
   expect_error(c.get("/api/v1/campaigns/" + std::to_string(id), remote), 403);
   expect_error(
       c.call("POST", "/api/v1/campaigns/" + std::to_string(id) + "/duels:next", remote, ""), 403);
-  EXPECT_TRUE(c.get("/api/v1/campaigns", remote).body["campaigns"].empty());
+  const auto listed = c.get("/api/v1/campaigns", remote);
+  ASSERT_EQ(listed.status, 200) << listed.text;
+  ASSERT_TRUE(listed.body["campaigns"].is_array());
+  EXPECT_TRUE(listed.body["campaigns"].empty());
 }
 
 TEST_F(Api, ExpertsAreValidated) {
@@ -617,9 +620,10 @@ std::vector<std::string> run_votes(test::TestServer& s, std::int64_t id, int vot
     const auto& d = n.body["duel"];
     seen.push_back(d["a"]["x"].dump() + d["b"]["x"].dump());
     const int k = offset + i;
-    c.post("/api/v1/duels/" + std::to_string(d["id"].get<int>()) + "/vote", s.admin,
-           {{"outcome", k % 3 == 0 ? "a" : (k % 3 == 1 ? "b" : "tie")},
-            {"vote_id", "v" + std::to_string(k)}});
+    const auto v = c.post("/api/v1/duels/" + std::to_string(d["id"].get<int>()) + "/vote", s.admin,
+                          {{"outcome", k % 3 == 0 ? "a" : (k % 3 == 1 ? "b" : "tie")},
+                           {"vote_id", "v" + std::to_string(k)}});
+    EXPECT_EQ(v.status, 201) << v.text;
   }
   return seen;
 }

@@ -187,6 +187,8 @@ TEST(Process, OracleScriptRunsAWholeCampaign) {
   auto exps = c.get(
       "/api/v1/campaigns/" + std::to_string(summary["campaign_id"].get<int>()) + "/experiments",
       kAdmin);
+  ASSERT_EQ(exps.status, 200) << exps.text;
+  ASSERT_EQ(exps.body["experiments"].size(), 3u + 2 * 4);
   for (const auto& e : exps.body["experiments"]) EXPECT_EQ(e["status"], "reported");
   // With the simulator, the script votes by the stored push costs.
   auto health = c.get("/api/v1/health", "");
