@@ -1,4 +1,5 @@
 // prefpush serve: the HTTP server with the REST API v1, the web folder and the SQLite store.
+#include <fcntl.h>
 #include <signal.h>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -167,11 +168,13 @@ int run_serve(int argc, char** argv) {
   if (admin_token_file) {
     std::cout << "  admin token: the one in " << *admin_token_file << "\n";
   } else if (created) {
-    {
-      std::ofstream f(token_file, std::ios::trunc);
-      f << created->token << "\n";
-    }
-    ::chmod(token_file.c_str(), 0600);
+    // Created with mode 0600, so the token is never readable by others, not even briefly.
+    const int fd = ::open(token_file.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0600);
+    const std::string line = created->token + "\n";
+    if (fd < 0 || ::fchmod(fd, 0600) != 0 ||
+        ::write(fd, line.data(), line.size()) != static_cast<ssize_t>(line.size()))
+      std::cerr << "prefpush serve: cannot write " << token_file << "\n";
+    if (fd >= 0) ::close(fd);
     std::cout << "  admin token (created now, shown once; also saved in " << token_file
               << ", mode 0600):\n    " << created->token << "\n";
   } else if (std::filesystem::exists(token_file)) {

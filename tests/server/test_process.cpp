@@ -2,12 +2,16 @@
 // surviving SIGKILL, the oracle script running a whole campaign, HTTPS.
 #include <fcntl.h>
 #include <signal.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <set>
+#include <thread>
 
 #include "test_support.hpp"
 
@@ -104,6 +108,26 @@ TEST(Process, BadFlagsExitWith2) {
   EXPECT_EQ(run(bin + " serve --host 0.0.0.0 2>&1 >/dev/null", &err), 2);
   EXPECT_NE(err.find("TLS"), std::string::npos) << err;
   EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1) << err;
+}
+
+TEST(Process, FirstStartSavesTheAdminTokenReadableByTheOwnerOnly) {
+  const std::string dir = test::temp_dir();
+  const std::string db = dir + "/first.db";
+  Child s = start_server({"--db", db});
+  ASSERT_GT(s.port, 0) << s.first_lines;
+  const std::string file = db + ".admin-token";
+  for (int i = 0; i < 100 && !std::filesystem::exists(file); ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  struct stat st {};
+  ASSERT_EQ(::stat(file.c_str(), &st), 0) << file;
+  EXPECT_EQ(st.st_mode & 0777, 0600u);
+  std::string token;
+  std::ifstream(file) >> token;
+  test::Client c("127.0.0.1", s.port);
+  EXPECT_EQ(c.get("/api/v1/experts", token).status, 200);  // the saved token is the admin's
+  EXPECT_EQ(c.get("/api/v1/experts", token + "x").status, 401);
+  ::kill(s.pid, SIGTERM);
+  EXPECT_EQ(wait_exit(s.pid), 0);
 }
 
 TEST(Process, AcknowledgedVotesSurviveSigkill) {
