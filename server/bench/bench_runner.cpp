@@ -7,6 +7,7 @@
 #include <stdexcept>
 #include <thread>
 
+#include "campaign/sim_space.hpp"
 #include "math/normal.hpp"
 #include "optimizer.hpp"
 #include "pusher/params.hpp"
@@ -29,10 +30,7 @@ Problem make_problem(const std::string& name) {
     const hw::CostWeights w =
         name == "pusher" ? hw::CostWeights::initial() : hw::CostWeights::refined();
     const hw::PusherParams params;
-    engine::Space s;
-    const char* names[] = {"tau_x", "tau_y", "tau_theta", "tau_d"};
-    for (int i = 0; i < 4; ++i)
-      s.params.push_back({names[i], params.tau_min[i], params.tau_max[i], "s"});
+    const engine::Space s = campaign::sim_tau_space(params);
     auto run = [w, params](const Eigen::VectorXd& x, std::uint64_t seed, bool noise) {
       hw::PusherParams p = params;
       p.noise_enabled = noise;

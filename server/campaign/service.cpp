@@ -10,6 +10,7 @@
 
 #include "campaign/input.hpp"
 #include "campaign/points.hpp"
+#include "campaign/sim_space.hpp"
 #include "json/trajectory_json.hpp"
 #include "optimizer.hpp"
 #include "pusher/params.hpp"
@@ -284,11 +285,7 @@ json Service::create_campaign(const ExpertRow& caller, const json& body) {
           req_number(p, "high", where), opt_string(p, "unit", 32, where).value_or("")});
     }
   } else if (c.backend == "sim") {
-    // The simulator's admissible box (the seed paper's ranges, hw::PusherParams).
-    const hw::PusherParams box;
-    const char* names[] = {"tau_x", "tau_y", "tau_theta", "tau_d"};
-    for (std::size_t i = 0; i < 4; ++i)
-      space.params.push_back({names[i], box.tau_min[i], box.tau_max[i], "s"});
+    space = sim_tau_space();
   } else {
     throw bad_request("body.space: required for backend '" + c.backend + "'");
   }
