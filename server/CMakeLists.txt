@@ -2,7 +2,7 @@
 add_library(prefpush_cli STATIC
   cli/simulate_command.cpp
   cli/bench_command.cpp
-  bench/bench_runner.cpp
+  cli/bench/bench_runner.cpp
   cli/serve_command.cpp
 )
 target_include_directories(prefpush_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
@@ -13,7 +13,7 @@ target_link_libraries(prefpush_cli PUBLIC prefpush_engine prefpush_engine_json p
 add_executable(prefpush cli/main.cpp)
 target_link_libraries(prefpush PRIVATE prefpush_cli prefpush_warnings)
 
-# The HTTP server: store (SQLite), campaign service and worker, HTTP routes. Migrations and the
+# The HTTP server: store (SQLite), backends, campaign services and worker, HTTP routes, the app. Migrations and the
 # OpenAPI document are embedded into the binary at configure time.
 find_package(OpenSSL REQUIRED)
 include(${CMAKE_CURRENT_SOURCE_DIR}/embed.cmake)
@@ -30,14 +30,34 @@ add_library(prefpush_server STATIC
   store/db.cpp
   store/group_commit.cpp
   store/migrations.cpp
+  store/repo.cpp
   store/store.cpp
+  json/trajectory_json.cpp
+  backends/registry.cpp
+  backends/none_backend.cpp
+  backends/sim_backend_entry.cpp
   campaign/events.cpp
   campaign/worker.cpp
-  campaign/service.cpp
-  http/auth.cpp
+  campaign/tokens.cpp
+  campaign/context.cpp
+  campaign/requests.cpp
+  campaign/read_model.cpp
+  campaign/experts.cpp
+  campaign/campaigns.cpp
+  campaign/duels.cpp
+  campaign/votes.cpp
+  campaign/experiments.cpp
+  campaign/insight.cpp
+  campaign/proposer.cpp
+  campaign/services.cpp
   http/openapi.cpp
-  http/api_server.cpp
-  json/trajectory_json.cpp
+  http/request_parsing.cpp
+  http/views.cpp
+  http/router.cpp
+  http/event_stream.cpp
+  http/routes.cpp
+  http/http_server.cpp
+  app.cpp
 )
 target_include_directories(prefpush_server PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${prefpush_generated})
 target_link_libraries(prefpush_server PUBLIC prefpush_engine prefpush_engine_json prefpush_hw

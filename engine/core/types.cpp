@@ -1,5 +1,6 @@
 #include "core/types.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -19,6 +20,13 @@ void Space::check() const {
     if (!(p.low < p.high))
       throw std::invalid_argument(field + " (" + p.name + "): low (" + std::to_string(p.low) +
                                   ") must be below high (" + std::to_string(p.high) + ")");
+    // The unit box divides by the width: it must be a finite number that leaves room for
+    // distinct points (-1e308..1e308 overflows to inf and made every proposal NaN).
+    const double width = p.high - p.low;
+    if (!std::isfinite(width) ||
+        width <= 1e-12 * std::max({std::abs(p.low), std::abs(p.high), 1e-300}))
+      throw std::invalid_argument(field + " (" + p.name +
+                                  "): high - low must be a finite, representable width");
     for (std::size_t j = 0; j < i; ++j)
       if (params[j].name == p.name)
         throw std::invalid_argument(field + ".name: duplicate parameter name '" + p.name + "'");

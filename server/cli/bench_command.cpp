@@ -7,7 +7,7 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "bench/bench_runner.hpp"
+#include "cli/bench/bench_runner.hpp"
 #include "cli/commands.hpp"
 #include "serialise/optimizer_json.hpp"
 

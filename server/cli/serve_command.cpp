@@ -14,9 +14,8 @@
 #include <thread>
 
 #include "cli/commands.hpp"
-#include "http/api_server.hpp"
-
-#include "backend/sim_backend.hpp"
+#include "app.hpp"
+#include "campaign/tokens.hpp"
 
 namespace prefpush::cli {
 namespace {
@@ -62,6 +61,16 @@ std::optional<std::string> find_web_dir() {
   return std::nullopt;
 }
 
+// Created with mode 0600, so the content is never readable by others, not even briefly.
+bool write_private_file(const std::string& path, const std::string& content) {
+  const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0600);
+  const bool ok = fd >= 0 && ::fchmod(fd, 0600) == 0 &&
+                  ::write(fd, content.data(), content.size()) ==
+                      static_cast<ssize_t>(content.size());
+  if (fd >= 0) ::close(fd);
+  return ok;
+}
+
 bool parse_int(const std::string& s, int lo, int hi, int& out) {
   try {
     std::size_t used = 0;
@@ -77,7 +86,7 @@ bool parse_int(const std::string& s, int lo, int hi, int& out) {
 }  // namespace
 
 int run_serve(int argc, char** argv) {
-  http::ServerConfig cfg;
+  AppConfig cfg;
   bool insecure = false;
   std::optional<std::string> admin_token_file;
   for (int i = 1; i < argc; ++i) {
@@ -95,19 +104,19 @@ int run_serve(int argc, char** argv) {
     if (a == "--db") {
       cfg.db_path = v;
     } else if (a == "--host") {
-      cfg.host = v;
+      cfg.http.host = v;
     } else if (a == "--port") {
-      if (!parse_int(v, 0, 65535, cfg.port)) return usage_error("--port: not a port: " + v);
+      if (!parse_int(v, 0, 65535, cfg.http.port)) return usage_error("--port: not a port: " + v);
     } else if (a == "--web") {
-      cfg.web_dir = v;
+      cfg.http.web_dir = v;
     } else if (a == "--tls-cert") {
-      cfg.tls_cert = v;
+      cfg.http.tls_cert = v;
     } else if (a == "--tls-key") {
-      cfg.tls_key = v;
+      cfg.http.tls_key = v;
     } else if (a == "--admin-token-file") {
       admin_token_file = v;
     } else if (a == "--http-threads") {
-      if (!parse_int(v, 4, 4096, cfg.http_threads))
+      if (!parse_int(v, 4, 4096, cfg.http.http_threads))
         return usage_error("--http-threads: an integer in [4, 4096]: " + v);
     } else if (a == "--workers") {
       if (!parse_int(v, 1, 64, cfg.worker_threads))
@@ -116,16 +125,23 @@ int run_serve(int argc, char** argv) {
       return usage_error("unknown option " + a);
     }
   }
-  if (cfg.tls_cert.has_value() != cfg.tls_key.has_value())
+  if (cfg.http.tls_cert.has_value() != cfg.http.tls_key.has_value())
     return usage_error("--tls-cert and --tls-key go together");
-  if (!cfg.tls_cert && !is_loopback(cfg.host) && !insecure)
-    return usage_error("refusing plain HTTP on non-loopback address " + cfg.host +
+  if (!cfg.http.tls_cert && !is_loopback(cfg.http.host) && !insecure)
+    return usage_error("refusing plain HTTP on non-loopback address " + cfg.http.host +
                        ": give --tls-cert/--tls-key, or --insecure behind a TLS reverse proxy");
-  if (cfg.web_dir && !std::filesystem::is_directory(*cfg.web_dir))
-    return usage_error("--web: not a directory: " + *cfg.web_dir);
-  if (!cfg.web_dir) cfg.web_dir = find_web_dir();
+  if (cfg.http.web_dir && !std::filesystem::is_directory(*cfg.http.web_dir))
+    return usage_error("--web: not a directory: " + *cfg.http.web_dir);
+  if (!cfg.http.web_dir) cfg.http.web_dir = find_web_dir();
   std::optional<std::string> admin_token;
   if (admin_token_file) {
+    if (!std::filesystem::exists(*admin_token_file)) {
+      // Created if new (mode 0600, never readable by others, not even briefly).
+      const std::string token = campaign::new_token();
+      if (!write_private_file(*admin_token_file, token + "\n"))
+        return usage_error("--admin-token-file: cannot create " + *admin_token_file);
+      std::cout << "prefpush serve: created a new admin token in " << *admin_token_file << "\n";
+    }
     std::ifstream f(*admin_token_file);
     std::string line;
     if (!f || !std::getline(f, line))
@@ -136,12 +152,6 @@ int run_serve(int argc, char** argv) {
     admin_token = line;
   }
 
-  cfg.backend_names = {"sim"};
-  cfg.backends = [](const std::string& name) -> std::unique_ptr<hw::Backend> {
-    if (name == "sim") return std::make_unique<hw::SimBackend>();
-    return nullptr;
-  };
-
   // SIGINT/SIGTERM end the server in order; block them before any thread starts.
   sigset_t signals;
   sigemptyset(&signals);
@@ -149,32 +159,28 @@ int run_serve(int argc, char** argv) {
   sigaddset(&signals, SIGTERM);
   pthread_sigmask(SIG_BLOCK, &signals, nullptr);
 
-  http::ApiServer server(cfg);
-  const auto created = server.service().ensure_admin(admin_token);
+  App app(cfg, backends::default_registry());
+  http::HttpServer& server = app.http();
+  const auto created = app.services().experts.ensure_admin(admin_token);
   const int port = server.bind();
   const std::string scheme = server.tls() ? "https" : "http";
   const std::string host =
-      cfg.host.find(':') != std::string::npos ? "[" + cfg.host + "]" : cfg.host;
+      cfg.http.host.find(':') != std::string::npos ? "[" + cfg.http.host + "]" : cfg.http.host;
   std::string backends;
-  for (const auto& b : server.service().backend_names())
+  for (const auto& b : backends::default_registry().names())
     backends += (backends.empty() ? "" : ", ") + b;
   std::cout << "prefpush serve: listening on " << scheme << "://" << host << ":" << port << "/\n"
             << "  database: " << cfg.db_path << "\n"
             << "  backends: " << backends << "\n"
             << "  web:      "
-            << (cfg.web_dir ? *cfg.web_dir : std::string("(none found; API only)")) << "\n"
+            << (cfg.http.web_dir ? *cfg.http.web_dir : std::string("(none found; API only)")) << "\n"
             << "  API:      " << scheme << "://" << host << ":" << port << "/api/v1/openapi.json\n";
   const std::string token_file = cfg.db_path + ".admin-token";
   if (admin_token_file) {
     std::cout << "  admin token: the one in " << *admin_token_file << "\n";
   } else if (created) {
-    // Created with mode 0600, so the token is never readable by others, not even briefly.
-    const int fd = ::open(token_file.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0600);
-    const std::string line = created->token + "\n";
-    if (fd < 0 || ::fchmod(fd, 0600) != 0 ||
-        ::write(fd, line.data(), line.size()) != static_cast<ssize_t>(line.size()))
+    if (!write_private_file(token_file, created->token + "\n"))
       std::cerr << "prefpush serve: cannot write " << token_file << "\n";
-    if (fd >= 0) ::close(fd);
     std::cout << "  admin token (created now, shown once; also saved in " << token_file
               << ", mode 0600):\n    " << created->token << "\n";
   } else if (std::filesystem::exists(token_file)) {
@@ -184,11 +190,11 @@ int run_serve(int argc, char** argv) {
   }
   std::cout.flush();
 
-  std::thread waiter([&server, signals] {
+  std::thread waiter([&app, signals] {
     int sig = 0;
     sigwait(&signals, &sig);
     std::cerr << "prefpush serve: signal " << sig << ", stopping\n";
-    server.stop();
+    app.stop();
   });
   server.listen();
   if (waiter.joinable()) {
@@ -196,7 +202,7 @@ int run_serve(int argc, char** argv) {
     pthread_kill(waiter.native_handle(), SIGTERM);
     waiter.join();
   }
-  server.stop();
+  app.stop();
   return 0;
 }
 

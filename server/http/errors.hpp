@@ -1,7 +1,7 @@
 #pragma once
 // Errors the API answers with: an HTTP status and a stable machine-readable code, serialised as
-// {"error": {"code": "...", "message": "..."}}. Thrown by the service and the routes; mapped to a
-// response in one place (api_server.cpp).
+// {"error": {"code": "...", "message": "..."}}. Thrown by the HTTP layer itself (parsing, auth);
+// the campaign service throws campaign::DomainError, which http/router.cpp maps to these.
 #include <stdexcept>
 #include <string>
 

@@ -7,6 +7,7 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 struct sqlite3;
 struct sqlite3_stmt;
@@ -83,6 +84,19 @@ class Db {
   sqlite3* db_ = nullptr;
   std::map<std::string, sqlite3_stmt*> cache_;
 };
+
+// The rows of a stepped statement, each read by `read(stmt)`: every row, or the first one.
+template <class Read>
+auto collect(Stmt& s, Read read) -> std::vector<decltype(read(s))> {
+  std::vector<decltype(read(s))> out;
+  while (s.step()) out.push_back(read(s));
+  return out;
+}
+template <class Read>
+auto first(Stmt& s, Read read) -> std::optional<decltype(read(s))> {
+  if (s.step()) return read(s);
+  return std::nullopt;
+}
 
 // BEGIN IMMEDIATE .. COMMIT; rolls back in the destructor unless committed.
 class Transaction {

@@ -14,6 +14,14 @@ struct ExpertRow {
   std::string created_at;
 };
 
+struct TokenRow {
+  std::int64_t id = 0;
+  std::int64_t expert_id = 0;
+  std::string sha256;
+  std::string created_at;
+  std::optional<std::string> revoked_at;
+};
+
 struct CampaignRow {
   std::int64_t id = 0;
   std::string name;
@@ -31,6 +39,7 @@ struct CampaignRow {
   std::string created_at;
   std::optional<std::string> state_json;
   std::optional<std::string> recommended_json;
+  std::string status = "active";  // active | paused | closed (set by its owners)
 };
 
 struct ExperimentRow {
@@ -47,6 +56,7 @@ struct ExperimentRow {
   std::string created_at;
   std::optional<std::string> finished_at;
   bool has_trajectory = false;
+  std::optional<std::int64_t> claimed_by;
 };
 
 struct DuelRow {
@@ -62,6 +72,7 @@ struct DuelRow {
   std::optional<std::int64_t> assigned_expert_id;
   std::optional<std::string> recommended_json;
   std::string created_at;
+  bool skipped = false;
 };
 
 struct VoteRow {
@@ -74,6 +85,17 @@ struct VoteRow {
   std::optional<std::string> client_vote_id;
   std::string created_at;
   bool active = false;  // for kind == vote: not undone (or restored after its last undo)
+  std::string expert_name;
+};
+
+// Progress of a campaign, counted in SQL.
+struct CampaignCounts {
+  int method_duels = 0;   // not skipped
+  int open_method_duels = 0;  // without an active vote of their expert
+  int pool_duels = 0;
+  int active_votes = 0;
+  int experiments = 0;
+  int reused = 0;  // duel sides that reused a stored push
 };
 
 // One active vote seen by the engine: the params of both experiments and the outcome.

@@ -1,97 +1,53 @@
 #pragma once
-// Repositories over the SQLite file: every query of the server lives here, as constant SQL with
-// bound values. The caller holds lock() for the whole of a unit of work and opens a Transaction
-// for writes; the store never decides HTTP codes or campaign rules.
-#include <cstdint>
+// The SQLite file of the server: one connection, its lock and its group committer. Every unit of
+// work runs inside read() or write(), which hold the lock (and, for writes, one transaction) for
+// the length of the callback, so no caller can touch the database unlocked or half-committed.
 #include <mutex>
-#include <optional>
 #include <string>
-#include <vector>
+#include <type_traits>
 
 #include "store/db.hpp"
-#include "store/records.hpp"
+#include "store/group_commit.hpp"
+#include "store/repo.hpp"
 
 namespace prefpush::store {
 
 class Store {
  public:
-  // Opens the file and applies the pending migrations.
+  // Opens (creating) the file and applies the pending migrations.
   explicit Store(const std::string& path);
 
-  std::mutex& mutex() { return mutex_; }
-  Db& db() { return db_; }
-
-  // experts and tokens
-  std::int64_t insert_expert(const std::string& name, const std::string& role,
-                             const std::string& kind);
-  std::optional<ExpertRow> expert(std::int64_t id);
-  std::optional<ExpertRow> expert_by_name(const std::string& name);
-  std::vector<ExpertRow> experts();
-  std::optional<ExpertRow> expert_by_token_sha256(const std::string& sha256_hex);
-  std::int64_t insert_token(std::int64_t expert_id, const std::string& sha256_hex);
-  int count_role(const std::string& role);
-
-  // campaigns
-  std::int64_t insert_campaign(const CampaignRow& c);
-  std::optional<CampaignRow> campaign(std::int64_t id);
-  std::vector<CampaignRow> campaigns();
-  void update_campaign_state(std::int64_t id, const std::string& state_json,
-                             const std::optional<std::string>& recommended_json);
-  void update_campaign_remote(std::int64_t id, bool open, int budget);
-
-  // experiments
-  std::int64_t insert_experiment(const ExperimentRow& e,
-                                 const std::optional<std::string>& trajectory);
-  std::optional<ExperimentRow> experiment(std::int64_t id);
-  std::optional<std::string> trajectory_json(std::int64_t experiment_id);
-  std::vector<ExperimentRow> experiments(std::int64_t campaign_id);
-  // pending -> running for `expert`; false when the experiment is not pending.
-  bool claim_experiment(std::int64_t id, std::int64_t expert);
-  void update_experiment_report(std::int64_t id, const ExperimentRow& e,
-                                const std::optional<std::string>& trajectory);
-
-  // duels and assignments
-  std::int64_t insert_duel(const DuelRow& d);
-  std::optional<DuelRow> duel(std::int64_t id);
-  std::vector<DuelRow> duels(std::int64_t campaign_id);
-  int count_duels(std::int64_t campaign_id, const std::string& source);
-  int count_pool_duels(std::int64_t campaign_id, std::int64_t expert_id);
-  int max_seq(std::int64_t campaign_id);
-  void set_assigned_expert(std::int64_t duel_id, std::int64_t expert_id);
-  bool insert_assignment(std::int64_t duel_id, std::int64_t expert_id);  // false if present
-  bool is_assigned(std::int64_t duel_id, std::int64_t expert_id);
-  // The expert's earliest assigned duel of the campaign without an active vote of theirs.
-  std::optional<std::int64_t> open_assignment(std::int64_t campaign_id, std::int64_t expert_id);
-  // The earliest method duel nobody was given yet.
-  std::optional<std::int64_t> unassigned_method_duel(std::int64_t campaign_id);
-  // The earliest method duel the expert was not given yet (replay for remote experts).
-  std::optional<std::int64_t> method_duel_not_given_to(std::int64_t campaign_id,
-                                                       std::int64_t expert_id);
-  // Method duels without an active vote of their primary (assigned) expert.
-  int count_open_method_duels(std::int64_t campaign_id);
-  int count_unassigned_method_duels(std::int64_t campaign_id);
-
-  // votes (append-only)
-  std::int64_t insert_vote(const VoteRow& v);
-  std::optional<VoteRow> vote(std::int64_t id);
-  std::optional<VoteRow> vote_by_client_id(std::int64_t expert_id,
-                                           const std::string& client_vote_id);
-  std::optional<VoteRow> active_vote(std::int64_t duel_id, std::int64_t expert_id);
-  std::vector<VoteRow> votes_of_duel(std::int64_t duel_id);
-  std::vector<VoteRow> votes_of_campaign(std::int64_t campaign_id);  // the whole log, by id
-  int count_active_votes(std::int64_t campaign_id);
-  // Active votes of each method duel's primary expert, in vote order: the campaign model's data.
-  std::vector<ComparisonRow> primary_comparisons(std::int64_t campaign_id);
-  // Active votes of one expert on any duel of the campaign, in vote order.
-  std::vector<ComparisonRow> expert_comparisons(std::int64_t campaign_id, std::int64_t expert_id);
-
-  // per-expert pool models
-  std::optional<std::string> expert_model(std::int64_t campaign_id, std::int64_t expert_id);
-  void put_expert_model(std::int64_t campaign_id, std::int64_t expert_id, const std::string& state);
+  template <class F>
+  auto read(F&& f) {
+    std::lock_guard lk(mutex_);
+    return f(repo_);
+  }
+  // One transaction, committed (synchronous=FULL) before write() returns; rolled back if f throws.
+  template <class F>
+  auto write(F&& f) {
+    std::lock_guard lk(mutex_);
+    Transaction tx(db_);
+    if constexpr (std::is_void_v<decltype(f(repo_))>) {
+      f(repo_);
+      tx.commit();
+    } else {
+      auto out = f(repo_);
+      tx.commit();
+      return out;
+    }
+  }
+  // Like write(), but writes that arrive together share one transaction and one fsync; f runs in
+  // a savepoint of its own, so a throwing f is rolled back alone and its exception rethrown here.
+  template <class F>
+  void write_grouped(F&& f) {
+    group_.run([&] { f(repo_); });
+  }
 
  private:
   Db db_;
   std::mutex mutex_;
+  Repo repo_;
+  GroupCommit group_;  // last: its thread uses the members above
 };
 
 }  // namespace prefpush::store

@@ -6,7 +6,7 @@
 //
 // The server runs in this process on a free port with a temporary database (synchronous=FULL,
 // so every vote is an fsync'd commit before its answer).
-#include "http/api_server.hpp"  // before httplib.h (glibc's _res macro vs Eigen)
+#include "app.hpp"  // before httplib.h (glibc's _res macro vs Eigen)
 
 #include <httplib.h>
 #include <unistd.h>
@@ -115,24 +115,24 @@ int main(int argc, char** argv) {
   const auto dir =
       std::filesystem::temp_directory_path() / ("prefpush-bench-" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
-  http::ServerConfig cfg;
+  AppConfig cfg;
   cfg.db_path = (dir / "bench.db").string();
-  cfg.port = 0;
-  cfg.http_threads = clients + 16;
-  cfg.backend_names = {"sim"};
-  cfg.backends = [](const std::string& n) -> std::unique_ptr<hw::Backend> {
-    if (n == "sim") return std::make_unique<hw::SimBackend>();
-    return nullptr;
-  };
-  auto server = std::make_unique<http::ApiServer>(cfg);
-  const std::string admin = server->service().ensure_admin(std::nullopt)->token;
-  server->bind();
-  server->start();
-  const int port = server->port();
+  cfg.http.port = 0;
+  cfg.http.http_threads = 2 * clients + 16;
+  auto server = std::make_unique<App>(cfg, backends::default_registry());
+  auto& services = server->services();
+  const std::string admin = services.experts.ensure_admin(std::nullopt)->token;
+  server->http().bind();
+  server->http().start();
+  const int port = server->http().port();
+  // Local experts (votes, prepared duels) and remote experts (the shared remote campaign).
+  std::vector<campaign::NewToken> experts, remotes;
+  for (int i = 0; i < clients; ++i) {
+    experts.push_back(services.experts.create({"bench" + std::to_string(i), "expert", "human"}));
+    remotes.push_back(services.experts.create({"remote" + std::to_string(i), "remote", "human"}));
+  }
   std::vector<std::string> tokens;
-  for (int i = 0; i < clients; ++i)
-    tokens.push_back(
-        server->service().create_expert(json{{"name", "bench" + std::to_string(i)}}).token);
+  for (const auto& e : experts) tokens.push_back(e.token);
   httplib::Client setup("127.0.0.1", port);
   const httplib::Headers ah{{"Authorization", "Bearer " + admin}};
 
@@ -156,11 +156,23 @@ int main(int argc, char** argv) {
                              ->body);
     const int d = n["duel"]["id"];
     duels.push_back(d);
+    for (const char* side : {"a", "b"})
+      if (n["duel"][side]["status"] == "pending")
+        setup.Post(("/api/v1/experiments/" + std::to_string(n["duel"][side]["id"].get<int>()) +
+                    ":report")
+                       .c_str(),
+                   ah, json{{"cost", 1.0}}.dump(), "application/json");
     setup.Post(("/api/v1/duels/" + std::to_string(d) + "/vote").c_str(), ah,
                json{{"outcome", "a"}, {"vote_id", "s" + std::to_string(k)}}.dump(),
                "application/json");
   }
-  server->service().wait_idle();
+  // Only the expert a duel was handed to votes on it: hand every duel of A to every client (as
+  // duels:next would, one at a time), so that the phase measures the vote alone.
+  server->store().write([&](store::Repo& r) {
+    for (const auto& e : experts)
+      for (int d : duels) r.insert_assignment(d, e.expert.id);
+  });
+  services.wait_idle();
   std::printf(
       "prefpush server load benchmark: %d clients x %d requests per phase, loopback port %d\n",
       clients, requests, port);
@@ -181,7 +193,7 @@ int main(int argc, char** argv) {
                        r ? r->body.c_str() : httplib::to_string(r.error()).c_str());
         return std::pair<bool, std::size_t>(r && r->status == 201, r ? r->body.size() : 0);
       });
-  server->service().wait_idle();
+  services.wait_idle();
 
   // Prepared duels:next: campaign B, every client first takes its duel (not measured), then asks
   // again and again (the idempotent answer a tablet gets on reload).
@@ -198,7 +210,7 @@ int main(int argc, char** argv) {
       return 1;
     }
   }
-  server->service().wait_idle();
+  services.wait_idle();
   auto next_call = [&](bool traj) {
     return [&, traj](int i, int, httplib::Client& cli) {
       httplib::Headers h{{"Authorization", "Bearer " + tokens[static_cast<std::size_t>(i)]}};

@@ -10,7 +10,7 @@
 
 #include <cstdio>
 
-#include "bench/bench_runner.hpp"
+#include "cli/bench/bench_runner.hpp"
 #include "optimizer.hpp"
 #include "testfunc/test_functions.hpp"
 

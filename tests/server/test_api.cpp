@@ -83,9 +83,9 @@ TEST_F(Api, HealthAndOpenApiArePublic) {
 
 TEST_F(Api, EveryRegisteredRouteIsInTheOpenApiDocument) {
   const json doc = json::parse(http::openapi_document());
-  ASSERT_FALSE(srv.server->routes().empty());
+  ASSERT_FALSE(srv.server->http().routes().empty());
   std::set<std::string> registered;
-  for (const auto& r : srv.server->routes()) {
+  for (const auto& r : srv.server->http().routes()) {
     std::string m = r.method;
     for (auto& ch : m) ch = static_cast<char>(std::tolower(ch));
     ASSERT_TRUE(doc["paths"].contains(r.path)) << r.path << " is not documented";

@@ -5,9 +5,9 @@
 #include <filesystem>
 
 #include "campaign/points.hpp"
-#include "http/auth.hpp"
+#include "campaign/tokens.hpp"
 #include "store/migrations.hpp"
-#include "store/store.hpp"
+#include "store/repo.hpp"
 #include "test_support.hpp"
 
 using namespace prefpush;
@@ -29,7 +29,7 @@ std::string pragma(store::Db& db, const std::string& name) {
 }
 
 // A campaign with one method duel over two experiments; returns the duel id.
-std::int64_t seed_duel(store::Store& st, std::int64_t expert) {
+std::int64_t seed_duel(store::Repo& st, std::int64_t expert) {
   store::CampaignRow c;
   c.name = "c";
   c.space_json = R"([{"name":"x","low":0,"high":1,"unit":""}])";
@@ -98,7 +98,9 @@ TEST(Db, PragmasAreWalFullSyncForeignKeys) {
 
 TEST(Db, ForeignKeysAreEnforced) {
   TempDb t;
-  store::Store st(t.path);
+  store::Db db(t.path);
+  store::migrate(db);
+  store::Repo st(db);
   store::VoteRow v;
   v.duel_id = 12345;  // no such duel
   v.expert_id = 1;
@@ -114,7 +116,9 @@ TEST(Db, ForeignKeysAreEnforced) {
 
 TEST(Db, BoundTextIsNeverSql) {
   TempDb t;
-  store::Store st(t.path);
+  store::Db db(t.path);
+  store::migrate(db);
+  store::Repo st(db);
   const std::string evil = "x'); DROP TABLE experts; --";
   const auto id = st.insert_expert(evil, "expert", "human");
   ASSERT_TRUE(st.expert(id));
@@ -124,9 +128,11 @@ TEST(Db, BoundTextIsNeverSql) {
 
 TEST(Db, TransactionRollsBackUnlessCommitted) {
   TempDb t;
-  store::Store st(t.path);
+  store::Db db(t.path);
+  store::migrate(db);
+  store::Repo st(db);
   {
-    store::Transaction tx(st.db());
+    store::Transaction tx(db);
     st.insert_expert("ghost", "expert", "human");
   }
   EXPECT_FALSE(st.expert_by_name("ghost"));
@@ -134,7 +140,9 @@ TEST(Db, TransactionRollsBackUnlessCommitted) {
 
 TEST(Votes, UndoAndRestoreAreNewRowsAndToggleActive) {
   TempDb t;
-  store::Store st(t.path);
+  store::Db db(t.path);
+  store::migrate(db);
+  store::Repo st(db);
   const auto e = st.insert_expert("e", "expert", "human");
   const auto duel = seed_duel(st, e);
   store::VoteRow v;
@@ -162,7 +170,9 @@ TEST(Votes, UndoAndRestoreAreNewRowsAndToggleActive) {
 
 TEST(Votes, ClientVoteIdIsUniquePerExpert) {
   TempDb t;
-  store::Store st(t.path);
+  store::Db db(t.path);
+  store::migrate(db);
+  store::Repo st(db);
   const auto e1 = st.insert_expert("e1", "expert", "human");
   const auto e2 = st.insert_expert("e2", "expert", "human");
   const auto duel = seed_duel(st, e1);
@@ -179,11 +189,11 @@ TEST(Votes, ClientVoteIdIsUniquePerExpert) {
 }
 
 TEST(Auth, TokensAreRandomAndHashedWithSha256) {
-  const auto a = http::new_token(), b = http::new_token();
+  const auto a = campaign::new_token(), b = campaign::new_token();
   EXPECT_NE(a, b);
   EXPECT_EQ(a.size(), 3u + 64u);
   // SHA-256("abc"), FIPS 180-2 test vector.
-  EXPECT_EQ(http::sha256_hex("abc"),
+  EXPECT_EQ(campaign::sha256_hex("abc"),
             "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad");
 }
 

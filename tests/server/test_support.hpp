@@ -3,7 +3,9 @@
 // "sim" backend (a few trajectory samples, cost terms from tau), the admin token, and JSON calls.
 // Eigen (through the server headers) before httplib.h: glibc's <resolv.h>, which httplib
 // includes, defines a macro _res that breaks Eigen's headers.
-#include "http/api_server.hpp"
+#include "app.hpp"
+#include "backends/none_backend.hpp"
+#include "backends/sim_backend_entry.hpp"
 
 #include <httplib.h>
 #include <sqlite3.h>
@@ -35,6 +37,23 @@ class FakeBackend : public hw::Backend {
     return e;
   }
 };
+
+// "sim" runs the fake backend; "none" as in a real server.
+inline backends::Registry fake_registry() {
+  backends::Registry r;
+  r.add(std::make_unique<backends::SimBackendEntry>(std::make_unique<FakeBackend>()));
+  r.add(std::make_unique<backends::NoneBackend>());
+  return r;
+}
+
+inline AppConfig config(const std::string& db) {
+  AppConfig cfg;
+  cfg.db_path = db;
+  cfg.http.port = 0;
+  cfg.http.http_threads = 48;
+  cfg.http.max_body_bytes = 1u << 20;
+  return cfg;
+}
 
 inline std::string temp_dir() {
   static std::mt19937_64 rng{std::random_device{}()};
@@ -112,7 +131,7 @@ inline std::string db_snapshot(const std::string& path) {
 struct TestServer {
   std::string dir;
   std::string db;
-  std::unique_ptr<http::ApiServer> server;
+  std::unique_ptr<App> server;
   std::string admin;
   int port = 0;
 
@@ -122,21 +141,11 @@ struct TestServer {
     start();
   }
   void start() {
-    http::ServerConfig cfg;
-    cfg.db_path = db;
-    cfg.port = 0;
-    cfg.http_threads = 48;
-    cfg.max_body_bytes = 1u << 20;
-    cfg.backend_names = {"sim"};
-    cfg.backends = [](const std::string& n) -> std::unique_ptr<hw::Backend> {
-      if (n == "sim") return std::make_unique<FakeBackend>();
-      return nullptr;
-    };
-    server = std::make_unique<http::ApiServer>(cfg);
-    if (auto t = server->service().ensure_admin(std::nullopt)) admin = t->token;
-    server->bind();
-    server->start();
-    port = server->port();
+    server = std::make_unique<App>(config(db), fake_registry());
+    if (auto t = server->services().experts.ensure_admin(std::nullopt)) admin = t->token;
+    server->http().bind();
+    server->http().start();
+    port = server->http().port();
   }
   void restart() {
     server.reset();
@@ -148,7 +157,7 @@ struct TestServer {
     std::filesystem::remove_all(dir, ec);
   }
   Client client() { return Client("127.0.0.1", port); }
-  void idle() { server->service().wait_idle(); }
+  void idle() { server->services().wait_idle(); }
 };
 
 }  // namespace prefpush::test

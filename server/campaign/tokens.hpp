@@ -8,26 +8,23 @@
 
 #include "store/records.hpp"
 
-namespace prefpush::http {
+namespace prefpush::campaign {
 
 // "pp_" + 64 hex digits from the OpenSSL CSPRNG.
 std::string new_token();
 std::string sha256_hex(const std::string& s);
 
-// Roles, from most to least privileged: admin (everything), expert (campaigns, live duels,
-// votes), remote (votes on campaigns opened to remote voting).
-bool is_role(const std::string& role);
-
 // Cache of token hash -> expert, so the hot path (votes, duels:next) does not touch SQLite to
-// authenticate. Tokens are only created through the server, which fills the cache as it goes.
+// authenticate. Tokens are only created and revoked through the server, which keeps it current.
 class TokenCache {
  public:
   std::optional<store::ExpertRow> find(const std::string& sha256) const;
   void put(const std::string& sha256, const store::ExpertRow& e);
+  void erase(const std::string& sha256);
 
  private:
   mutable std::mutex mutex_;
   std::unordered_map<std::string, store::ExpertRow> map_;
 };
 
-}  // namespace prefpush::http
+}  // namespace prefpush::campaign

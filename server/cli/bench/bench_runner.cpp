@@ -1,4 +1,4 @@
-#include "bench/bench_runner.hpp"
+#include "cli/bench/bench_runner.hpp"
 
 #include <atomic>
 #include <chrono>
@@ -7,7 +7,7 @@
 #include <stdexcept>
 #include <thread>
 
-#include "campaign/sim_space.hpp"
+#include "backends/sim_backend_entry.hpp"
 #include "math/normal.hpp"
 #include "optimizer.hpp"
 #include "pusher/params.hpp"
@@ -30,7 +30,7 @@ Problem make_problem(const std::string& name) {
     const hw::CostWeights w =
         name == "pusher" ? hw::CostWeights::initial() : hw::CostWeights::refined();
     const hw::PusherParams params;
-    const engine::Space s = campaign::sim_tau_space(params);
+    const engine::Space s = backends::tau_space(params);
     auto run = [w, params](const Eigen::VectorXd& x, std::uint64_t seed, bool noise) {
       hw::PusherParams p = params;
       p.noise_enabled = noise;

@@ -11,12 +11,12 @@
 
 #include "http/errors.hpp"
 
-namespace prefpush::campaign {
+namespace prefpush::http {
 
 using nlohmann::json;
 
 inline void require_object(const json& j, const std::string& what) {
-  if (!j.is_object()) throw http::bad_request(what + ": must be a JSON object");
+  if (!j.is_object()) throw bad_request(what + ": must be a JSON object");
 }
 
 inline void only_keys(const json& j, std::initializer_list<const char*> keys,
@@ -24,7 +24,7 @@ inline void only_keys(const json& j, std::initializer_list<const char*> keys,
   for (auto it = j.begin(); it != j.end(); ++it) {
     bool ok = false;
     for (const char* k : keys) ok = ok || it.key() == k;
-    if (!ok) throw http::bad_request(what + ": unknown field '" + it.key() + "'");
+    if (!ok) throw bad_request(what + ": unknown field '" + it.key() + "'");
   }
 }
 
@@ -32,17 +32,17 @@ inline std::optional<std::string> opt_string(const json& j, const char* key, std
                                              const std::string& what) {
   auto it = j.find(key);
   if (it == j.end() || it->is_null()) return std::nullopt;
-  if (!it->is_string()) throw http::bad_request(what + "." + key + ": must be a string");
+  if (!it->is_string()) throw bad_request(what + "." + key + ": must be a string");
   const std::string s = it->get<std::string>();
   if (s.size() > max_len)
-    throw http::bad_request(what + "." + key + ": longer than " + std::to_string(max_len));
+    throw bad_request(what + "." + key + ": longer than " + std::to_string(max_len));
   return s;
 }
 
 inline std::string req_string(const json& j, const char* key, std::size_t max_len,
                               const std::string& what) {
   auto s = opt_string(j, key, max_len, what);
-  if (!s || s->empty()) throw http::bad_request(what + "." + key + ": required non-empty string");
+  if (!s || s->empty()) throw bad_request(what + "." + key + ": required non-empty string");
   return *s;
 }
 
@@ -54,15 +54,15 @@ inline std::optional<std::int64_t> opt_int(const json& j, const char* key, std::
   if (it->is_number_unsigned()) {
     const auto u = it->get<std::uint64_t>();
     if (u > static_cast<std::uint64_t>(hi))
-      throw http::bad_request(what + "." + key + ": must be at most " + std::to_string(hi));
+      throw bad_request(what + "." + key + ": must be at most " + std::to_string(hi));
     v = static_cast<std::int64_t>(u);
   } else if (it->is_number_integer()) {
     v = it->get<std::int64_t>();
   } else {
-    throw http::bad_request(what + "." + key + ": must be an integer");
+    throw bad_request(what + "." + key + ": must be an integer");
   }
   if (v < lo || v > hi)
-    throw http::bad_request(what + "." + key + ": must be in [" + std::to_string(lo) + ", " +
+    throw bad_request(what + "." + key + ": must be in [" + std::to_string(lo) + ", " +
                             std::to_string(hi) + "], got " + std::to_string(v));
   return v;
 }
@@ -70,23 +70,23 @@ inline std::optional<std::int64_t> opt_int(const json& j, const char* key, std::
 inline std::optional<double> opt_number(const json& j, const char* key, const std::string& what) {
   auto it = j.find(key);
   if (it == j.end() || it->is_null()) return std::nullopt;
-  if (!it->is_number()) throw http::bad_request(what + "." + key + ": must be a number");
+  if (!it->is_number()) throw bad_request(what + "." + key + ": must be a number");
   const double v = it->get<double>();
-  if (!std::isfinite(v)) throw http::bad_request(what + "." + key + ": must be finite");
+  if (!std::isfinite(v)) throw bad_request(what + "." + key + ": must be finite");
   return v;
 }
 
 inline double req_number(const json& j, const char* key, const std::string& what) {
   auto v = opt_number(j, key, what);
-  if (!v) throw http::bad_request(what + "." + key + ": required number");
+  if (!v) throw bad_request(what + "." + key + ": required number");
   return *v;
 }
 
 inline std::optional<bool> opt_bool(const json& j, const char* key, const std::string& what) {
   auto it = j.find(key);
   if (it == j.end() || it->is_null()) return std::nullopt;
-  if (!it->is_boolean()) throw http::bad_request(what + "." + key + ": must be true or false");
+  if (!it->is_boolean()) throw bad_request(what + "." + key + ": must be true or false");
   return it->get<bool>();
 }
 
-}  // namespace prefpush::campaign
+}  // namespace prefpush::http

@@ -1,11 +1,11 @@
-#include "http/auth.hpp"
+#include "campaign/tokens.hpp"
 
 #include <openssl/evp.h>
 #include <openssl/rand.h>
 
 #include <stdexcept>
 
-namespace prefpush::http {
+namespace prefpush::campaign {
 namespace {
 std::string hex(const unsigned char* p, std::size_t n) {
   static const char* digits = "0123456789abcdef";
@@ -32,10 +32,6 @@ std::string sha256_hex(const std::string& s) {
   return hex(md, len);
 }
 
-bool is_role(const std::string& role) {
-  return role == "admin" || role == "expert" || role == "remote";
-}
-
 std::optional<store::ExpertRow> TokenCache::find(const std::string& sha256) const {
   std::lock_guard lk(mutex_);
   auto it = map_.find(sha256);
@@ -48,4 +44,9 @@ void TokenCache::put(const std::string& sha256, const store::ExpertRow& e) {
   map_[sha256] = e;
 }
 
-}  // namespace prefpush::http
+void TokenCache::erase(const std::string& sha256) {
+  std::lock_guard lk(mutex_);
+  map_.erase(sha256);
+}
+
+}  // namespace prefpush::campaign

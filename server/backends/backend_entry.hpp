@@ -1,0 +1,54 @@
+#pragma once
+// What the campaign code needs to know of a backend, so that a new backend is one file and one
+// line in the registry (backends/registry.cpp) with no edit to campaign/: its name, the default
+// space and the space check, the default cost weights, what the UI draws, and how one push of a
+// point becomes a stored experiment. An entry is long-lived and shared by the worker threads, so
+// run() must be safe to call from several threads at once.
+#include <Eigen/Dense>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/types.hpp"
+#include "pusher/episode.hpp"
+
+namespace prefpush::backends {
+
+// The top view the UI draws for a backend's pushes (cm, rad).
+struct Scene {
+  double block_side = 0, pusher_radius = 0;
+  double start_x = 0, start_y = 0, start_theta = 0;
+  double goal_x = 0, goal_y = 0, goal_tolerance = 0;
+  double x_min = 0, x_max = 0, y_min = 0, y_max = 0;
+};
+
+// One executed push, as it is stored.
+struct PushResult {
+  std::string status;  // success | timeout | out_of_bounds | contact_lost | error | ...
+  std::optional<std::int64_t> steps;
+  std::optional<hw::CostTerms> terms;
+  std::optional<double> cost;
+  std::optional<std::string> trajectory_json;
+  std::optional<std::string> error;
+};
+
+class BackendEntry {
+ public:
+  virtual ~BackendEntry() = default;
+  virtual std::string name() const = 0;
+  // False for "none": the client runs the push and reports it (experiments:claim / :report).
+  virtual bool runs_pushes() const = 0;
+  // The space a campaign gets when it names none; nullopt when the campaign must give one.
+  virtual std::optional<engine::Space> default_space() const = 0;
+  // Throws std::invalid_argument naming the field when the backend cannot run `space`.
+  virtual void check_space(const engine::Space& space) const = 0;
+  // Weights of the cost terms when the campaign names none; nullopt: the backend has no terms.
+  virtual std::optional<hw::CostWeights> default_weights() const = 0;
+  virtual std::optional<Scene> scene() const = 0;
+  // Runs one push of x (the campaign's units) with the noise `seed`; only when runs_pushes().
+  virtual PushResult run(const Eigen::VectorXd& x, std::uint64_t seed,
+                         const hw::CostWeights& weights) = 0;
+};
+
+}  // namespace prefpush::backends

@@ -1,0 +1,28 @@
+#pragma once
+// Who may see and do what. Roles, from most to least privileged: admin (everything), expert
+// (campaigns, live duels, votes, reports), remote (votes on campaigns opened to remote voting).
+#include <initializer_list>
+#include <string>
+
+#include "campaign/errors.hpp"
+#include "store/records.hpp"
+
+namespace prefpush::campaign {
+
+inline bool is_remote(const store::ExpertRow& e) {
+  return e.role == "remote";
+}
+
+inline void require_role(const store::ExpertRow& e, std::initializer_list<const char*> roles) {
+  for (const char* r : roles)
+    if (e.role == r) return;
+  throw forbidden("role '" + e.role + "' may not do this");
+}
+
+// A remote expert sees a campaign only while it is open to remote voting.
+inline void check_visible(const store::ExpertRow& caller, const store::CampaignRow& c) {
+  if (is_remote(caller) && !c.remote_open)
+    throw forbidden("campaign " + std::to_string(c.id) + " is not open to remote voting");
+}
+
+}  // namespace prefpush::campaign

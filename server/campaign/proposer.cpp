@@ -1,0 +1,288 @@
+#include "campaign/proposer.hpp"
+
+#include <iostream>
+#include <stdexcept>
+
+#include "campaign/points.hpp"
+#include "random/rng.hpp"
+#include "serialise/optimizer_json.hpp"
+#include "store/time.hpp"
+
+namespace prefpush::campaign {
+namespace {
+
+using nlohmann::json;
+
+json named(const engine::Space& space, const Eigen::VectorXd& x) {
+  json o = json::object();
+  for (int i = 0; i < space.dim() && i < x.size(); ++i) o[space.params[i].name] = x[i];
+  return o;
+}
+
+// The per-expert seed of a remote expert's pool model.
+std::uint64_t pool_seed(std::int64_t campaign_seed, std::int64_t expert_id) {
+  return derive_seed(static_cast<std::uint64_t>(campaign_seed),
+                     0x9e3779b9ULL + static_cast<std::uint64_t>(expert_id));
+}
+
+// A new experiment of a live duel, run before the duel is stored (outside the store lock).
+struct NewExperiment {
+  store::ExperimentRow row;
+  std::optional<std::string> trajectory;
+};
+
+}  // namespace
+
+struct Proposer::Plan {
+  enum class Kind { none, live, pool, final_recommendation } kind = Kind::none;
+  CampaignData campaign;
+  std::int64_t expert_id = 0;  // pool
+};
+
+bool Proposer::plan(std::int64_t campaign_id, Plan& p) {
+  const std::size_t live_waiting = ctx_.demand.live_waiting(campaign_id);
+  const auto pool_waiting = ctx_.demand.pool_waiting(campaign_id);
+  return ctx_.store.read([&](store::Repo& r) {
+    auto row = r.campaign(campaign_id);
+    if (!row || row->status != "active") return false;
+    p.campaign = campaign_data(*row);
+    const int method_duels = r.count_duels(campaign_id, "method");
+    if (method_duels < row->budget) {
+      const int open = r.count_open_method_duels(campaign_id);
+      const int unassigned = r.count_unassigned_method_duels(campaign_id);
+      // One duel ahead when nobody holds one (the next expert gets it at once); more when
+      // several experts are waiting at the same time.
+      if ((open == 0 && unassigned == 0) || unassigned < static_cast<int>(live_waiting)) {
+        p.kind = Plan::Kind::live;
+        return true;
+      }
+    }
+    for (std::int64_t e : pool_waiting) {
+      const bool done = !row->remote_open || r.open_assignment(campaign_id, e) ||
+                        r.count_pool_duels(campaign_id, e) >= row->remote_budget ||
+                        r.method_duel_not_given_to(campaign_id, e);
+      if (done) {
+        ctx_.demand.drop_pool(campaign_id, e);
+        continue;
+      }
+      p.kind = Plan::Kind::pool;
+      p.expert_id = e;
+      return true;
+    }
+    if (method_duels >= row->budget && r.count_open_method_duels(campaign_id) == 0) {
+      p.kind = Plan::Kind::final_recommendation;
+      return true;
+    }
+    return false;
+  });
+}
+
+void Proposer::step(std::int64_t campaign_id) {
+  ctx_.demand.set_busy(campaign_id, true);
+  try {
+    // Bounded: a campaign asks for at most a few duels at a time.
+    for (int i = 0; i < 64; ++i) {
+      Plan p;
+      if (!plan(campaign_id, p)) break;
+      if (p.kind == Plan::Kind::live) propose_live(p);
+      if (p.kind == Plan::Kind::pool) propose_pool(p);
+      if (p.kind == Plan::Kind::final_recommendation) {
+        recommend_final(p.campaign);
+        break;
+      }
+    }
+    ctx_.demand.set_error(campaign_id, std::nullopt);
+  } catch (const std::exception& e) {
+    std::cerr << "prefpush serve: campaign " << campaign_id << ": " << e.what() << "\n";
+    ctx_.demand.set_error(campaign_id, std::string(e.what()));
+    ctx_.events.publish(campaign_id, "error", json{{"message", e.what()}});
+  }
+  ctx_.demand.set_busy(campaign_id, false);
+}
+
+// Once the budget is spent no duel is proposed any more, so the recommendation is refitted here
+// from every vote (it would otherwise lag the last vote).
+void Proposer::recommend_final(const CampaignData& row_only) {
+  const std::int64_t id = row_only.row.id;
+  const CampaignData c =
+      ctx_.store.read([&](store::Repo& r) { return load_campaign(r, id, Load::model); });
+  {
+    std::lock_guard lk(mutex_);
+    auto it = recommended_from_.find(id);
+    if (it != recommended_from_.end() && it->second == c.comparisons.size()) return;
+  }
+  engine::Optimizer opt(c.state());
+  const Eigen::VectorXd rec = opt.recommend();
+  ctx_.store.write([&](store::Repo& r) {
+    r.update_campaign_state(id, state_to_store(opt.state()), point_json(rec));
+  });
+  {
+    std::lock_guard lk(mutex_);
+    recommended_from_[id] = c.comparisons.size();
+  }
+  ctx_.events.publish(id, "recommendation", json{{"recommended", named(c.space, rec)}});
+}
+
+void Proposer::propose_live(const Plan& plan) {
+  const std::int64_t id = plan.campaign.row.id;
+  const CampaignData c =
+      ctx_.store.read([&](store::Repo& r) { return load_campaign(r, id, Load::model); });
+  backends::BackendEntry* backend = ctx_.backends.find(c.row.backend);
+  if (!backend) throw std::runtime_error("backend '" + c.row.backend + "' is not available");
+  ctx_.events.publish(id, "progress",
+                      json{{"stage", "fit"},
+                           {"message", "fitting the model and choosing the next duel"},
+                           {"votes", c.comparisons.size()}});
+  engine::Optimizer opt(c.state());
+  const engine::Duel duel = opt.next_duel();
+  const Eigen::VectorXd rec = opt.recommend();
+
+  // Reuse stored pushes (winner-stays incumbents, exact repeats), run the others. New
+  // experiments and the duel are committed together: a crash in between leaves nothing, and the
+  // step after a restart runs the same deterministic pushes again.
+  std::vector<NewExperiment> fresh;
+  const auto& known = c.experiments;
+  auto resolve = [&](const Eigen::VectorXd& x, bool& reused) -> std::int64_t {
+    for (const auto& e : known)
+      if (same_point(c.space, c.point(e), x)) {
+        reused = true;
+        return e.id;
+      }
+    for (std::size_t i = 0; i < fresh.size(); ++i)
+      if (same_point(c.space, c.point(fresh[i].row), x)) {
+        reused = false;
+        return -static_cast<std::int64_t>(i) - 1;
+      }
+    reused = false;
+    NewExperiment n;
+    n.row.campaign_id = id;
+    n.row.params_json = point_json(x);
+    n.row.backend = c.row.backend;
+    n.row.seed = static_cast<std::int64_t>(
+        derive_seed(static_cast<std::uint64_t>(c.row.seed),
+                    0x5eed0000ULL + known.size() + fresh.size()) >>
+        11);
+    if (!backend->runs_pushes()) {
+      n.row.status = "pending";
+    } else {
+      ctx_.events.publish(id, "progress",
+                          json{{"stage", "push"},
+                               {"push", fresh.size() + 1},
+                               {"message", "running push " + std::to_string(fresh.size() + 1) +
+                                               " on " + c.row.backend},
+                               {"params", named(c.space, x)}});
+      const backends::PushResult res = backend->run(
+          x, static_cast<std::uint64_t>(n.row.seed), c.weights.value_or(hw::CostWeights{}));
+      n.row.status = res.status;
+      n.row.steps = res.steps;
+      if (res.terms) {
+        n.row.j1 = res.terms->j1;
+        n.row.j2 = res.terms->j2;
+        n.row.j3 = res.terms->j3;
+      }
+      n.row.cost = res.cost;
+      n.row.error = res.error;
+      n.trajectory = res.trajectory_json;
+      n.row.finished_at = store::now_iso();
+    }
+    fresh.push_back(std::move(n));
+    return -static_cast<std::int64_t>(fresh.size());
+  };
+  bool a_reused = false, b_reused = false;
+  const std::int64_t pa = resolve(duel.a, a_reused);
+  const std::int64_t pb = resolve(duel.b, b_reused);
+  std::int64_t duel_id = 0;
+  int seq = 0;
+  ctx_.store.write([&](store::Repo& r) {
+    std::vector<std::int64_t> inserted(fresh.size(), 0);
+    auto id_of = [&](std::int64_t placeholder) {
+      if (placeholder > 0) return placeholder;
+      auto& slot = inserted[static_cast<std::size_t>(-placeholder - 1)];
+      if (slot == 0) {
+        const auto& n = fresh[static_cast<std::size_t>(-placeholder - 1)];
+        slot = r.insert_experiment(n.row, n.trajectory);
+      }
+      return slot;
+    };
+    store::DuelRow d;
+    d.campaign_id = id;
+    seq = r.max_seq(id) + 1;
+    d.seq = seq;
+    d.source = "method";
+    d.a_experiment_id = id_of(pa);
+    d.b_experiment_id = id_of(pb);
+    d.a_reused = a_reused;
+    d.b_reused = b_reused;
+    d.recommended_json = point_json(rec);
+    duel_id = r.insert_duel(d);
+    r.update_campaign_state(id, state_to_store(opt.state()), point_json(rec));
+  });
+  ctx_.events.publish(id, "duel-ready",
+                      json{{"duel_id", duel_id},
+                           {"seq", seq},
+                           {"source", "method"},
+                           {"experiments_executed", static_cast<int>(known.size())},
+                           {"experiments_new", static_cast<int>(fresh.size())}});
+}
+
+void Proposer::propose_pool(const Plan& plan) {
+  const std::int64_t id = plan.campaign.row.id;
+  const std::int64_t expert = plan.expert_id;
+  std::vector<engine::Comparison> comps;
+  std::vector<store::ExperimentRow> exps;
+  std::optional<std::string> saved;
+  ctx_.store.read([&](store::Repo& r) {
+    comps = to_comparisons(r.expert_comparisons(id, expert));
+    exps = r.experiments(id);
+    saved = r.expert_model(id, expert);
+  });
+  const CampaignData& c = plan.campaign;
+  engine::OptimizerState state;
+  if (saved) {
+    state = engine::state_from_json(json::parse(*saved));
+  } else {
+    state = engine::Optimizer(c.space, c.row.method, c.options, pool_seed(c.row.seed, expert))
+                .state();
+  }
+  state.comparisons = std::move(comps);
+  // The pool: every distinct stored push of the campaign that has a result.
+  std::vector<Eigen::VectorXd> pool;
+  std::vector<std::int64_t> pool_ids;
+  for (const auto& e : exps) {
+    if (e.status == "error" || e.status == "pending" || e.status == "running") continue;
+    const Eigen::VectorXd x = c.point(e);
+    if (find_stored(c.space, pool, x)) continue;
+    pool.push_back(x);
+    pool_ids.push_back(e.id);
+  }
+  if (pool.size() < 2) throw std::runtime_error("the campaign has fewer than two stored pushes");
+  ctx_.events.publish(id, "progress",
+                      json{{"stage", "fit"},
+                           {"expert_id", expert},
+                           {"message", "choosing a pair among the stored pushes"}});
+  engine::Optimizer opt(std::move(state));
+  const engine::Duel duel = opt.next_duel(pool);
+  const auto ia = find_stored(c.space, pool, duel.a), ib = find_stored(c.space, pool, duel.b);
+  if (!ia || !ib) throw std::runtime_error("pool proposal is not a stored experiment");
+  std::int64_t duel_id = 0;
+  ctx_.store.write([&](store::Repo& r) {
+    store::DuelRow d;
+    d.campaign_id = id;
+    d.seq = r.max_seq(id) + 1;
+    d.source = "pool";
+    d.pool_expert_id = expert;
+    d.a_experiment_id = pool_ids[*ia];
+    d.b_experiment_id = pool_ids[*ib];
+    d.a_reused = true;
+    d.b_reused = true;
+    d.assigned_expert_id = expert;
+    duel_id = r.insert_duel(d);
+    r.insert_assignment(duel_id, expert);
+    r.put_expert_model(id, expert, state_to_store(opt.state()));
+  });
+  ctx_.demand.drop_pool(id, expert);
+  ctx_.events.publish(id, "duel-ready",
+                      json{{"duel_id", duel_id}, {"source", "pool"}, {"expert_id", expert}});
+}
+
+}  // namespace prefpush::campaign

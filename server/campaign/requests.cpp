@@ -1,0 +1,103 @@
+#include "campaign/requests.hpp"
+
+#include <cmath>
+
+#include "campaign/errors.hpp"
+
+namespace prefpush::campaign {
+namespace {
+
+void require_finite(double v, const std::string& field) {
+  if (!std::isfinite(v)) throw invalid(field + ": must be a finite number");
+}
+
+}  // namespace
+
+void ExpertSpec::check() const {
+  if (name.empty() || name.size() > 100) throw invalid("body.name: 1 to 100 characters");
+  if (role != "admin" && role != "expert" && role != "remote")
+    throw invalid("body.role: must be admin, expert or remote, got '" + role + "'");
+  if (kind != "human" && kind != "oracle")
+    throw invalid("body.kind: must be human or oracle, got '" + kind + "'");
+}
+
+void CampaignSpec::check() const {
+  if (name.empty() || name.size() > 200) throw invalid("body.name: 1 to 200 characters");
+  if (space) {
+    try {
+      space->check();
+    } catch (const std::invalid_argument& e) {
+      throw invalid(std::string("body.") + e.what());
+    }
+  }
+  if (init_duels && options_set_initial_duels && *init_duels != options.initial_random_duels)
+    throw invalid("body.init_duels: differs from options.initial_random_duels");
+  const int init = init_duels.value_or(options.initial_random_duels);
+  if (init < 0 || init > kMaxBudget)
+    throw invalid("body.init_duels: must be in [0, " + std::to_string(kMaxBudget) + "]");
+  if (budget < 1 || budget > kMaxBudget)
+    throw invalid("body.budget: must be in [1, " + std::to_string(kMaxBudget) + "]");
+  if (budget < init)
+    throw invalid("body.budget: must be at least init_duels (" + std::to_string(init) + ")");
+  if (seed && (*seed < 0 || *seed > (std::int64_t{1} << 53)))
+    throw invalid("body.seed: must be in [0, 2^53]");
+  if (cost_weights) {
+    for (auto [k, v] : {std::pair{"a1", cost_weights->a1}, std::pair{"a2", cost_weights->a2},
+                        std::pair{"a3", cost_weights->a3}}) {
+      require_finite(v, std::string("body.cost_weights.") + k);
+      if (v < 0) throw invalid(std::string("body.cost_weights.") + k + ": must be >= 0");
+    }
+  }
+}
+
+void RemoteSettings::check() const {
+  if (budget && (*budget < 0 || *budget > kMaxBudget))
+    throw invalid("body.budget: must be in [0, " + std::to_string(kMaxBudget) + "]");
+}
+
+const char* to_string(VoteOutcome o) {
+  switch (o) {
+    case VoteOutcome::a:
+      return "a";
+    case VoteOutcome::b:
+      return "b";
+    case VoteOutcome::tie:
+      return "tie";
+  }
+  return "tie";
+}
+
+void VoteRequest::check() const {
+  if (vote_id.empty() || vote_id.size() > 128)
+    throw invalid("body.vote_id: required, 1 to 128 characters");
+}
+
+void ExperimentReport::check() const {
+  if (cost) require_finite(*cost, "body.cost");
+  if (cost_terms) {
+    require_finite(cost_terms->j1, "body.cost_terms.j1");
+    require_finite(cost_terms->j2, "body.cost_terms.j2");
+    require_finite(cost_terms->j3, "body.cost_terms.j3");
+  }
+  if (metrics.size() > 64) throw invalid("body.metrics: at most 64 entries");
+  for (const auto& [k, v] : metrics) {
+    if (k.empty() || k.size() > 64) throw invalid("body.metrics: keys of 1 to 64 characters");
+    require_finite(v, "body.metrics." + k);
+  }
+  if (trajectory) {
+    if (trajectory->size() > 100000) throw invalid("body.trajectory: at most 100000 samples");
+    for (std::size_t i = 0; i < trajectory->size(); ++i) {
+      const auto& s = (*trajectory)[i];
+      const std::string w = "body.trajectory[" + std::to_string(i) + "]";
+      for (auto [k, v] : {std::pair{"t", s.t}, std::pair{"x", s.x}, std::pair{"y", s.y},
+                          std::pair{"theta", s.theta}, std::pair{"d", s.d}, std::pair{"ux", s.ux},
+                          std::pair{"uy", s.uy}})
+        require_finite(v, w + "." + k);
+    }
+  }
+  // A report is the experiment's result: it must say what the push cost (item: a report with
+  // metrics or a trajectory alone left the cost null and the duel unvotable).
+  if (!cost && !cost_terms) throw invalid("body.cost: required (or cost_terms, with cost weights)");
+}
+
+}  // namespace prefpush::campaign

@@ -1,0 +1,46 @@
+// Eigen (through the campaign headers) before httplib.h: see request_parsing.cpp.
+#include "http/event_stream.hpp"
+
+#include <httplib.h>
+
+#include <memory>
+
+#include "http/errors.hpp"
+
+namespace prefpush::http {
+
+void stream_events(Call& call, campaign::EventHub& hub, std::int64_t campaign_id) {
+  auto last = std::make_shared<std::uint64_t>(hub.last_id());
+  const std::string hdr = call.req.get_header_value("Last-Event-ID");
+  if (!hdr.empty()) {
+    try {
+      *last = std::stoull(hdr);
+    } catch (const std::exception&) {
+      throw bad_request("Last-Event-ID: must be an event id");
+    }
+  }
+  campaign::EventHub* h = &hub;
+  call.res.set_header("Cache-Control", "no-cache");
+  call.res.set_header("X-Accel-Buffering", "no");  // nginx: do not buffer the stream
+  call.res.set_chunked_content_provider(
+      "text/event-stream", [h, campaign_id, last](size_t offset, httplib::DataSink& sink) {
+        if (offset == 0) {
+          const std::string hello = "retry: 2000\n: connected\n\n";
+          if (!sink.write(hello.data(), hello.size())) return false;
+        }
+        if (!sink.is_writable() || h->is_shut_down()) return false;
+        const auto events = h->wait(campaign_id, *last, std::chrono::seconds(15));
+        if (h->is_shut_down()) {
+          sink.done();
+          return true;
+        }
+        std::string out = events.empty() ? std::string(": keep-alive\n\n") : std::string();
+        for (const auto& e : events) {
+          out += "id: " + std::to_string(e.id) + "\nevent: " + e.type + "\ndata: " + e.data + "\n\n";
+          *last = e.id;
+        }
+        return sink.write(out.data(), out.size());
+      });
+}
+
+}  // namespace prefpush::http

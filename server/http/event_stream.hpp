@@ -1,0 +1,13 @@
+#pragma once
+// Server-Sent Events of one campaign: the events after Last-Event-ID (or from now), a comment
+// every 15 s to keep proxies from closing the stream, and the end of the stream at shutdown.
+#include <cstdint>
+
+#include "campaign/events.hpp"
+#include "http/router.hpp"
+
+namespace prefpush::http {
+
+void stream_events(Call& call, campaign::EventHub& hub, std::int64_t campaign_id);
+
+}  // namespace prefpush::http

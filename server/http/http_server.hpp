@@ -1,0 +1,58 @@
+#pragma once
+// The HTTP(S) side of a server: the httplib server with its limits, TLS, the static web folder
+// and the REST API routes over the campaign services. Assembled by server/app.cpp.
+#include <cstddef>
+#include <memory>
+#include <optional>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "backends/registry.hpp"
+#include "campaign/services.hpp"
+#include "http/router.hpp"
+
+namespace httplib {
+class Server;
+}
+
+namespace prefpush::http {
+
+struct HttpConfig {
+  std::string host = "127.0.0.1";
+  int port = 8080;  // 0: any free port
+  std::optional<std::string> web_dir;
+  std::optional<std::string> tls_cert;  // both set: HTTPS (httplib::SSLServer)
+  std::optional<std::string> tls_key;
+  int http_threads = 64;  // each open connection (keep-alive, SSE) holds one
+  std::size_t max_body_bytes = 4u << 20;
+};
+
+class HttpServer {
+ public:
+  HttpServer(HttpConfig config, campaign::Services& services, const backends::Registry& backends);
+  ~HttpServer();
+  HttpServer(const HttpServer&) = delete;
+  HttpServer& operator=(const HttpServer&) = delete;
+
+  // Binds the socket (throws std::runtime_error on failure) and returns the port.
+  int bind();
+  // Serves until stop(); blocking. start() does it on a thread of its own (tests).
+  void listen();
+  void start();
+  void stop();
+
+  bool tls() const { return config_.tls_cert.has_value(); }
+  int port() const { return port_; }
+  const std::vector<RouteInfo>& routes() const { return router_->routes(); }
+
+ private:
+  HttpConfig config_;
+  std::unique_ptr<httplib::Server> http_;
+  std::unique_ptr<Router> router_;
+  std::thread thread_;
+  int port_ = 0;
+  bool stopped_ = false;
+};
+
+}  // namespace prefpush::http

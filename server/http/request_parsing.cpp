@@ -1,0 +1,202 @@
+// Eigen (through the campaign headers) before httplib.h: glibc's <resolv.h>, which httplib
+// includes, defines a macro _res that breaks Eigen's headers.
+#include "http/request_parsing.hpp"
+
+#include <httplib.h>
+
+#include <sstream>
+
+#include "http/errors.hpp"
+#include "http/json_readers.hpp"
+#include "serialise/optimizer_json.hpp"
+
+namespace prefpush::http {
+
+campaign::ExpertSpec parse_expert_spec(const json& body) {
+  require_object(body, "body");
+  only_keys(body, {"name", "role", "kind"}, "body");
+  campaign::ExpertSpec s;
+  s.name = req_string(body, "name", 100, "body");
+  s.role = opt_string(body, "role", 16, "body").value_or("expert");
+  s.kind = opt_string(body, "kind", 16, "body").value_or("human");
+  return s;
+}
+
+campaign::CampaignSpec parse_campaign_spec(const json& body) {
+  require_object(body, "body");
+  only_keys(body,
+            {"name", "space", "method", "options", "init_duels", "budget", "backend", "seed",
+             "cost_weights"},
+            "body");
+  campaign::CampaignSpec s;
+  s.name = req_string(body, "name", 200, "body");
+  s.backend = opt_string(body, "backend", 32, "body").value_or("sim");
+  if (auto it = body.find("space"); it != body.end() && !it->is_null()) {
+    if (!it->is_array() || it->empty() || it->size() > 12)
+      throw bad_request("body.space: must be an array of 1 to 12 parameters");
+    engine::Space space;
+    for (std::size_t i = 0; i < it->size(); ++i) {
+      const json& p = (*it)[i];
+      const std::string where = "body.space[" + std::to_string(i) + "]";
+      require_object(p, where);
+      only_keys(p, {"name", "low", "high", "unit"}, where);
+      space.params.push_back(engine::Parameter{
+          req_string(p, "name", 64, where), req_number(p, "low", where),
+          req_number(p, "high", where), opt_string(p, "unit", 32, where).value_or("")});
+    }
+    s.space = space;
+  }
+  s.method = opt_string(body, "method", 64, "body").value_or("random");
+  if (auto it = body.find("options"); it != body.end() && !it->is_null()) {
+    require_object(*it, "body.options");
+    s.options = engine::options_from_json(*it);  // std::invalid_argument -> 400
+    s.options_set_initial_duels = it->contains("initial_random_duels");
+  }
+  if (auto v = opt_int(body, "init_duels", 0, campaign::kMaxBudget, "body"))
+    s.init_duels = static_cast<int>(*v);
+  s.budget = static_cast<int>(opt_int(body, "budget", 1, campaign::kMaxBudget, "body").value_or(20));
+  s.seed = opt_int(body, "seed", 0, std::int64_t{1} << 53, "body");
+  if (auto it = body.find("cost_weights"); it != body.end() && !it->is_null()) {
+    require_object(*it, "body.cost_weights");
+    only_keys(*it, {"a1", "a2", "a3"}, "body.cost_weights");
+    const hw::CostWeights d = hw::CostWeights::initial();
+    s.cost_weights = hw::CostWeights{opt_number(*it, "a1", "body.cost_weights").value_or(d.a1),
+                                     opt_number(*it, "a2", "body.cost_weights").value_or(d.a2),
+                                     opt_number(*it, "a3", "body.cost_weights").value_or(d.a3)};
+  }
+  return s;
+}
+
+campaign::RemoteSettings parse_remote_settings(const json& body) {
+  require_object(body, "body");
+  only_keys(body, {"open", "budget"}, "body");
+  const auto open = opt_bool(body, "open", "body");
+  if (!open) throw bad_request("body.open: required boolean");
+  campaign::RemoteSettings s;
+  s.open = *open;
+  if (auto b = opt_int(body, "budget", 0, campaign::kMaxBudget, "body"))
+    s.budget = static_cast<int>(*b);
+  return s;
+}
+
+campaign::VoteRequest parse_vote(const json& body) {
+  require_object(body, "body");
+  only_keys(body, {"outcome", "vote_id"}, "body");
+  const std::string outcome = req_string(body, "outcome", 8, "body");
+  campaign::VoteRequest v;
+  if (outcome == "a")
+    v.outcome = campaign::VoteOutcome::a;
+  else if (outcome == "b")
+    v.outcome = campaign::VoteOutcome::b;
+  else if (outcome == "tie")
+    v.outcome = campaign::VoteOutcome::tie;
+  else
+    throw bad_request("body.outcome: must be \"a\", \"b\" or \"tie\", got \"" + outcome + "\"");
+  v.vote_id = req_string(body, "vote_id", 128, "body");
+  return v;
+}
+
+campaign::ExperimentReport parse_report(const json& body) {
+  require_object(body, "body");
+  only_keys(body, {"cost_terms", "cost", "metrics", "trajectory"}, "body");
+  campaign::ExperimentReport r;
+  if (auto it = body.find("cost_terms"); it != body.end() && !it->is_null()) {
+    require_object(*it, "body.cost_terms");
+    only_keys(*it, {"j1", "j2", "j3"}, "body.cost_terms");
+    r.cost_terms = hw::CostTerms{req_number(*it, "j1", "body.cost_terms"),
+                                 req_number(*it, "j2", "body.cost_terms"),
+                                 req_number(*it, "j3", "body.cost_terms")};
+  }
+  r.cost = opt_number(body, "cost", "body");
+  if (auto it = body.find("metrics"); it != body.end() && !it->is_null()) {
+    require_object(*it, "body.metrics");
+    if (it->size() > 64) throw bad_request("body.metrics: at most 64 entries");
+    for (auto m = it->begin(); m != it->end(); ++m) {
+      if (m.key().size() > 64) throw bad_request("body.metrics: key longer than 64");
+      if (!m->is_number() || !std::isfinite(m->get<double>()))
+        throw bad_request("body.metrics." + m.key() + ": must be a finite number");
+      r.metrics[m.key()] = m->get<double>();
+    }
+  }
+  if (auto it = body.find("trajectory"); it != body.end() && !it->is_null()) {
+    if (!it->is_array()) throw bad_request("body.trajectory: must be an array of samples");
+    std::vector<hw::TrajectorySample> t;
+    for (std::size_t i = 0; i < it->size(); ++i) {
+      const std::string where = "body.trajectory[" + std::to_string(i) + "]";
+      const json& s = (*it)[i];
+      require_object(s, where);
+      only_keys(s, {"t", "x", "y", "theta", "d", "ux", "uy"}, where);
+      auto num = [&](const char* k) { return opt_number(s, k, where).value_or(0.0); };
+      t.push_back(hw::TrajectorySample{num("t"), num("x"), num("y"), num("theta"), num("d"),
+                                       num("ux"), num("uy")});
+    }
+    r.trajectory = std::move(t);
+  }
+  return r;
+}
+
+campaign::ModelQuery parse_model_query(const httplib::Request& req) {
+  if (!req.has_param("vary")) throw bad_request("vary: required (one or two parameter names)");
+  campaign::ModelQuery q;
+  std::stringstream vs(req.get_param_value("vary"));
+  for (std::string name; std::getline(vs, name, ',');) q.vary.push_back(name);
+  q.n = int_param(req, "n", 41, 2, 400);
+  if (req.has_param("at")) {
+    std::vector<double> vals;
+    std::stringstream ss(req.get_param_value("at"));
+    for (std::string item; std::getline(ss, item, ',');) {
+      try {
+        std::size_t used = 0;
+        vals.push_back(std::stod(item, &used));
+        if (used != item.size() || !std::isfinite(vals.back())) throw std::invalid_argument(item);
+      } catch (const std::exception&) {
+        throw bad_request("at: '" + item + "' is not a finite number");
+      }
+    }
+    q.at = vals;
+  }
+  return q;
+}
+
+json parse_body(const httplib::Request& req, bool optional) {
+  if (req.body.empty()) {
+    if (optional) return json::object();
+    throw ApiError(400, "invalid_json", "request body: a JSON object is required");
+  }
+  json j;
+  try {
+    j = json::parse(req.body);
+  } catch (const json::parse_error& e) {
+    throw ApiError(400, "invalid_json", std::string("request body is not valid JSON: ") + e.what());
+  }
+  if (!j.is_object()) throw ApiError(400, "invalid_json", "request body: must be a JSON object");
+  return j;
+}
+
+void require_no_fields(const httplib::Request& req, const std::string& route) {
+  if (!parse_body(req, true).empty()) throw bad_request("body: " + route + " takes no fields");
+}
+
+int int_param(const httplib::Request& req, const char* key, int def, int lo, int hi) {
+  if (!req.has_param(key)) return def;
+  const std::string v = req.get_param_value(key);
+  try {
+    std::size_t used = 0;
+    const long x = std::stol(v, &used);
+    if (used != v.size() || x < lo || x > hi) throw std::out_of_range(v);
+    return static_cast<int>(x);
+  } catch (const std::exception&) {
+    throw bad_request(std::string(key) + ": must be an integer in [" + std::to_string(lo) + ", " +
+                      std::to_string(hi) + "], got '" + v + "'");
+  }
+}
+
+bool bool_param(const httplib::Request& req, const char* key, bool def) {
+  if (!req.has_param(key)) return def;
+  const std::string v = req.get_param_value(key);
+  if (v == "true" || v == "1") return true;
+  if (v == "false" || v == "0") return false;
+  throw bad_request(std::string(key) + ": must be true or false, got '" + v + "'");
+}
+
+}  // namespace prefpush::http

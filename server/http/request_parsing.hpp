@@ -1,0 +1,30 @@
+#pragma once
+// Request bodies and query strings into the campaign service's typed requests. The readers are
+// strict: the wrong type, a missing required field or an unknown key is a 400 naming the field.
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "campaign/requests.hpp"
+
+namespace httplib {
+struct Request;
+}
+
+namespace prefpush::http {
+
+campaign::ExpertSpec parse_expert_spec(const nlohmann::json& body);
+campaign::CampaignSpec parse_campaign_spec(const nlohmann::json& body);
+campaign::RemoteSettings parse_remote_settings(const nlohmann::json& body);
+campaign::VoteRequest parse_vote(const nlohmann::json& body);
+campaign::ExperimentReport parse_report(const nlohmann::json& body);
+campaign::ModelQuery parse_model_query(const httplib::Request& req);
+
+// The body as a JSON object; an empty body is {} when `optional`, else a 400.
+nlohmann::json parse_body(const httplib::Request& req, bool optional);
+// A route that takes no body: an empty body or {} (anything else is a 400).
+void require_no_fields(const httplib::Request& req, const std::string& route);
+int int_param(const httplib::Request& req, const char* key, int def, int lo, int hi);
+bool bool_param(const httplib::Request& req, const char* key, bool def);
+
+}  // namespace prefpush::http

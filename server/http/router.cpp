@@ -1,0 +1,142 @@
+// Eigen (through the campaign headers) before httplib.h: see request_parsing.cpp.
+#include "http/router.hpp"
+
+#include <httplib.h>
+
+#include <iostream>
+
+#include "campaign/errors.hpp"
+#include "http/errors.hpp"
+
+namespace prefpush::http {
+namespace {
+
+using nlohmann::json;
+
+// "/api/v1/duels/{id}/vote" -> "/api/v1/duels/(\d+)/vote" (regex specials escaped).
+std::string to_regex(const std::string& tmpl) {
+  std::string out;
+  for (std::size_t i = 0; i < tmpl.size(); ++i) {
+    if (tmpl.compare(i, 4, "{id}") == 0) {
+      out += "(\\d{1,18})";
+      i += 3;
+      continue;
+    }
+    const char ch = tmpl[i];
+    if (std::string(".^$|()[]*+?\\{}").find(ch) != std::string::npos) out += '\\';
+    out += ch;
+  }
+  return out;
+}
+
+int status_of(campaign::ErrorKind k) {
+  switch (k) {
+    case campaign::ErrorKind::invalid:
+      return 400;
+    case campaign::ErrorKind::forbidden:
+      return 403;
+    case campaign::ErrorKind::not_found:
+      return 404;
+    case campaign::ErrorKind::conflict:
+      return 409;
+  }
+  return 500;
+}
+
+bool allowed(Access access, const std::string& role) {
+  switch (access) {
+    case Access::public_route:
+    case Access::any_expert:
+      return true;
+    case Access::staff:
+      return role == "admin" || role == "expert";
+    case Access::admin:
+      return role == "admin";
+  }
+  return false;
+}
+
+}  // namespace
+
+void send_json(httplib::Response& res, int status, const json& body) {
+  res.status = status;
+  res.set_content(body.dump(), "application/json");
+}
+
+void send_error(httplib::Response& res, int status, const std::string& code,
+                const std::string& message) {
+  send_json(res, status, json{{"error", {{"code", code}, {"message", message}}}});
+}
+
+std::string code_for_status(int status) {
+  switch (status) {
+    case 400:
+      return "invalid_argument";
+    case 401:
+      return "unauthenticated";
+    case 403:
+      return "permission_denied";
+    case 404:
+      return "not_found";
+    case 405:
+      return "method_not_allowed";
+    case 409:
+      return "conflict";
+    case 413:
+      return "payload_too_large";
+    case 414:
+      return "uri_too_long";
+    default:
+      return status >= 500 ? "internal" : "error";
+  }
+}
+
+void Router::add(const std::string& method, const std::string& tmpl, Access access, Handler h) {
+  routes_.push_back(RouteInfo{method, tmpl});
+  campaign::Experts* experts = &experts_;
+  auto wrapped = [experts, access, h, tmpl](const httplib::Request& req, httplib::Response& res) {
+    try {
+      Call call{req, res, {}, {}};
+      for (std::size_t i = 1; i < req.matches.size(); ++i) {
+        try {
+          call.ids.push_back(std::stoll(req.matches[i].str()));
+        } catch (const std::exception&) {
+          throw not_found("no such resource");
+        }
+      }
+      if (access != Access::public_route) {
+        std::string token;
+        const std::string hdr = req.get_header_value("Authorization");
+        if (hdr.rfind("Bearer ", 0) == 0) token = hdr.substr(7);
+        // EventSource cannot set headers: the event stream also takes ?access_token=.
+        if (token.empty() && tmpl.size() > 7 && tmpl.substr(tmpl.size() - 7) == "/events")
+          token = req.get_param_value("access_token");
+        if (token.empty()) throw unauthorized("missing bearer token (Authorization: Bearer ...)");
+        auto e = experts->authenticate(token);
+        if (!e) throw unauthorized("invalid or revoked token");
+        if (!allowed(access, e->role))
+          throw forbidden("role '" + e->role + "' may not call " + req.method + " " + tmpl);
+        call.caller = *e;
+      }
+      h(call);
+    } catch (const ApiError& e) {
+      send_error(res, e.status(), e.code(), e.what());
+    } catch (const campaign::DomainError& e) {
+      const int status = status_of(e.kind());
+      send_error(res, status, code_for_status(status), e.what());
+    } catch (const std::invalid_argument& e) {
+      send_error(res, 400, "invalid_argument", e.what());
+    } catch (const json::exception& e) {
+      send_error(res, 400, "invalid_argument", e.what());
+    } catch (const std::exception& e) {
+      std::cerr << "prefpush serve: " << req.method << " " << req.path << ": " << e.what() << "\n";
+      send_error(res, 500, "internal", e.what());
+    }
+  };
+  const std::string re = to_regex(tmpl);
+  if (method == "GET") server_.Get(re, wrapped);
+  if (method == "POST") server_.Post(re, wrapped);
+  if (method == "DELETE") server_.Delete(re, wrapped);
+}
+
+}  // namespace prefpush::http

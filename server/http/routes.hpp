@@ -1,0 +1,16 @@
+#pragma once
+// The REST API v1: the route table (routes.cpp) over the campaign services.
+#include "backends/registry.hpp"
+#include "campaign/services.hpp"
+#include "http/router.hpp"
+
+namespace prefpush::http {
+
+struct ApiInfo {
+  bool tls = false;
+};
+
+void install_routes(Router& router, campaign::Services& services,
+                    const backends::Registry& backends, ApiInfo info);
+
+}  // namespace prefpush::http
