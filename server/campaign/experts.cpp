@@ -86,9 +86,9 @@ std::vector<store::TokenRow> Experts::tokens(const store::ExpertRow& caller,
 store::TokenRow Experts::revoke(const store::ExpertRow& caller, std::int64_t token_id) {
   store::TokenRow t = ctx_.store.write([&](store::Repo& r) {
     auto t = r.token(token_id);
-    // Another expert's token id is answered like a missing one: ids are not an oracle.
-    if (!t || (caller.role != "admin" && t->expert_id != caller.id))
-      throw not_found("token " + std::to_string(token_id) + " does not exist");
+    if (!t) throw not_found("token " + std::to_string(token_id) + " does not exist");
+    if (caller.role != "admin" && t->expert_id != caller.id)
+      throw forbidden("token " + std::to_string(token_id) + " belongs to another expert");
     r.revoke_token(token_id);
     cache_.erase(t->sha256);
     return *r.token(token_id);

@@ -11,8 +11,8 @@ namespace prefpush::campaign {
 namespace {
 
 nlohmann::json vote_event(const store::VoteRow& v) {
-  nlohmann::json o{{"id", v.id},       {"duel_id", v.duel_id}, {"expert_id", v.expert_id},
-                   {"kind", v.kind},   {"active", v.active},   {"expert", v.expert_name}};
+  nlohmann::json o{{"id", v.id},     {"duel_id", v.duel_id}, {"expert_id", v.expert_id},
+                   {"kind", v.kind}, {"active", v.active},   {"expert", v.expert_name}};
   if (v.outcome) o["outcome"] = *v.outcome;
   return o;
 }
@@ -91,9 +91,9 @@ store::VoteRow Votes::mark(const store::ExpertRow& caller, std::int64_t vote_id,
   bool changed = false;
   const store::VoteRow out = ctx_.store.write([&](store::Repo& r) {
     auto v = r.vote(vote_id);
-    // Another expert's vote id is answered like a missing one unless the caller is an admin.
-    if (!v || (v->expert_id != caller.id && caller.role != "admin"))
-      throw not_found("vote " + std::to_string(vote_id) + " does not exist");
+    if (!v) throw not_found("vote " + std::to_string(vote_id) + " does not exist");
+    if (v->expert_id != caller.id && caller.role != "admin")
+      throw forbidden("vote " + std::to_string(vote_id) + " belongs to another expert");
     if (v->kind != "vote")
       throw invalid("vote " + std::to_string(vote_id) + " is an " + v->kind +
                     " record, not a vote");

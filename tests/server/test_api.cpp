@@ -53,12 +53,16 @@ class Api : public ::testing::Test {
     EXPECT_EQ(r.status, 201) << r.text;
     return r.body["id"];
   }
-  json next(std::int64_t campaign, const std::string& token, bool traj = false) {
+  // The caller's next duel. Backend none: votes wait for both reports, so the pending sides are
+  // reported here (cost = sum of squares) unless `report` is false.
+  json next(std::int64_t campaign, const std::string& token, bool traj = false,
+            bool report = true) {
     auto r = c.call("POST",
                     "/api/v1/campaigns/" + std::to_string(campaign) + "/duels:next?wait=30" +
                         (traj ? "" : "&trajectories=false"),
                     token, "");
     EXPECT_TRUE(r.status == 200 || r.status == 202) << r.text;
+    if (report && r.body["status"] == "ready") test::report_pending(c, srv.admin, r.body["duel"]);
     return r.body;
   }
   Reply vote(std::int64_t duel, const std::string& token, const std::string& outcome,
@@ -425,7 +429,7 @@ TEST_F(Api, WinnerStaysMethodReusesTheStoredPushOfItsIncumbent) {
 
 TEST_F(Api, ClientReportsCostsForBackendNone) {
   const auto id = make_campaign(none_campaign());
-  auto duel = next(id, srv.admin)["duel"];
+  auto duel = next(id, srv.admin, false, false)["duel"];
   const auto eid = duel["a"]["id"].get<std::int64_t>();
   EXPECT_EQ(duel["a"]["status"], "pending");
   const std::string p = "/api/v1/experiments/" + std::to_string(eid) + ":report";
@@ -456,7 +460,7 @@ TEST_F(Api, ClientReportsCostsForBackendNone) {
 TEST_F(Api, ExternalRunnerClaimsAPendingExperimentOnce) {
   const auto bob = make_expert("runner-2");
   const auto id = make_campaign(none_campaign());
-  auto duel = next(id, srv.admin)["duel"];
+  auto duel = next(id, srv.admin, false, false)["duel"];
   const std::string e =
       "/api/v1/experiments/" + std::to_string(duel["a"]["id"].get<std::int64_t>());
   auto r = c.post(e + ":claim", srv.admin, json::object());
@@ -617,6 +621,7 @@ std::vector<std::string> run_votes(test::TestServer& s, std::int64_t id, int vot
                "/api/v1/campaigns/" + std::to_string(id) + "/duels:next?wait=30&trajectories=false",
                s.admin, "");
     EXPECT_EQ(n.body["status"], "ready") << n.text;
+    test::report_pending(c, s.admin, n.body["duel"]);
     const auto& d = n.body["duel"];
     seen.push_back(d["a"]["x"].dump() + d["b"]["x"].dump());
     const int k = offset + i;

@@ -43,6 +43,7 @@ TEST(Concurrency, TwentyClientsVotingAtOnceLoseNoVote) {
           failures.push_back("next: " + n.text);
           return;
         }
+        test::report_pending(c, tokens[static_cast<std::size_t>(i)], n.body["duel"]);
         const auto duel = n.body["duel"]["id"].get<int>();
         auto v = c.post("/api/v1/duels/" + std::to_string(duel) + "/vote",
                         tokens[static_cast<std::size_t>(i)],
@@ -89,6 +90,7 @@ TEST(Concurrency, CampaignsProceedInParallel) {
             "/api/v1/campaigns/" + std::to_string(id) + "/duels:next?wait=60&trajectories=false",
             srv.admin, "");
         if (n.body.value("status", "") != "ready") return;
+        test::report_pending(cl, srv.admin, n.body["duel"]);
         auto v = cl.post(
             "/api/v1/duels/" + std::to_string(n.body["duel"]["id"].get<int>()) + "/vote", srv.admin,
             {{"outcome", "a"}, {"vote_id", std::to_string(c) + "x" + std::to_string(k)}});

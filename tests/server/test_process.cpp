@@ -155,6 +155,7 @@ TEST(Process, AcknowledgedVotesSurviveSigkill) {
                           "/duels:next?wait=30&trajectories=false",
                       kAdmin, "");
       ASSERT_EQ(n.body["status"], "ready") << n.text;
+      test::report_pending(c, kAdmin, n.body["duel"]);
       auto v =
           c.post("/api/v1/duels/" + std::to_string(n.body["duel"]["id"].get<int>()) + "/vote",
                  kAdmin, {{"outcome", i % 2 ? "a" : "b"}, {"vote_id", "k" + std::to_string(i)}});

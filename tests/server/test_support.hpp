@@ -103,6 +103,24 @@ class Client {
   httplib::Client cli_;
 };
 
+// Backend none: a vote waits for both reports. Reports the pending sides of `duel` (cost = sum of
+// squares of x) and puts the reported experiments into it.
+inline void report_pending(Client& c, const std::string& token, json& duel) {
+  for (const char* side : {"a", "b"}) {
+    json& e = duel[side];
+    if (e["status"] != "pending") continue;
+    double cost = 0;
+    for (const auto& v : e["x"]) cost += v.get<double>() * v.get<double>();
+    const std::string path = "/api/v1/experiments/" + std::to_string(e["id"].get<std::int64_t>());
+    auto rep = c.post(path + ":report", token, {{"cost", cost}});
+    // 409: another client reported this shared push meanwhile (reports are final).
+    if (rep.status == 409) rep = c.get(path + "?trajectory=false", token);
+    EXPECT_EQ(rep.status, 200) << rep.text;
+    EXPECT_EQ(rep.body["status"], "reported") << rep.text;
+    e = rep.body;
+  }
+}
+
 // Every row of every table, as text: "the database is unchanged" means this is equal.
 inline std::string db_snapshot(const std::string& path) {
   sqlite3* db = nullptr;
