@@ -11,3 +11,4 @@ target_compile_definitions(test_server_process PRIVATE
 add_dependencies(test_server_process prefpush)
 prefpush_test(test_server_concurrency LABEL slow SOURCES test_concurrency.cpp LIBS prefpush_server)
 prefpush_test(test_server_group_commit LABEL unit SOURCES test_group_commit.cpp LIBS prefpush_server)
+prefpush_test(test_server_lifecycle LABEL unit SOURCES test_lifecycle.cpp LIBS prefpush_server)

@@ -178,4 +178,61 @@ struct TestServer {
   void idle() { server->services().wait_idle(); }
 };
 
+inline void expect_error(const Reply& r, int status, const std::string& code = "") {
+  EXPECT_EQ(r.status, status) << r.text;
+  ASSERT_TRUE(r.body.is_object()) << r.text;
+  ASSERT_TRUE(r.body.contains("error")) << r.text;
+  EXPECT_TRUE(r.body["error"]["code"].is_string());
+  EXPECT_TRUE(r.body["error"]["message"].is_string());
+  if (!code.empty()) {
+    EXPECT_EQ(r.body["error"]["code"], code) << r.text;
+  }
+}
+
+inline json none_campaign(int budget = 4, int init = 2, std::uint64_t seed = 7) {
+  return json{{"name", "quadratic"},
+              {"backend", "none"},
+              {"method", "random"},
+              {"space", json::array({{{"name", "x"}, {"low", -1.0}, {"high", 1.0}, {"unit", "m"}},
+                                     {{"name", "y"}, {"low", 0.0}, {"high", 2.0}}})},
+              {"init_duels", init},
+              {"budget", budget},
+              {"seed", seed}};
+}
+
+// The REST API over a fresh in-process server, with shortcuts for the common calls.
+class ApiFixture : public ::testing::Test {
+ protected:
+  TestServer srv;
+  Client c = srv.client();
+
+  std::string make_expert(const std::string& name, const std::string& role = "expert") {
+    auto r = c.post("/api/v1/experts", srv.admin, {{"name", name}, {"role", role}});
+    EXPECT_EQ(r.status, 201) << r.text;
+    return r.body["token"];
+  }
+  std::int64_t make_campaign(const json& body, const std::string& token = "") {
+    auto r = c.post("/api/v1/campaigns", token.empty() ? srv.admin : token, body);
+    EXPECT_EQ(r.status, 201) << r.text;
+    return r.body["id"];
+  }
+  // The caller's next duel. Backend none: votes wait for both reports, so the pending sides are
+  // reported here (cost = sum of squares) unless `report` is false.
+  json next(std::int64_t campaign, const std::string& token, bool traj = false,
+            bool report = true) {
+    auto r = c.call("POST",
+                    "/api/v1/campaigns/" + std::to_string(campaign) + "/duels:next?wait=30" +
+                        (traj ? "" : "&trajectories=false"),
+                    token, "");
+    EXPECT_TRUE(r.status == 200 || r.status == 202) << r.text;
+    if (report && r.body["status"] == "ready") report_pending(c, srv.admin, r.body["duel"]);
+    return r.body;
+  }
+  Reply vote(std::int64_t duel, const std::string& token, const std::string& outcome,
+             const std::string& vote_id) {
+    return c.post("/api/v1/duels/" + std::to_string(duel) + "/vote", token,
+                  {{"outcome", outcome}, {"vote_id", vote_id}});
+  }
+};
+
 }  // namespace prefpush::test
