@@ -1,5 +1,7 @@
 #include "campaign/context.hpp"
 
+#include <algorithm>
+
 namespace prefpush::campaign {
 
 void Demand::want_live(std::int64_t c, std::int64_t e) {
@@ -16,13 +18,15 @@ std::size_t Demand::live_waiting(std::int64_t c) {
 }
 void Demand::want_pool(std::int64_t c, std::int64_t e) {
   std::lock_guard lk(mutex_);
-  pool_[c].insert(e);
+  auto& q = pool_[c];
+  if (std::find(q.begin(), q.end(), e) == q.end()) q.push_back(e);
 }
 void Demand::drop_pool(std::int64_t c, std::int64_t e) {
   std::lock_guard lk(mutex_);
-  pool_[c].erase(e);
+  auto& q = pool_[c];
+  q.erase(std::remove(q.begin(), q.end(), e), q.end());
 }
-std::set<std::int64_t> Demand::pool_waiting(std::int64_t c) {
+std::vector<std::int64_t> Demand::pool_waiting(std::int64_t c) {
   std::lock_guard lk(mutex_);
   return pool_[c];
 }

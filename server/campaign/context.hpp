@@ -8,6 +8,7 @@
 #include <optional>
 #include <set>
 #include <string>
+#include <vector>
 
 #include "backends/registry.hpp"
 #include "campaign/events.hpp"
@@ -24,7 +25,8 @@ class Demand {
   std::size_t live_waiting(std::int64_t campaign);
   void want_pool(std::int64_t campaign, std::int64_t expert);
   void drop_pool(std::int64_t campaign, std::int64_t expert);
-  std::set<std::int64_t> pool_waiting(std::int64_t campaign);
+  // Remote experts waiting for a pool duel, first come first served.
+  std::vector<std::int64_t> pool_waiting(std::int64_t campaign);
   void set_busy(std::int64_t campaign, bool busy);
   bool busy(std::int64_t campaign);
   void set_error(std::int64_t campaign, std::optional<std::string> error);
@@ -32,7 +34,8 @@ class Demand {
 
  private:
   std::mutex mutex_;
-  std::map<std::int64_t, std::set<std::int64_t>> live_, pool_;
+  std::map<std::int64_t, std::set<std::int64_t>> live_;
+  std::map<std::int64_t, std::vector<std::int64_t>> pool_;  // in order of arrival
   std::set<std::int64_t> busy_;
   std::map<std::int64_t, std::string> errors_;
 };

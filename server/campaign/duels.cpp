@@ -1,5 +1,6 @@
 #include "campaign/duels.hpp"
 
+#include <algorithm>
 #include <chrono>
 
 #include "campaign/access.hpp"
@@ -10,66 +11,132 @@ namespace prefpush::campaign {
 
 DuelDetail duel_detail(store::Repo& r, const store::DuelRow& d, const engine::Space& space,
                        std::optional<std::int64_t> viewer) {
-  DuelDetail out{d, space, *r.experiment(d.a_experiment_id), *r.experiment(d.b_experiment_id),
-                 {}, viewer, std::nullopt, std::nullopt};
+  DuelDetail out{d,
+                 space,
+                 *r.experiment(d.a_experiment_id),
+                 *r.experiment(d.b_experiment_id),
+                 {},
+                 viewer,
+                 std::nullopt,
+                 std::nullopt};
   for (const auto& v : r.votes_of_duel(d.id))
     if (v.kind == "vote" && v.active) out.votes.push_back(v);
   return out;
 }
 
-NextDuel Duels::next(const store::ExpertRow& caller, std::int64_t campaign_id) {
-  bool trigger = false;
-  const NextDuel out = ctx_.store.write([&](store::Repo& r) -> NextDuel {
-    auto c = r.campaign(campaign_id);
-    if (!c) throw not_found("campaign " + std::to_string(campaign_id) + " does not exist");
-    check_visible(caller, *c);
-    if (c->status == "paused" || c->status == "closed") return NextDuel{c->status, std::nullopt};
-    const std::int64_t me = caller.id;
-    if (auto d = r.open_assignment(campaign_id, me)) return NextDuel{"ready", d};
-    if (is_remote(caller)) {
-      // Recorded duels first, so that experts can be compared on the same pairs.
-      if (auto d = r.method_duel_not_given_to(campaign_id, me)) {
-        r.insert_assignment(*d, me);
-        return NextDuel{"ready", d};
-      }
-      if (r.count_pool_duels(campaign_id, me) >= c->remote_budget ||
-          r.counts(campaign_id).experiments < 2)
-        return NextDuel{"completed", std::nullopt};
-      ctx_.demand.want_pool(campaign_id, me);
-      trigger = true;
-      return NextDuel{"preparing", std::nullopt};
+namespace {
+
+// What duels:next answers, and what it must write or ask the worker for to give that answer.
+struct Decision {
+  NextDuel answer;
+  std::optional<std::int64_t> assign;  // hand this duel to the caller
+  bool live = false;                   // ... as its primary expert (a live method duel)
+  bool want_pool = false, want_live = false;
+};
+
+Decision answer(const std::string& status, std::optional<std::int64_t> duel = std::nullopt) {
+  Decision d;
+  d.answer = NextDuel{status, duel};
+  return d;
+}
+
+Decision decide(store::Repo& r, const store::ExpertRow& caller, std::int64_t campaign_id) {
+  auto c = r.campaign(campaign_id);
+  if (!c) throw not_found("campaign " + std::to_string(campaign_id) + " does not exist");
+  check_visible(caller, *c);
+  if (c->status == "paused" || c->status == "closed") return answer(c->status);
+  const std::int64_t me = caller.id;
+  if (auto d = r.open_assignment(campaign_id, me)) {
+    // A remote expert holding a pool duel gets the one after it prepared meanwhile.
+    const bool ahead = is_remote(caller) && r.count_open_pool_duels(campaign_id, me) < 2 &&
+                       r.count_pool_duels(campaign_id, me) < c->remote_budget;
+    Decision out = answer("ready", d);
+    out.want_pool = ahead;
+    return out;
+  }
+  if (is_remote(caller)) {
+    // Recorded duels first, so that experts can be compared on the same pairs.
+    if (auto d = r.method_duel_not_given_to(campaign_id, me)) {
+      Decision out = answer("ready", d);
+      out.assign = d;
+      return out;
     }
-    if (auto d = r.unassigned_method_duel(campaign_id)) {
-      r.set_assigned_expert(*d, me);
-      r.insert_assignment(*d, me);
-      ctx_.demand.got_live(campaign_id, me);
-      trigger = ctx_.demand.live_waiting(campaign_id) > 0;  // prepare the others' duels
-      return NextDuel{"ready", d};
-    }
-    if (r.count_duels(campaign_id, "method") >= c->budget) {
-      if (r.count_open_method_duels(campaign_id) == 0) return NextDuel{"completed", std::nullopt};
-      return NextDuel{"waiting", std::nullopt};  // the rest of the budget is with other experts
-    }
-    ctx_.demand.want_live(campaign_id, me);
-    trigger = true;
-    return NextDuel{"preparing", std::nullopt};
-  });
-  if (trigger) ctx_.trigger(campaign_id);
+    if (r.count_pool_duels(campaign_id, me) >= c->remote_budget ||
+        r.counts(campaign_id).experiments < 2)
+      return answer("completed");
+    Decision out = answer("preparing");
+    out.want_pool = true;
+    return out;
+  }
+  if (auto d = r.unassigned_method_duel(campaign_id)) {
+    Decision out = answer("ready", d);
+    out.assign = d;
+    out.live = true;
+    return out;
+  }
+  if (r.count_duels(campaign_id, "method") >= c->budget) {
+    if (r.count_open_method_duels(campaign_id) == 0) return answer("completed");
+    return answer("waiting");  // the rest of the budget is with other experts
+  }
+  Decision out = answer("preparing");
+  out.want_live = true;
   return out;
+}
+
+}  // namespace
+
+NextDuel Duels::next(const store::ExpertRow& caller, std::int64_t campaign_id) {
+  // Decided on the read connection; only handing out a duel writes (decided again in the write
+  // transaction, so two experts never take the same live duel).
+  Decision d = ctx_.store.read([&](store::Repo& r) { return decide(r, caller, campaign_id); });
+  if (d.assign) {
+    d = ctx_.store.write([&](store::Repo& r) {
+      Decision again = decide(r, caller, campaign_id);
+      if (again.assign) {
+        if (again.live) r.set_assigned_expert(*again.assign, caller.id);
+        r.insert_assignment(*again.assign, caller.id);
+      }
+      return again;
+    });
+  }
+  bool trigger = false;
+  if (d.want_pool) {
+    ctx_.demand.want_pool(campaign_id, caller.id);
+    trigger = true;
+  }
+  if (d.want_live) {
+    ctx_.demand.want_live(campaign_id, caller.id);
+    trigger = true;
+  }
+  if (d.live && d.assign) {
+    ctx_.demand.got_live(campaign_id, caller.id);
+    trigger = trigger || ctx_.demand.live_waiting(campaign_id) > 0;  // prepare the others' duels
+  }
+  if (trigger) ctx_.trigger(campaign_id);
+  return d.answer;
 }
 
 NextDuel Duels::next_wait(const store::ExpertRow& caller, std::int64_t campaign_id, int wait_ms) {
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(wait_ms);
-  while (true) {
-    const std::uint64_t seen = ctx_.events.last_id();
-    NextDuel n = next(caller, campaign_id);
-    if (n.status != "preparing" && n.status != "waiting") return n;
+  std::uint64_t seen = ctx_.events.last_id();
+  NextDuel n = next(caller, campaign_id);
+  while (n.status == "preparing" || n.status == "waiting") {
     const auto now = std::chrono::steady_clock::now();
     if (now >= deadline || ctx_.events.is_shut_down()) return n;
-    // Any event of the campaign (duel ready, vote, error) may change the answer: look again.
-    ctx_.events.wait(campaign_id, seen,
-                     std::chrono::duration_cast<std::chrono::milliseconds>(deadline - now));
+    const auto events = ctx_.events.wait(
+        campaign_id, seen, std::chrono::duration_cast<std::chrono::milliseconds>(deadline - now));
+    // Look again only on an event that may change this expert's answer: fifty remote experts
+    // waiting on one campaign must not all re-read the store for each other's pool duels.
+    bool relevant = false;
+    for (const auto& e : events) {
+      seen = std::max(seen, e.id);
+      const bool mine = e.expert == caller.id;
+      relevant = relevant || mine || e.type == "error" || e.type == "campaign-status" ||
+                 (!is_remote(caller) && e.expert == 0);
+    }
+    if (relevant) n = next(caller, campaign_id);
   }
+  return n;
 }
 
 DuelDetail Duels::get(const store::ExpertRow& caller, std::int64_t duel_id, bool trajectories) {

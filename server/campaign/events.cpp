@@ -2,11 +2,12 @@
 
 namespace prefpush::campaign {
 
-void EventHub::publish(std::int64_t campaign, const std::string& type, const nlohmann::json& data) {
+void EventHub::publish(std::int64_t campaign, const std::string& type, const nlohmann::json& data,
+                       std::int64_t expert) {
   {
     std::lock_guard lk(mutex_);
     auto& q = events_[campaign];
-    q.push_back(Event{next_id_++, type, data.dump()});
+    q.push_back(Event{next_id_++, type, data.dump(), expert});
     while (q.size() > ring_) q.pop_front();
   }
   cv_.notify_all();

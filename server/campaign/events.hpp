@@ -19,12 +19,14 @@ struct Event {
   std::uint64_t id = 0;
   std::string type;  // duel-ready | vote-recorded | vote-undone | vote-restored | progress | error
   std::string data;  // JSON text
+  std::int64_t expert = 0;  // the one expert the event concerns (a pool duel); 0: everyone
 };
 
 class EventHub {
  public:
   explicit EventHub(std::size_t ring = 256) : ring_(ring) {}
-  void publish(std::int64_t campaign, const std::string& type, const nlohmann::json& data);
+  void publish(std::int64_t campaign, const std::string& type, const nlohmann::json& data,
+               std::int64_t expert = 0);
   // Events of the campaign with id > after; waits up to `timeout` when there are none. Returns
   // empty on timeout or shutdown.
   std::vector<Event> wait(std::int64_t campaign, std::uint64_t after,

@@ -36,7 +36,7 @@ struct NewExperiment {
 struct Proposer::Plan {
   enum class Kind { none, live, pool, final_recommendation } kind = Kind::none;
   CampaignData campaign;
-  std::int64_t expert_id = 0;  // pool
+  std::vector<std::int64_t> experts;  // pool: the remote experts to serve, in order
 };
 
 bool Proposer::plan(std::int64_t campaign_id, Plan& p) {
@@ -58,7 +58,9 @@ bool Proposer::plan(std::int64_t campaign_id, Plan& p) {
       }
     }
     for (std::int64_t e : pool_waiting) {
-      const bool done = !row->remote_open || r.open_assignment(campaign_id, e) ||
+      // One pool duel ahead of the one the expert is looking at: the next appears at once after
+      // the vote (it is chosen from the votes before the current one).
+      const bool done = !row->remote_open || r.count_open_pool_duels(campaign_id, e) >= 2 ||
                         r.count_pool_duels(campaign_id, e) >= row->remote_budget ||
                         r.method_duel_not_given_to(campaign_id, e);
       if (done) {
@@ -66,9 +68,9 @@ bool Proposer::plan(std::int64_t campaign_id, Plan& p) {
         continue;
       }
       p.kind = Plan::Kind::pool;
-      p.expert_id = e;
-      return true;
+      p.experts.push_back(e);
     }
+    if (p.kind == Plan::Kind::pool) return true;
     if (method_duels >= row->budget && r.count_open_method_duels(campaign_id) == 0) {
       p.kind = Plan::Kind::final_recommendation;
       return true;
@@ -158,10 +160,10 @@ void Proposer::propose_live(const Plan& plan) {
     n.row.campaign_id = id;
     n.row.params_json = point_json(x);
     n.row.backend = c.row.backend;
-    n.row.seed = static_cast<std::int64_t>(
-        derive_seed(static_cast<std::uint64_t>(c.row.seed),
-                    0x5eed0000ULL + known.size() + fresh.size()) >>
-        11);
+    n.row.seed =
+        static_cast<std::int64_t>(derive_seed(static_cast<std::uint64_t>(c.row.seed),
+                                              0x5eed0000ULL + known.size() + fresh.size()) >>
+                                  11);
     if (!backend->runs_pushes()) {
       n.row.status = "pending";
     } else {
@@ -171,8 +173,8 @@ void Proposer::propose_live(const Plan& plan) {
                                {"message", "running push " + std::to_string(fresh.size() + 1) +
                                                " on " + c.row.backend},
                                {"params", named(c.space, x)}});
-      const backends::PushResult res = backend->run(
-          x, static_cast<std::uint64_t>(n.row.seed), c.weights.value_or(hw::CostWeights{}));
+      const backends::PushResult res = backend->run(x, static_cast<std::uint64_t>(n.row.seed),
+                                                    c.weights.value_or(hw::CostWeights{}));
       n.row.status = res.status;
       n.row.steps = res.steps;
       if (res.terms) {
@@ -225,26 +227,26 @@ void Proposer::propose_live(const Plan& plan) {
                            {"experiments_new", static_cast<int>(fresh.size())}});
 }
 
+// Pool duels for every waiting remote expert, committed together: one fsync serves them all
+// when many experts vote on one campaign at once.
 void Proposer::propose_pool(const Plan& plan) {
   const std::int64_t id = plan.campaign.row.id;
-  const std::int64_t expert = plan.expert_id;
-  std::vector<engine::Comparison> comps;
-  std::vector<store::ExperimentRow> exps;
-  std::optional<std::string> saved;
-  ctx_.store.read([&](store::Repo& r) {
-    comps = to_comparisons(r.expert_comparisons(id, expert));
-    exps = r.experiments(id);
-    saved = r.expert_model(id, expert);
-  });
   const CampaignData& c = plan.campaign;
-  engine::OptimizerState state;
-  if (saved) {
-    state = engine::state_from_json(json::parse(*saved));
-  } else {
-    state = engine::Optimizer(c.space, c.row.method, c.options, pool_seed(c.row.seed, expert))
-                .state();
-  }
-  state.comparisons = std::move(comps);
+  struct Made {
+    std::int64_t expert = 0, a = 0, b = 0, duel_id = 0;
+    std::string state;
+  };
+  std::vector<Made> made;
+  std::vector<store::ExperimentRow> exps;
+  std::map<std::int64_t, std::vector<engine::Comparison>> comps;
+  std::map<std::int64_t, std::optional<std::string>> saved;
+  ctx_.store.read([&](store::Repo& r) {
+    exps = r.experiments(id);
+    for (auto e : plan.experts) {
+      comps[e] = to_comparisons(r.expert_comparisons(id, e));
+      saved[e] = r.expert_model(id, e);
+    }
+  });
   // The pool: every distinct stored push of the campaign that has a result.
   std::vector<Eigen::VectorXd> pool;
   std::vector<std::int64_t> pool_ids;
@@ -256,33 +258,48 @@ void Proposer::propose_pool(const Plan& plan) {
     pool_ids.push_back(e.id);
   }
   if (pool.size() < 2) throw std::runtime_error("the campaign has fewer than two stored pushes");
-  ctx_.events.publish(id, "progress",
-                      json{{"stage", "fit"},
-                           {"expert_id", expert},
-                           {"message", "choosing a pair among the stored pushes"}});
-  engine::Optimizer opt(std::move(state));
-  const engine::Duel duel = opt.next_duel(pool);
-  const auto ia = find_stored(c.space, pool, duel.a), ib = find_stored(c.space, pool, duel.b);
-  if (!ia || !ib) throw std::runtime_error("pool proposal is not a stored experiment");
-  std::int64_t duel_id = 0;
-  ctx_.store.write([&](store::Repo& r) {
-    store::DuelRow d;
-    d.campaign_id = id;
-    d.seq = r.max_seq(id) + 1;
-    d.source = "pool";
-    d.pool_expert_id = expert;
-    d.a_experiment_id = pool_ids[*ia];
-    d.b_experiment_id = pool_ids[*ib];
-    d.a_reused = true;
-    d.b_reused = true;
-    d.assigned_expert_id = expert;
-    duel_id = r.insert_duel(d);
-    r.insert_assignment(duel_id, expert);
-    r.put_expert_model(id, expert, state_to_store(opt.state()));
+  for (auto expert : plan.experts) {
+    ctx_.events.publish(id, "progress",
+                        json{{"stage", "fit"},
+                             {"expert_id", expert},
+                             {"message", "choosing a pair among the stored pushes"}},
+                        expert);
+    engine::OptimizerState state =
+        saved[expert]
+            ? engine::state_from_json(json::parse(*saved[expert]))
+            : engine::Optimizer(c.space, c.row.method, c.options, pool_seed(c.row.seed, expert))
+                  .state();
+    state.comparisons = std::move(comps[expert]);
+    engine::Optimizer opt(std::move(state));
+    const engine::Duel duel = opt.next_duel(pool);
+    const auto ia = find_stored(c.space, pool, duel.a), ib = find_stored(c.space, pool, duel.b);
+    if (!ia || !ib) throw std::runtime_error("pool proposal is not a stored experiment");
+    made.push_back(Made{expert, pool_ids[*ia], pool_ids[*ib], 0, state_to_store(opt.state())});
+  }
+  // In the group commit of the votes that asked for them: their fsync serves these duels too.
+  ctx_.store.write_grouped([&](store::Repo& r) {
+    for (auto& m : made) {
+      store::DuelRow d;
+      d.campaign_id = id;
+      d.seq = r.max_seq(id) + 1;
+      d.source = "pool";
+      d.pool_expert_id = m.expert;
+      d.a_experiment_id = m.a;
+      d.b_experiment_id = m.b;
+      d.a_reused = true;
+      d.b_reused = true;
+      d.assigned_expert_id = m.expert;
+      m.duel_id = r.insert_duel(d);
+      r.insert_assignment(m.duel_id, m.expert);
+      r.put_expert_model(id, m.expert, m.state);
+    }
   });
-  ctx_.demand.drop_pool(id, expert);
-  ctx_.events.publish(id, "duel-ready",
-                      json{{"duel_id", duel_id}, {"source", "pool"}, {"expert_id", expert}});
+  for (const auto& m : made) {
+    ctx_.demand.drop_pool(id, m.expert);
+    ctx_.events.publish(id, "duel-ready",
+                        json{{"duel_id", m.duel_id}, {"source", "pool"}, {"expert_id", m.expert}},
+                        m.expert);
+  }
 }
 
 }  // namespace prefpush::campaign

@@ -73,6 +73,8 @@ std::pair<store::VoteRow, bool> Votes::vote(const store::ExpertRow& caller, std:
   });
   if (retry) return {out, false};
   ctx_.events.publish(campaign_id, "vote-recorded", vote_event(out));
+  // A remote expert's next pool duel is prepared while they look at the answer.
+  if (is_remote(caller)) ctx_.demand.want_pool(campaign_id, caller.id);
   if (feeds_model) ctx_.trigger(campaign_id);
   return {out, true};
 }

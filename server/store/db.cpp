@@ -148,4 +148,15 @@ void Transaction::commit() {
   done_ = true;
 }
 
+ReadTransaction::ReadTransaction(Db& db) : db_(db) {
+  db_.prepare("BEGIN").run();
+}
+ReadTransaction::~ReadTransaction() {
+  try {
+    db_.prepare("COMMIT").run();
+  } catch (...) {
+    // Ending a read transaction cannot lose data; SQLite ends it on close at the latest.
+  }
+}
+
 }  // namespace prefpush::store

@@ -112,4 +112,16 @@ class Transaction {
   bool done_ = false;
 };
 
+// BEGIN (deferred) .. COMMIT: a read snapshot; never writes.
+class ReadTransaction {
+ public:
+  explicit ReadTransaction(Db& db);
+  ~ReadTransaction();
+  ReadTransaction(const ReadTransaction&) = delete;
+  ReadTransaction& operator=(const ReadTransaction&) = delete;
+
+ private:
+  Db& db_;
+};
+
 }  // namespace prefpush::store

@@ -123,7 +123,7 @@ int count(Stmt& s) {
 
 // ---------------------------------------------------------------- experts and tokens
 std::int64_t Repo::insert_expert(const std::string& name, const std::string& role,
-                                  const std::string& kind) {
+                                 const std::string& kind) {
   db_.prepare("INSERT INTO experts(name, role, kind, created_at) VALUES (?, ?, ?, ?)")
       .bind_all(name, role, kind, now_iso())
       .run();
@@ -177,8 +177,8 @@ std::vector<TokenRow> Repo::tokens_of(std::int64_t expert_id) {
 }
 
 std::optional<TokenRow> Repo::token(std::int64_t id) {
-  Stmt s = db_.prepare(
-      "SELECT id, expert_id, sha256, created_at, revoked_at FROM tokens WHERE id = ?");
+  Stmt s =
+      db_.prepare("SELECT id, expert_id, sha256, created_at, revoked_at FROM tokens WHERE id = ?");
   s.bind(1, id);
   return first(s, read_token);
 }
@@ -214,7 +214,7 @@ std::vector<CampaignRow> Repo::campaigns() {
 }
 
 void Repo::update_campaign_state(std::int64_t id, const std::string& state_json,
-                                  const std::optional<std::string>& recommended_json) {
+                                 const std::optional<std::string>& recommended_json) {
   db_.prepare("UPDATE campaigns SET state_json = ?, recommended_json = ? WHERE id = ?")
       .bind_all(state_json, recommended_json, id)
       .run();
@@ -232,7 +232,7 @@ void Repo::update_campaign_remote(std::int64_t id, bool open, int budget) {
 
 // ---------------------------------------------------------------- experiments
 std::int64_t Repo::insert_experiment(const ExperimentRow& e,
-                                      const std::optional<std::string>& trajectory) {
+                                     const std::optional<std::string>& trajectory) {
   db_.prepare(
          "INSERT INTO experiments(campaign_id, params_json, backend, seed, status, steps, j1, j2, "
          "j3, cost, metrics_json, trajectory_json, error, created_at, finished_at) VALUES (?, ?, "
@@ -312,7 +312,8 @@ std::vector<DuelRow> Repo::duels(std::int64_t campaign_id) {
 }
 
 int Repo::count_duels(std::int64_t campaign_id, const std::string& source) {
-  Stmt s = db_.prepare("SELECT COUNT(*) FROM duels WHERE campaign_id = ? AND source = ? AND skipped_at IS NULL");
+  Stmt s = db_.prepare(
+      "SELECT COUNT(*) FROM duels WHERE campaign_id = ? AND source = ? AND skipped_at IS NULL");
   s.bind_all(campaign_id, source);
   return count(s);
 }
@@ -365,14 +366,25 @@ bool Repo::is_assigned(std::int64_t duel_id, std::int64_t expert_id) {
 }
 
 std::optional<std::int64_t> Repo::open_assignment(std::int64_t campaign_id,
-                                                   std::int64_t expert_id) {
+                                                  std::int64_t expert_id) {
   Stmt s = db_.prepare(
       "SELECT d.id FROM assignments a JOIN duels d ON d.id = a.duel_id WHERE d.campaign_id = ? AND "
-      "a.expert_id = ? AND a.skipped_at IS NULL AND d.skipped_at IS NULL AND NOT EXISTS (SELECT 1 FROM votes v WHERE v.duel_id = d.id AND "
+      "a.expert_id = ? AND a.skipped_at IS NULL AND d.skipped_at IS NULL AND NOT EXISTS (SELECT 1 "
+      "FROM votes v WHERE v.duel_id = d.id AND "
       "v.expert_id = a.expert_id AND v.kind = 'vote' AND " PP_ACTIVE(
           "v") ") ORDER BY d.seq LIMIT 1");
   s.bind_all(campaign_id, expert_id);
   return opt_id(s);
+}
+
+int Repo::count_open_pool_duels(std::int64_t campaign_id, std::int64_t expert_id) {
+  Stmt s = db_.prepare(
+      "SELECT COUNT(*) FROM assignments a JOIN duels d ON d.id = a.duel_id WHERE d.campaign_id = "
+      "? AND a.expert_id = ? AND d.source = 'pool' AND a.skipped_at IS NULL AND NOT EXISTS "
+      "(SELECT 1 FROM votes v WHERE v.duel_id = d.id AND v.expert_id = a.expert_id AND v.kind = "
+      "'vote' AND " PP_ACTIVE("v") ")");
+  s.bind_all(campaign_id, expert_id);
+  return count(s);
 }
 
 std::optional<std::int64_t> Repo::unassigned_method_duel(std::int64_t campaign_id) {
@@ -384,7 +396,7 @@ std::optional<std::int64_t> Repo::unassigned_method_duel(std::int64_t campaign_i
 }
 
 std::optional<std::int64_t> Repo::method_duel_not_given_to(std::int64_t campaign_id,
-                                                            std::int64_t expert_id) {
+                                                           std::int64_t expert_id) {
   Stmt s = db_.prepare(
       "SELECT d.id FROM duels d WHERE d.campaign_id = ? AND d.source = 'method' AND d.skipped_at "
       "IS NULL AND NOT EXISTS "
@@ -447,7 +459,7 @@ std::optional<VoteRow> Repo::vote(std::int64_t id) {
 }
 
 std::optional<VoteRow> Repo::vote_by_client_id(std::int64_t expert_id,
-                                                const std::string& client_vote_id) {
+                                               const std::string& client_vote_id) {
   Stmt s = db_.prepare("SELECT " PP_VOTE_COLS
                        " FROM votes v WHERE v.expert_id = ? AND v.client_vote_id = ? AND v.kind = "
                        "'vote'");
@@ -498,7 +510,7 @@ std::vector<ComparisonRow> Repo::primary_comparisons(std::int64_t campaign_id) {
 }
 
 std::vector<ComparisonRow> Repo::expert_comparisons(std::int64_t campaign_id,
-                                                     std::int64_t expert_id) {
+                                                    std::int64_t expert_id) {
   Stmt s = db_.prepare(
       "SELECT ea.params_json, eb.params_json, v.outcome FROM votes v JOIN duels d ON d.id = "
       "v.duel_id JOIN experiments ea ON ea.id = d.a_experiment_id JOIN experiments eb ON eb.id = "
@@ -520,7 +532,7 @@ std::optional<std::string> Repo::expert_model(std::int64_t campaign_id, std::int
 }
 
 void Repo::put_expert_model(std::int64_t campaign_id, std::int64_t expert_id,
-                             const std::string& state) {
+                            const std::string& state) {
   db_.prepare(
          "INSERT INTO expert_models(campaign_id, expert_id, state_json) VALUES (?, ?, ?) ON "
          "CONFLICT(campaign_id, expert_id) DO UPDATE SET state_json = excluded.state_json")

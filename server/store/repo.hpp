@@ -65,6 +65,8 @@ class Repo {
   void skip_assignment(std::int64_t duel_id, std::int64_t expert_id);
   // The expert's earliest assigned duel of the campaign without an active vote of theirs.
   std::optional<std::int64_t> open_assignment(std::int64_t campaign_id, std::int64_t expert_id);
+  // Pool duels of the expert not voted (nor skipped) yet.
+  int count_open_pool_duels(std::int64_t campaign_id, std::int64_t expert_id);
   // The earliest method duel nobody was given yet.
   std::optional<std::int64_t> unassigned_method_duel(std::int64_t campaign_id);
   // The earliest method duel the expert was not given yet (replay for remote experts).

@@ -1,7 +1,9 @@
 #pragma once
-// The SQLite file of the server: one connection, its lock and its group committer. Every unit of
-// work runs inside read() or write(), which hold the lock (and, for writes, one transaction) for
-// the length of the callback, so no caller can touch the database unlocked or half-committed.
+// The SQLite file of the server: a write connection with its lock and group committer, and a read
+// connection with its own lock. Every unit of work runs inside read() or write(), which hold the
+// lock and one transaction for the length of the callback, so no caller can touch the database
+// unlocked or half-committed. In WAL mode readers see the last commit and never wait for a
+// writer's fsync: fifty experts voting at once do not stall the views and the worker's reads.
 #include <mutex>
 #include <string>
 #include <type_traits>
@@ -17,10 +19,12 @@ class Store {
   // Opens (creating) the file and applies the pending migrations.
   explicit Store(const std::string& path);
 
+  // One read transaction: a consistent snapshot of the last commit.
   template <class F>
   auto read(F&& f) {
-    std::lock_guard lk(mutex_);
-    return f(repo_);
+    std::lock_guard lk(read_mutex_);
+    ReadTransaction tx(read_db_);
+    return f(read_repo_);
   }
   // One transaction, committed (synchronous=FULL) before write() returns; rolled back if f throws.
   template <class F>
@@ -47,6 +51,9 @@ class Store {
   Db db_;
   std::mutex mutex_;
   Repo repo_;
+  Db read_db_;
+  std::mutex read_mutex_;
+  Repo read_repo_;
   GroupCommit group_;  // last: its thread uses the members above
 };
 

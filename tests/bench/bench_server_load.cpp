@@ -106,11 +106,12 @@ Stats phase(const std::string& name, int port, int clients, int requests, F one)
 }  // namespace
 
 int main(int argc, char** argv) {
-  int clients = 50, requests = 100;
+  int clients = 50, requests = 100, think_ms = 300;
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string a = argv[i];
     if (a == "--clients") clients = std::clamp(std::atoi(argv[i + 1]), 1, 200);
     if (a == "--requests") requests = std::clamp(std::atoi(argv[i + 1]), 1, 1000);
+    if (a == "--think-ms") think_ms = std::clamp(std::atoi(argv[i + 1]), 0, 10000);
   }
   const auto dir =
       std::filesystem::temp_directory_path() / ("prefpush-bench-" + std::to_string(::getpid()));
@@ -158,10 +159,10 @@ int main(int argc, char** argv) {
     duels.push_back(d);
     for (const char* side : {"a", "b"})
       if (n["duel"][side]["status"] == "pending")
-        setup.Post(("/api/v1/experiments/" + std::to_string(n["duel"][side]["id"].get<int>()) +
-                    ":report")
-                       .c_str(),
-                   ah, json{{"cost", 1.0}}.dump(), "application/json");
+        setup.Post(
+            ("/api/v1/experiments/" + std::to_string(n["duel"][side]["id"].get<int>()) + ":report")
+                .c_str(),
+            ah, json{{"cost", 1.0}}.dump(), "application/json");
     setup.Post(("/api/v1/duels/" + std::to_string(d) + "/vote").c_str(), ah,
                json{{"outcome", "a"}, {"vote_id", "s" + std::to_string(k)}}.dump(),
                "application/json");
@@ -174,8 +175,9 @@ int main(int argc, char** argv) {
   });
   services.wait_idle();
   std::printf(
-      "prefpush server load benchmark: %d clients x %d requests per phase, loopback port %d\n",
-      clients, requests, port);
+      "prefpush server load benchmark: %d clients x %d requests per phase, loopback port %d, "
+      "remote think time %d ms\n",
+      clients, requests, port, think_ms);
 
   // Vote POST: client i votes on every duel of campaign A (one commit each).
   auto votes = phase(
@@ -223,11 +225,62 @@ int main(int argc, char** argv) {
       phase("duels:next prepared, no trajectories", port, clients, requests, next_call(false));
   auto next_traj = phase(std::string("duels:next prepared, trajectories (sim)"), port, clients,
                          requests, next_call(true));
+  // Shared remote campaign: every client is a remote expert of one campaign opened to remote
+  // voting. Each asks for its next duel (the campaign's recorded duels first, then pool duels the
+  // worker picks among the stored pushes for that expert) and votes on it after watching the two
+  // pushes for --think-ms (a person needs seconds; 0 measures saturation). duels:next is timed
+  // apart from the watching and the vote.
+  const int recorded = 12;
+  json cs = {{"name", "shared"}, {"budget", recorded}, {"init_duels", recorded}, {"seed", 3}};
+  const int cc =
+      json::parse(setup.Post("/api/v1/campaigns", ah, cs.dump(), "application/json")->body)["id"];
+  const std::string shared = "/api/v1/campaigns/" + std::to_string(cc);
+  for (int k = 0; k < recorded; ++k) {
+    auto n = json::parse(setup
+                             .Post((shared + "/duels:next?wait=60&trajectories=false").c_str(), ah,
+                                   "", "application/json")
+                             ->body);
+    setup.Post(("/api/v1/duels/" + std::to_string(n["duel"]["id"].get<int>()) + "/vote").c_str(),
+               ah,
+               json{{"outcome", k % 2 ? "a" : "b"}, {"vote_id", "c" + std::to_string(k)}}.dump(),
+               "application/json");
+  }
+  setup.Post((shared + ":remote").c_str(), ah, json{{"open", true}, {"budget", requests}}.dump(),
+             "application/json");
+  services.wait_idle();
+  std::vector<std::vector<double>> next_ms(static_cast<std::size_t>(clients));
+  auto remote_loop = phase(
+      "shared remote: duels:next + vote", port, clients, requests,
+      [&](int i, int k, httplib::Client& cli) {
+        httplib::Headers h{
+            {"Authorization", "Bearer " + remotes[static_cast<std::size_t>(i)].token}};
+        const auto t0 = Clock::now();
+        auto r = cli.Post((shared + "/duels:next?wait=30&trajectories=false").c_str(), h, "",
+                          "application/json");
+        next_ms[static_cast<std::size_t>(i)].push_back(
+            std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
+        if (!r || r->status != 200) return std::pair<bool, std::size_t>(false, 0);
+        const json n = json::parse(r->body);
+        if (n["status"] != "ready") return std::pair<bool, std::size_t>(false, r->body.size());
+        std::this_thread::sleep_for(std::chrono::milliseconds(think_ms));
+        auto v = cli.Post(
+            ("/api/v1/duels/" + std::to_string(n["duel"]["id"].get<int>()) + "/vote").c_str(), h,
+            json{{"outcome", k % 2 ? "a" : "b"}, {"vote_id", "r" + std::to_string(k)}}.dump(),
+            "application/json");
+        return std::pair<bool, std::size_t>(v && v->status == 201, r->body.size());
+      });
+  Stats remote_next;
+  remote_next.name = "shared remote: duels:next";
+  remote_next.seconds = remote_loop.seconds;
+  remote_next.errors = remote_loop.errors;
+  for (auto& v : next_ms) remote_next.ms.insert(remote_next.ms.end(), v.begin(), v.end());
   report(votes);
   report(next_plain);
   report(next_traj);
+  report(remote_loop);
+  report(remote_next);
   server.reset();
   std::error_code ec;
   std::filesystem::remove_all(dir, ec);
-  return votes.errors + next_plain.errors + next_traj.errors == 0 ? 0 : 1;
+  return votes.errors + next_plain.errors + next_traj.errors + remote_loop.errors == 0 ? 0 : 1;
 }
