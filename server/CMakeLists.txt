@@ -37,6 +37,12 @@ add_library(prefpush_server STATIC
   http/auth.cpp
   http/openapi.cpp
   http/api_server.cpp
+  http/access_log.cpp
+  http/bearer.cpp
+  http/guarded_server.cpp
+  http/limits.cpp
+  http/protocol.cpp
+  http/static_files.cpp
   json/trajectory_json.cpp
 )
 target_include_directories(prefpush_server PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${prefpush_generated})
@@ -44,7 +50,7 @@ target_link_libraries(prefpush_server PUBLIC prefpush_engine prefpush_engine_jso
                                       nlohmann_json::nlohmann_json SQLite::SQLite3
                                       PkgConfig::HTTPLIB OpenSSL::SSL OpenSSL::Crypto
                                       Threads::Threads
-                                      PRIVATE prefpush_warnings)
+                                      PRIVATE prefpush_warnings spdlog::spdlog ZLIB::ZLIB)
 target_link_libraries(prefpush_cli PUBLIC prefpush_server)
 
 target_compile_definitions(prefpush_cli PRIVATE PREFPUSH_SOURCE_WEB_DIR="${PROJECT_SOURCE_DIR}/web")

@@ -9,51 +9,11 @@
 
 #include "bench/bench_runner.hpp"
 #include "cli/commands.hpp"
+#include "cli/numbers.hpp"
 #include "serialise/optimizer_json.hpp"
 
 namespace prefpush::cli {
 namespace {
-
-constexpr const char* kUsage =
-    "usage: prefpush bench --problem P --methods M1,M2 --seeds N --init K --iters T\n"
-    "                      [--json FILE] [--jobs N] [--oracle-noise S] [--options JSON]\n"
-    "  --problem       pusher, pusher-refined, forrester, branin, hartmann3, hartmann6, ackley4, "
-    "levy4\n"
-    "  --methods       comma-separated: random, bo-ei, la-ei, ep-muc, eubo, ... (see the README)\n"
-    "  --seeds N       seeds 0..N-1 (the same for every method)\n"
-    "  --init K        K random initial duels (2K uniform points; other designs: --options\n"
-    "                  '{\"initial_design\": \"knockout\"}' (K + 1 points) or \"halton\")\n"
-    "  --iters T       T duels chosen by the method\n"
-    "  --json FILE     write the JSON result to FILE instead of stdout\n"
-    "  --jobs N        run (method, seed) pairs on N threads; results do not depend on N\n"
-    "  --oracle-noise  probit noise of scale S on the cost difference (a noisy expert)\n"
-    "  --options JSON  method options, e.g. '{\"refit_every\": 5}'\n";
-
-int parse_int(const std::string& flag, const std::string& v) {
-  std::size_t used = 0;
-  int x = 0;
-  try {
-    x = std::stoi(v, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used != v.size() || v.empty())
-    throw std::invalid_argument(flag + ": '" + v + "' is not an integer");
-  return x;
-}
-
-double parse_double(const std::string& flag, const std::string& v) {
-  std::size_t used = 0;
-  double x = 0;
-  try {
-    x = std::stod(v, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used != v.size() || v.empty() || !std::isfinite(x))
-    throw std::invalid_argument(flag + ": '" + v + "' is not a number");
-  return x;
-}
 
 std::vector<std::string> split(const std::string& s) {
   std::vector<std::string> out;
@@ -62,6 +22,12 @@ std::vector<std::string> split(const std::string& s) {
   while (std::getline(ss, item, ',')) out.push_back(item);
   return out;
 }
+
+// The command line as given; converted after the parse by the parsers of cli/numbers.hpp.
+struct BenchOptions {
+  std::string problem, methods, seeds = "0", init = "-1", iters = "-1", jobs = "1";
+  std::string oracle_noise = "0", options, json_file;
+};
 
 nlohmann::json to_json(const bench::BenchResult& r) {
   nlohmann::json methods = nlohmann::json::array();
@@ -108,54 +74,70 @@ void print_summary(const bench::BenchResult& r) {
   }
 }
 
+int run_bench(const BenchOptions& opt, const CLI::App& app);
+
 }  // namespace
 
-int run_bench(int argc, char** argv) {
+Run add_bench(CLI::App& parent) {
+  CLI::App* app =
+      add_command(parent, "bench", "Compares methods on a simulated oracle (JSON result).",
+                  "--problem P --methods M1,M2 --seeds N --init K --iters T [options]");
+  auto opt = std::make_shared<BenchOptions>();
+  // One option a line, in the order of the help.
+  app->add_option("--problem", opt->problem,
+                  "pusher, pusher-refined, forrester, branin, hartmann3, hartmann6, ackley4, levy4")
+      ->required()
+      ->type_name("P");
+  app->add_option("--methods", opt->methods,
+                  "comma-separated: random, bo-ei, la-ei, ep-muc, eubo, ... (see the README)")
+      ->required()
+      ->type_name("M1,M2");
+  app->add_option("--seeds", opt->seeds, "seeds 0..N-1 (the same for every method)")
+      ->type_name("N");
+  app->add_option("--init", opt->init,
+                  "K random initial duels (2K uniform points; other designs: --options "
+                  "'{\"initial_design\": \"knockout\"}' (K + 1 points) or \"halton\")")
+      ->type_name("K");
+  app->add_option("--iters", opt->iters, "T duels chosen by the method")->type_name("T");
+  app->add_option("--json", opt->json_file, "write the JSON result to FILE instead of stdout")
+      ->type_name("FILE");
+  app->add_option("--jobs", opt->jobs,
+                  "run (method, seed) pairs on N threads; results do not depend on N")
+      ->type_name("N");
+  app->add_option("--oracle-noise", opt->oracle_noise,
+                  "probit noise of scale S on the cost difference (a noisy expert)")
+      ->type_name("S");
+  app->add_option("--options", opt->options, "method options, e.g. '{\"refit_every\": 5}'")
+      ->type_name("JSON");
+  return [opt, app] { return run_bench(*opt, *app); };
+}
+
+namespace {
+
+int run_bench(const BenchOptions& opt, const CLI::App& app) {
   bench::BenchConfig cfg;
-  std::string json_file;
-  bool have_problem = false, have_methods = false;
+  const std::string& json_file = opt.json_file;
   try {
-    for (int i = 1; i < argc; ++i) {
-      const std::string flag = argv[i];
-      if (flag == "--help" || flag == "-h") {
-        std::cout << kUsage;
-        return 0;
+    cfg.problem = opt.problem;
+    cfg.methods = split(opt.methods);
+    if (app.count("--seeds")) cfg.seeds = parse_integer<int>(opt.seeds, "--seeds");
+    if (app.count("--init")) cfg.init = parse_integer<int>(opt.init, "--init");
+    if (app.count("--iters")) cfg.iters = parse_integer<int>(opt.iters, "--iters");
+    if (app.count("--jobs")) cfg.jobs = parse_integer<int>(opt.jobs, "--jobs");
+    if (app.count("--oracle-noise"))
+      cfg.oracle_noise = parse_number(opt.oracle_noise, "--oracle-noise");
+    if (app.count("--options")) {
+      nlohmann::json j;
+      try {
+        j = nlohmann::json::parse(opt.options);
+      } catch (const nlohmann::json::exception&) {
+        throw std::invalid_argument("--options: not valid JSON");
       }
-      if (i + 1 >= argc) throw std::invalid_argument(flag + ": missing value (or unknown flag)");
-      const std::string v = argv[++i];
-      if (flag == "--problem")
-        cfg.problem = v, have_problem = true;
-      else if (flag == "--methods")
-        cfg.methods = split(v), have_methods = true;
-      else if (flag == "--seeds")
-        cfg.seeds = parse_int(flag, v);
-      else if (flag == "--init")
-        cfg.init = parse_int(flag, v);
-      else if (flag == "--iters")
-        cfg.iters = parse_int(flag, v);
-      else if (flag == "--jobs")
-        cfg.jobs = parse_int(flag, v);
-      else if (flag == "--oracle-noise")
-        cfg.oracle_noise = parse_double(flag, v);
-      else if (flag == "--json")
-        json_file = v;
-      else if (flag == "--options") {
-        nlohmann::json j;
-        try {
-          j = nlohmann::json::parse(v);
-        } catch (const nlohmann::json::exception&) {
-          throw std::invalid_argument("--options: not valid JSON");
-        }
-        cfg.options = engine::options_from_json(j, bench::contract_options());
-      } else
-        throw std::invalid_argument("unknown flag '" + flag + "'");
+      cfg.options = engine::options_from_json(j, bench::contract_options());
     }
-    if (!have_problem) throw std::invalid_argument("--problem is required");
-    if (!have_methods) throw std::invalid_argument("--methods is required");
     cfg.check();
   } catch (const std::invalid_argument& e) {
-    std::cerr << "prefpush bench: " << e.what() << "\n";
-    return 2;
+    return usage_error("bench", e.what());
   }
   const bench::BenchResult result =
       bench::run_bench(cfg, [](const std::string& s) { std::cerr << s << "\n"; });
@@ -174,4 +156,5 @@ int run_bench(int argc, char** argv) {
   return 0;
 }
 
+}  // namespace
 }  // namespace prefpush::cli

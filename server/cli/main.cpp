@@ -1,38 +1,62 @@
-#include <cstring>
+// prefpush: one CLI11 parser for every subcommand (commands.hpp).
 #include <exception>
 #include <iostream>
 #include <string>
 
 #include "cli/commands.hpp"
 
-namespace {
-constexpr const char* kUsage =
-    "usage: prefpush <command> [options]\n"
-    "commands:\n"
-    "  serve      run the HTTP server and web UI (the main job)\n"
-    "  simulate   simulate one push of the pusher-slider and print it as JSON\n"
-    "  bench      compare methods on a simulated oracle (JSON result)\n"
-    "run 'prefpush <command> --help' for the options of a command\n";
+namespace prefpush::cli {
+
+int usage_error(const std::string& command, const std::string& message) {
+  const std::string who = command.empty() ? "prefpush" : "prefpush " + command;
+  std::string line = message;
+  for (char& c : line)
+    if (c == '\n') c = ' ';
+  while (!line.empty() && line.back() == ' ') line.pop_back();
+  std::cerr << who << ": " << line << " (see " << who << " --help)\n";
+  return 2;
 }
 
+}  // namespace prefpush::cli
+
 int main(int argc, char** argv) {
-  if (argc < 2) {
-    std::cerr << kUsage;
-    return 2;
+  using namespace prefpush::cli;
+  CLI::App app{"Tunes a robot pusher controller from an expert's pairwise preferences.",
+               "prefpush"};
+  app.formatter(std::make_shared<UsageFormatter>("<command> [options]"));
+  app.set_help_flag("-h,--help", "print this help; 'prefpush <command> --help' for a command");
+  app.require_subcommand(1, 1);
+  const Run serve = add_serve(app);
+  const Run simulate = add_simulate(app);
+  const Run bench = add_bench(app);
+  if (argc == 2 && std::string(argv[1]) == "help") {
+    std::cout << app.help();
+    return 0;
   }
-  const std::string cmd = argv[1];
+  std::string command;
   try {
-    if (cmd == "simulate") return prefpush::cli::run_simulate(argc - 1, argv + 1);
-    if (cmd == "bench") return prefpush::cli::run_bench(argc - 1, argv + 1);
-    if (cmd == "serve") return prefpush::cli::run_serve(argc - 1, argv + 1);
-    if (cmd == "--help" || cmd == "-h" || cmd == "help") {
-      std::cout << kUsage;
-      return 0;
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp&) {
+    std::cout << app.help();
+    return 0;
+  } catch (const CLI::ParseError& e) {
+    const auto chosen = app.get_subcommands();
+    if (!chosen.empty()) return usage_error(chosen.front()->get_name(), e.what());
+    if (argc < 2) {
+      std::cerr << app.help();
+      return 2;
     }
+    return usage_error("", std::string(argv[1]).rfind('-', 0) == 0
+                               ? e.what()
+                               : "unknown command '" + std::string(argv[1]) + "'");
+  }
+  command = app.get_subcommands().front()->get_name();
+  try {
+    if (command == "serve") return serve();
+    if (command == "simulate") return simulate();
+    return bench();
   } catch (const std::exception& e) {
-    std::cerr << "prefpush " << cmd << ": " << e.what() << "\n";
+    std::cerr << "prefpush " << command << ": " << e.what() << "\n";
     return 1;
   }
-  std::cerr << "prefpush: unknown command '" << cmd << "'\n" << kUsage;
-  return 2;
 }

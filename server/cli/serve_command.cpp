@@ -14,33 +14,13 @@
 #include <thread>
 
 #include "cli/commands.hpp"
+#include "cli/numbers.hpp"
 #include "http/api_server.hpp"
 
 #include "backend/sim_backend.hpp"
 
 namespace prefpush::cli {
 namespace {
-
-constexpr const char* kUsage =
-    "usage: prefpush serve [--db FILE] [--host ADDR] [--port N] [--web DIR]\n"
-    "                      [--tls-cert FILE --tls-key FILE] [--insecure]\n"
-    "                      [--admin-token-file FILE] [--http-threads N] [--workers N]\n"
-    "  --db FILE              SQLite file (default ./prefpush.db; created and migrated)\n"
-    "  --host ADDR            listen address (default 127.0.0.1)\n"
-    "  --port N               port (default 8080; 0 = any free port, printed)\n"
-    "  --web DIR              static web folder (default: $PREFPUSH_WEB, ./web, the source\n"
-    "                         tree's web/, or <binary>/../share/prefpush/web)\n"
-    "  --tls-cert/--tls-key   serve HTTPS with this PEM certificate and key\n"
-    "  --insecure             allow plain HTTP on a non-loopback address (behind a TLS proxy)\n"
-    "  --admin-token-file F   use the token in F (first line) as an admin token\n"
-    "  --http-threads N       HTTP threads; each open connection or event stream holds one "
-    "(64)\n"
-    "  --workers N            background model threads (2)\n";
-
-int usage_error(const std::string& msg) {
-  std::cerr << "prefpush serve: " << msg << " (see prefpush serve --help)\n";
-  return 2;
-}
 
 bool is_loopback(const std::string& host) {
   return host == "localhost" || host == "::1" || host.rfind("127.", 0) == 0;
@@ -62,60 +42,76 @@ std::optional<std::string> find_web_dir() {
   return std::nullopt;
 }
 
-bool parse_int(const std::string& s, int lo, int hi, int& out) {
-  try {
-    std::size_t used = 0;
-    const long v = std::stol(s, &used);
-    if (used != s.size() || v < lo || v > hi) return false;
-    out = static_cast<int>(v);
-    return true;
-  } catch (const std::exception&) {
-    return false;
-  }
-}
+struct ServeOptions {
+  http::ServerConfig cfg;
+  std::string port = "8080", http_threads = "64", workers = "2", max_connections = "512";
+  std::optional<std::string> admin_token_file;
+  bool insecure = false;
+};
+
+int run_serve(ServeOptions& opt);
 
 }  // namespace
 
-int run_serve(int argc, char** argv) {
-  http::ServerConfig cfg;
-  bool insecure = false;
-  std::optional<std::string> admin_token_file;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "--help" || a == "-h") {
-      std::cout << kUsage;
-      return 0;
-    }
-    if (a == "--insecure") {
-      insecure = true;
-      continue;
-    }
-    if (i + 1 >= argc) return usage_error("missing value after " + a);
-    const std::string v = argv[++i];
-    if (a == "--db") {
-      cfg.db_path = v;
-    } else if (a == "--host") {
-      cfg.host = v;
-    } else if (a == "--port") {
-      if (!parse_int(v, 0, 65535, cfg.port)) return usage_error("--port: not a port: " + v);
-    } else if (a == "--web") {
-      cfg.web_dir = v;
-    } else if (a == "--tls-cert") {
-      cfg.tls_cert = v;
-    } else if (a == "--tls-key") {
-      cfg.tls_key = v;
-    } else if (a == "--admin-token-file") {
-      admin_token_file = v;
-    } else if (a == "--http-threads") {
-      if (!parse_int(v, 4, 4096, cfg.http_threads))
-        return usage_error("--http-threads: an integer in [4, 4096]: " + v);
-    } else if (a == "--workers") {
-      if (!parse_int(v, 1, 64, cfg.worker_threads))
-        return usage_error("--workers: an integer in [1, 64]: " + v);
-    } else {
-      return usage_error("unknown option " + a);
-    }
+Run add_serve(CLI::App& parent) {
+  CLI::App* app =
+      add_command(parent, "serve", "Runs the HTTP server with the REST API v1 and the web UI.",
+                  "[--db FILE] [--host ADDR] [--port N] [--web DIR] [options]");
+  auto opt = std::make_shared<ServeOptions>();
+  http::ServerConfig& cfg = opt->cfg;
+  app->add_option("--db", cfg.db_path, "SQLite file (default ./prefpush.db; created and migrated)")
+      ->type_name("FILE");
+  app->add_option("--host", cfg.host, "listen address (default 127.0.0.1)")->type_name("ADDR");
+  app->add_option("--port", opt->port, "port (default 8080; 0 = any free port, printed)")
+      ->type_name("N");
+  app->add_option("--web", cfg.web_dir,
+                  "static web folder (default: $PREFPUSH_WEB, ./web, the source tree's web/, or "
+                  "<binary>/../share/prefpush/web)")
+      ->type_name("DIR");
+  app->add_option("--tls-cert", cfg.tls_cert,
+                  "serve HTTPS with this PEM certificate (and --tls-key)")
+      ->type_name("FILE");
+  app->add_option("--tls-key", cfg.tls_key, "the PEM key of --tls-cert")->type_name("FILE");
+  app->add_flag("--insecure", opt->insecure,
+                "allow plain HTTP on a non-loopback address (behind a TLS proxy)")
+      ->disable_flag_override();
+  app->add_option("--admin-token-file", opt->admin_token_file,
+                  "use the token in F (first line) as an admin token")
+      ->type_name("F");
+  app->add_option("--http-threads", opt->http_threads,
+                  "HTTP threads started at once (64); more start as connections need them")
+      ->type_name("N");
+  app->add_option("--max-connections", opt->max_connections,
+                  "open connections at once (512); beyond it 503 at once")
+      ->type_name("N");
+  app->add_option("--workers", opt->workers, "background model threads (2)")->type_name("N");
+  app->add_option("--log", cfg.access_log,
+                  "access log: one line per request and every error cause, appended to FILE "
+                  "(default: stderr)")
+      ->type_name("FILE");
+  return [opt] { return run_serve(*opt); };
+}
+
+namespace {
+
+int usage_error(const std::string& msg) {
+  return cli::usage_error("serve", msg);
+}
+
+int run_serve(ServeOptions& opt) {
+  http::ServerConfig& cfg = opt.cfg;
+  const bool insecure = opt.insecure;
+  const std::optional<std::string>& admin_token_file = opt.admin_token_file;
+  try {
+    cfg.port = parse_integer<int>(opt.port, "--port", 0, 65535);
+    cfg.http_threads = parse_integer<int>(opt.http_threads, "--http-threads", 4, 4096);
+    cfg.limits.max_connections =
+        parse_integer<int>(opt.max_connections, "--max-connections", 8, 4096);
+    cfg.worker_threads = parse_integer<int>(opt.workers, "--workers", 1, 64);
+  } catch (const std::invalid_argument& e) {
+    return usage_error(e.what());
   }
+  if (!cfg.access_log) cfg.access_log = "-";
   if (cfg.tls_cert.has_value() != cfg.tls_key.has_value())
     return usage_error("--tls-cert and --tls-key go together");
   if (!cfg.tls_cert && !is_loopback(cfg.host) && !insecure)
@@ -200,4 +196,5 @@ int run_serve(int argc, char** argv) {
   return 0;
 }
 
+}  // namespace
 }  // namespace prefpush::cli

@@ -1,6 +1,5 @@
 // `prefpush simulate`: one push of the simulated pusher-slider, printed as JSON on stdout with a
 // one-line summary on stderr (shared/design/architecture.md, CLI contract).
-#include <charconv>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -14,6 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli/commands.hpp"
+#include "cli/numbers.hpp"
 #include "json/trajectory_json.hpp"
 #include "pusher/params.hpp"
 #include "pusher/simulate.hpp"
@@ -21,120 +21,10 @@
 namespace prefpush::cli {
 namespace {
 
-constexpr const char* kUsage =
-    "usage: prefpush simulate --tau TX,TY,TTH,TD [options]\n"
-    "Simulates one push of the pusher-slider and prints it as JSON (cm, s, rad) on stdout.\n"
-    "  --tau TX,TY,TTH,TD   controller time constants in s; must lie in\n"
-    "                       [1,4] x [1,4] x [0.1,2] x [0.1,2] unless --allow-outside\n"
-    "  --seed N             seed of the initial-state, input and pose noise (default 0)\n"
-    "  --noiseless          no noise: start at the mean initial state (the seed is ignored)\n"
-    "  --mu-p X             pusher-slider friction (default 0: frictionless model)\n"
-    "  --weights A1,A2,A3   cost weights of J = A1 J1 + A2 J2 + A3 J3 (default 0.1,1,1;\n"
-    "                       the refined set is 0.035,7.5,11)\n"
-    "  --exact-pd           exact critically damped loop update instead of the Euler PD\n"
-    "  --allow-outside      accept a finite, positive tau outside the box\n"
-    "  --help               print this help\n";
-
-// Bad command line: reported as one line on stderr with exit code 2.
-struct UsageError : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
-
-double parse_number(std::string_view text, const std::string& what) {
-  double value = 0;
-  const char* first = text.data();
-  const char* last = first + text.size();
-  // from_chars accepts neither a leading '+' nor whitespace, and must consume everything.
-  const auto [end, ec] = std::from_chars(first, last, value);
-  if (text.empty() || ec != std::errc() || end != last)
-    throw UsageError(what + ": '" + std::string(text) + "' is not a number");
-  if (!std::isfinite(value)) throw UsageError(what + ": '" + std::string(text) + "' is not finite");
-  return value;
-}
-
-std::vector<double> parse_list(std::string_view text, std::size_t count, const std::string& what) {
-  std::vector<double> values;
-  std::size_t start = 0;
-  while (true) {
-    const std::size_t comma = text.find(',', start);
-    const std::string_view item = text.substr(
-        start, comma == std::string_view::npos ? std::string_view::npos : comma - start);
-    values.push_back(parse_number(item, what));
-    if (comma == std::string_view::npos) break;
-    start = comma + 1;
-  }
-  if (values.size() != count)
-    throw UsageError(what + ": expected " + std::to_string(count) +
-                     " comma-separated numbers, got " + std::to_string(values.size()));
-  return values;
-}
-
-std::uint64_t parse_seed(std::string_view text) {
-  std::uint64_t value = 0;
-  const char* last = text.data() + text.size();
-  const auto [end, ec] = std::from_chars(text.data(), last, value);
-  if (text.empty() || ec != std::errc() || end != last)
-    throw UsageError("--seed: '" + std::string(text) + "' is not an unsigned 64-bit integer");
-  return value;
-}
-
 struct Options {
-  std::optional<hw::Tau> tau;
-  std::uint64_t seed = 0;
+  std::string tau, seed = "0", mu_p, weights;
   bool noiseless = false, exact_pd = false, allow_outside = false;
-  std::optional<double> mu_p;
-  hw::CostWeights weights = hw::CostWeights::initial();
 };
-
-Options parse_options(int argc, char** argv) {
-  Options opt;
-  std::vector<std::string> seen;
-  for (int i = 1; i < argc; ++i) {
-    std::string flag = argv[i];
-    std::optional<std::string> value;
-    if (const auto eq = flag.find('='); flag.rfind("--", 0) == 0 && eq != std::string::npos) {
-      value = flag.substr(eq + 1);
-      flag.resize(eq);
-    }
-    for (const auto& s : seen)
-      if (s == flag) throw UsageError(flag + " given twice");
-    seen.push_back(flag);
-    const bool takes_value =
-        flag == "--tau" || flag == "--seed" || flag == "--mu-p" || flag == "--weights";
-    const bool is_switch =
-        flag == "--noiseless" || flag == "--exact-pd" || flag == "--allow-outside";
-    if (!takes_value && !is_switch) {
-      throw UsageError(flag.rfind("-", 0) == 0 ? "unknown option '" + flag + "'"
-                                               : "unexpected argument '" + flag + "'");
-    }
-    if (is_switch) {
-      if (value) throw UsageError(flag + " takes no value");
-      if (flag == "--noiseless") opt.noiseless = true;
-      if (flag == "--exact-pd") opt.exact_pd = true;
-      if (flag == "--allow-outside") opt.allow_outside = true;
-      continue;
-    }
-    if (!value) {
-      if (i + 1 >= argc) throw UsageError(flag + " needs a value");
-      value = argv[++i];
-    }
-    if (flag == "--tau") {
-      const auto v = parse_list(*value, 4, "--tau");
-      opt.tau = hw::Tau{v[0], v[1], v[2], v[3]};
-    } else if (flag == "--seed") {
-      opt.seed = parse_seed(*value);
-    } else if (flag == "--mu-p") {
-      opt.mu_p = parse_number(*value, "--mu-p");
-    } else {
-      const auto v = parse_list(*value, 3, "--weights");
-      for (double a : v)
-        if (a < 0) throw UsageError("--weights: weights must be >= 0");
-      opt.weights = {v[0], v[1], v[2]};
-    }
-  }
-  if (!opt.tau) throw UsageError("--tau TX,TY,TTH,TD is required");
-  return opt;
-}
 
 nlohmann::ordered_json to_json(const hw::Episode& ep, const hw::CostWeights& w, std::uint64_t seed,
                                bool noiseless) {
@@ -165,38 +55,69 @@ std::string summary(const hw::Episode& ep, double j) {
 
 }  // namespace
 
-int run_simulate(int argc, char** argv) {
-  for (int i = 1; i < argc; ++i) {
-    const std::string_view a = argv[i];
-    if (a == "--help" || a == "-h") {
-      std::cout << kUsage;
-      return 0;
+Run add_simulate(CLI::App& parent) {
+  CLI::App* app =
+      add_command(parent, "simulate",
+                  "Simulates one push of the pusher-slider and prints it as JSON (cm, s, rad) on "
+                  "stdout, a summary line on stderr.",
+                  "--tau TX,TY,TTH,TD [options]");
+  auto opt = std::make_shared<Options>();
+  app->add_option("--tau", opt->tau,
+                  "controller time constants in s; must lie in [1,4] x [1,4] x [0.1,2] x [0.1,2] "
+                  "unless --allow-outside")
+      ->type_name("TX,TY,TTH,TD")
+      ->required();
+  app->add_option("--seed", opt->seed, "seed of the initial-state, input and pose noise (0)")
+      ->type_name("N");
+  app->add_flag("--noiseless", opt->noiseless,
+                "no noise: start at the mean initial state (the seed is ignored)")
+      ->disable_flag_override();
+  CLI::Option* mu_p =
+      app->add_option("--mu-p", opt->mu_p, "pusher-slider friction (default 0: frictionless model)")
+          ->type_name("X");
+  CLI::Option* weights_flag =
+      app->add_option("--weights", opt->weights,
+                      "cost weights of J = A1 J1 + A2 J2 + A3 J3 (default 0.1,1,1; the refined set "
+                      "is 0.035,7.5,11)")
+          ->type_name("A1,A2,A3");
+  app->add_flag("--exact-pd", opt->exact_pd,
+                "exact critically damped loop update instead of the Euler PD")
+      ->disable_flag_override();
+  app->add_flag("--allow-outside", opt->allow_outside,
+                "accept a finite, positive tau outside the box")
+      ->disable_flag_override();
+  return [opt, mu_p, weights_flag] {
+    hw::PusherParams params;
+    hw::Tau tau{};
+    std::uint64_t seed = 0;
+    hw::CostWeights weights = hw::CostWeights::initial();
+    try {
+      const auto t = parse_numbers(opt->tau, 4, "--tau");
+      tau = hw::Tau{t[0], t[1], t[2], t[3]};
+      seed = parse_integer<std::uint64_t>(opt->seed, "--seed");
+      if (weights_flag->count() > 0) {
+        const auto w = parse_numbers(opt->weights, 3, "--weights");
+        for (double a : w)
+          if (a < 0) throw std::invalid_argument("--weights: weights must be >= 0");
+        weights = {w[0], w[1], w[2]};
+      }
+      params.noise_enabled = !opt->noiseless;
+      params.exact_pd = opt->exact_pd;
+      if (mu_p->count() > 0) params.mu_p = parse_number(opt->mu_p, "--mu-p");
+      params.check();
+      if (opt->allow_outside)
+        hw::PusherParams::check_tau_usable(tau);
+      else
+        params.check_tau_in_box(tau);
+    } catch (const std::invalid_argument& e) {
+      return usage_error("simulate", e.what());
     }
-  }
-  Options opt;
-  hw::PusherParams params;
-  try {
-    opt = parse_options(argc, argv);
-    params.noise_enabled = !opt.noiseless;
-    params.exact_pd = opt.exact_pd;
-    if (opt.mu_p) params.mu_p = *opt.mu_p;
-    params.check();
-    if (opt.allow_outside)
-      hw::PusherParams::check_tau_usable(*opt.tau);
-    else
-      params.check_tau_in_box(*opt.tau);
-  } catch (const std::invalid_argument& e) {
-    std::cerr << "prefpush simulate: " << e.what() << " (see --help)\n";
-    return 2;
-  } catch (const UsageError& e) {
-    std::cerr << "prefpush simulate: " << e.what() << " (see --help)\n";
-    return 2;
-  }
-  const hw::Episode ep = hw::simulate_episode(*opt.tau, params, opt.seed);
-  const double j = opt.weights.total(ep.cost);
-  std::cout << to_json(ep, opt.weights, opt.seed, opt.noiseless).dump() << "\n";
-  std::cerr << summary(ep, j) << "\n";
-  return 0;
+    const hw::Episode ep = hw::simulate_episode(tau, params, seed);
+    const double j = weights.total(ep.cost);
+    std::cout << to_json(ep, weights, seed, opt->noiseless).dump() << "\n";
+    std::cerr << summary(ep, j) << "\n";
+    return 0;
+  };
 }
 
 }  // namespace prefpush::cli

@@ -3,11 +3,15 @@
 #include <httplib.h>
 
 #include <functional>
-#include <iostream>
 #include <regex>
 
+#include "http/access_log.hpp"
+#include "http/bearer.hpp"
 #include "http/errors.hpp"
+#include "http/guarded_server.hpp"
 #include "http/openapi.hpp"
+#include "http/protocol.hpp"
+#include "http/static_files.hpp"
 #include "optimizer.hpp"
 #include "serialise/optimizer_json.hpp"
 
@@ -31,29 +35,6 @@ void send_json(httplib::Response& res, int status, const json& body) {
 void send_error(httplib::Response& res, int status, const std::string& code,
                 const std::string& message) {
   send_json(res, status, json{{"error", {{"code", code}, {"message", message}}}});
-}
-
-std::string code_for_status(int status) {
-  switch (status) {
-    case 400:
-      return "invalid_argument";
-    case 401:
-      return "unauthenticated";
-    case 403:
-      return "permission_denied";
-    case 404:
-      return "not_found";
-    case 405:
-      return "method_not_allowed";
-    case 409:
-      return "conflict";
-    case 413:
-      return "payload_too_large";
-    case 414:
-      return "uri_too_long";
-    default:
-      return status >= 500 ? "internal" : "error";
-  }
 }
 
 // "/api/v1/duels/{id}/vote" -> "/api/v1/duels/(\d+)/vote" (regex specials escaped).
@@ -120,43 +101,32 @@ ApiServer::ApiServer(ServerConfig config) : config_(std::move(config)) {
   service_ = std::make_unique<campaign::Service>(*store_, events_, sc);
   if (config_.tls_cert.has_value() != config_.tls_key.has_value())
     throw std::invalid_argument("TLS needs both a certificate and a key");
-  if (config_.tls_cert) {
-    auto ssl =
-        std::make_unique<httplib::SSLServer>(config_.tls_cert->c_str(), config_.tls_key->c_str());
-    if (!ssl->is_valid())
-      throw std::runtime_error("TLS: cannot load certificate '" + *config_.tls_cert + "' / key '" +
-                               *config_.tls_key + "'");
-    http_ = std::move(ssl);
-  } else {
-    http_ = std::make_unique<httplib::Server>();
-  }
-  const int threads = config_.http_threads;
-  http_->new_task_queue = [threads] {
-    return new httplib::ThreadPool(static_cast<size_t>(threads));
-  };
+  http_ =
+      make_guarded_server(config_.limits, config_.http_threads, config_.tls_cert, config_.tls_key);
+  if (!http_)
+    throw std::runtime_error("TLS: cannot load certificate '" + *config_.tls_cert + "' / key '" +
+                             *config_.tls_key + "'");
   http_->set_payload_max_length(config_.max_body_bytes);
   http_->set_keep_alive_max_count(100000);
-  http_->set_keep_alive_timeout(10);
   http_->set_tcp_nodelay(true);
-  if (config_.web_dir && !http_->set_mount_point("/", *config_.web_dir))
-    throw std::runtime_error("--web: '" + *config_.web_dir + "' is not a directory");
-  // Every error answer carries the JSON error body, also those httplib makes itself (unknown
-  // route, body over the limit).
-  http_->set_error_handler(
-      httplib::Server::HandlerWithResponse([](const httplib::Request&, httplib::Response& res) {
-        if (res.body.empty())
-          send_error(res, res.status, code_for_status(res.status),
-                     res.status == 413   ? "request body too large"
-                     : res.status == 404 ? "no such resource"
-                                         : "bad request (HTTP " + std::to_string(res.status) +
-                                               "; a POST needs a Content-Length)");
-        return httplib::Server::HandlerResponse::Handled;
-      }));
+  if (config_.web_dir) static_files_ = std::make_shared<StaticFiles>(*config_.web_dir);
+  if (config_.access_log) {
+    access_log_ = std::make_shared<AccessLog>(*config_.access_log);
+    http_->set_logger(
+        [log = access_log_](const auto& req, const auto& res) { log->write(req, res); });
+  }
   http_->set_exception_handler(
       [](const httplib::Request&, httplib::Response& res, std::exception_ptr) {
         send_error(res, 500, "internal", "internal error");
       });
   install_routes();
+  RouteTable table;
+  for (const auto& r : routes_) table.emplace_back(r.method, r.path);
+  install_protocol_handlers(*http_, std::move(table));
+  if (static_files_)  // after the API routes: httplib tries GET routes in order
+    http_->Get("/.*", [files = static_files_](const auto& req, auto& res) {
+      if (!files->serve(req, res)) res.status = 404;
+    });
   service_->resume_all();
 }
 
@@ -170,6 +140,7 @@ int ApiServer::bind() {
   if (port_ < 0)
     throw std::runtime_error("cannot listen on " + config_.host + ":" +
                              std::to_string(config_.port));
+  raise_listen_backlog(*http_, config_.limits.listen_backlog);
   return port_;
 }
 
@@ -209,9 +180,7 @@ void ApiServer::install_routes() {
           }
         }
         if (auth) {
-          std::string token;
-          const std::string hdr = req.get_header_value("Authorization");
-          if (hdr.rfind("Bearer ", 0) == 0) token = hdr.substr(7);
+          std::string token = bearer_token(req.get_header_value("Authorization")).value_or("");
           // EventSource cannot set headers: the event stream also takes ?access_token=.
           if (token.empty() && tmpl.size() > 7 && tmpl.substr(tmpl.size() - 7) == "/events")
             token = req.get_param_value("access_token");
@@ -221,6 +190,7 @@ void ApiServer::install_routes() {
           if (!roles.empty() && std::find(roles.begin(), roles.end(), e->role) == roles.end())
             throw forbidden("role '" + e->role + "' may not call " + req.method + " " + tmpl);
           ctx.caller = *e;
+          request_trace().expert_id = e->id;
         }
         h(req, res, ctx);
       } catch (const ApiError& e) {
@@ -230,9 +200,7 @@ void ApiServer::install_routes() {
       } catch (const json::exception& e) {
         send_error(res, 400, "invalid_argument", e.what());
       } catch (const std::exception& e) {
-        std::cerr << "prefpush serve: " << req.method << " " << req.path << ": " << e.what()
-                  << "\n";
-        send_error(res, 500, "internal", e.what());
+        send_error(res, 500, "internal", e.what());  // the access log keeps the cause
       }
     };
     const std::string re = to_regex(tmpl);
@@ -353,8 +321,12 @@ void ApiServer::install_routes() {
         }
       });
   add("GET", "/api/v1/campaigns/{id}/events", true, any,
-      [&svc](const auto& req, auto& res, const Ctx& c) {
+      [this, &svc](const auto& req, auto& res, const Ctx& c) {
         svc.check_campaign_access(c.caller, c.ids[0]);
+        auto lease = streams_.try_acquire(c.caller.id);
+        if (!lease)
+          throw ApiError(429, "too_many_streams",
+                         "too many open event streams for this expert; close one first");
         auto last = std::make_shared<std::uint64_t>(svc.events().last_id());
         const std::string hdr = req.get_header_value("Last-Event-ID");
         if (!hdr.empty()) {
@@ -369,7 +341,7 @@ void ApiServer::install_routes() {
         res.set_header("Cache-Control", "no-cache");
         res.set_header("X-Accel-Buffering", "no");  // nginx: do not buffer the stream
         res.set_chunked_content_provider(
-            "text/event-stream", [hub, id, last](size_t offset, httplib::DataSink& sink) {
+            "text/event-stream", [hub, id, last, lease](size_t offset, httplib::DataSink& sink) {
               if (offset == 0) {
                 const std::string hello = "retry: 2000\n: connected\n\n";
                 if (!sink.write(hello.data(), hello.size())) return false;

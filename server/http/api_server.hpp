@@ -10,6 +10,7 @@
 
 #include "campaign/events.hpp"
 #include "campaign/service.hpp"
+#include "http/limits.hpp"
 #include "store/store.hpp"
 
 namespace httplib {
@@ -25,9 +26,11 @@ struct ServerConfig {
   std::optional<std::string> web_dir;
   std::optional<std::string> tls_cert;  // both set: HTTPS (httplib::SSLServer)
   std::optional<std::string> tls_key;
-  int http_threads = 64;   // each open connection (keep-alive, SSE) holds one
+  int http_threads = 64;   // started at once; the pool grows to limits.max_connections
   int worker_threads = 2;  // background model work
   std::size_t max_body_bytes = 4u << 20;
+  HttpLimits limits;                      // connections, deadlines, event streams, backlog
+  std::optional<std::string> access_log;  // "-": stderr, else a file; unset: none
   campaign::BackendFactory backends;
   std::vector<std::string> backend_names;
 };
@@ -36,6 +39,9 @@ struct RouteInfo {
   std::string method;  // GET, POST, DELETE
   std::string path;    // OpenAPI template, e.g. /api/v1/duels/{id}/vote
 };
+
+class AccessLog;
+class StaticFiles;
 
 class ApiServer {
  public:
@@ -63,6 +69,9 @@ class ApiServer {
   std::unique_ptr<store::Store> store_;
   campaign::EventHub events_;
   std::unique_ptr<campaign::Service> service_;
+  StreamCaps streams_{config_.limits.streams_per_expert, config_.limits.max_streams};
+  std::shared_ptr<AccessLog> access_log_;
+  std::shared_ptr<StaticFiles> static_files_;
   std::unique_ptr<httplib::Server> http_;
   std::vector<RouteInfo> routes_;
   std::thread thread_;

@@ -11,3 +11,11 @@ target_compile_definitions(test_server_process PRIVATE
 add_dependencies(test_server_process prefpush)
 prefpush_test(test_server_concurrency LABEL slow SOURCES test_concurrency.cpp LIBS prefpush_server)
 prefpush_test(test_server_group_commit LABEL unit SOURCES test_group_commit.cpp LIBS prefpush_server)
+# The HTTP layer (issue 9, items 11-14): protocol details and static files (unit); slow sockets,
+# event-stream caps and the listen backlog (slow: each waits for request deadlines).
+prefpush_test(test_server_http_protocol LABEL unit SOURCES test_http_protocol.cpp LIBS prefpush_server)
+prefpush_test(test_server_http_static LABEL unit SOURCES test_http_static.cpp LIBS prefpush_server ZLIB::ZLIB)
+prefpush_test(test_server_http_limits LABEL slow SOURCES test_http_limits.cpp LIBS prefpush_server)
+prefpush_test(test_server_http_access_log LABEL slow SOURCES test_http_access_log.cpp LIBS prefpush_server)
+target_compile_definitions(test_server_http_access_log PRIVATE PREFPUSH_BINARY="$<TARGET_FILE:prefpush>")
+add_dependencies(test_server_http_access_log prefpush)

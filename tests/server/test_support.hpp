@@ -10,6 +10,7 @@
 #include <unistd.h>
 
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <random>
 #include <string>
@@ -116,7 +117,11 @@ struct TestServer {
   std::string admin;
   int port = 0;
 
-  explicit TestServer(std::string existing_dir = "") {
+  std::function<void(http::ServerConfig&)> tweak;  // changes the config before each start
+
+  explicit TestServer(std::string existing_dir = "",
+                      std::function<void(http::ServerConfig&)> tweak_config = {})
+      : tweak(std::move(tweak_config)) {
     dir = existing_dir.empty() ? temp_dir() : existing_dir;
     db = dir + "/test.db";
     start();
@@ -132,6 +137,7 @@ struct TestServer {
       if (n == "sim") return std::make_unique<FakeBackend>();
       return nullptr;
     };
+    if (tweak) tweak(cfg);
     server = std::make_unique<http::ApiServer>(cfg);
     if (auto t = server->service().ensure_admin(std::nullopt)) admin = t->token;
     server->bind();

@@ -1,0 +1,42 @@
+#pragma once
+// What one client may hold on the HTTP server (issue 9, item 11): how many connections there are
+// at once, how long a request may take to arrive, how large its head may be, and how many event
+// streams one expert may keep open.
+#include <chrono>
+#include <cstddef>
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <mutex>
+
+namespace prefpush::http {
+
+struct HttpLimits {
+  int max_connections = 512;               // open sockets at once; beyond it 503 at once
+  int head_deadline_s = 10;                // request line and headers must arrive within this
+  int request_deadline_s = 60;             // ... and the whole request, body included
+  std::size_t max_head_bytes = 32 * 1024;  // 431 beyond it
+  int keep_alive_s = 10;                   // an idle keep-alive connection is closed after this
+  int streams_per_expert = 4;              // open event streams of one expert (429 beyond)
+  int max_streams = 256;                   // open event streams in all
+  int listen_backlog = 1024;  // httplib's own is 5 (compiled into Debian's libcpp-httplib)
+};
+
+// Counts open event streams per expert and in all; a lease gives its place back when released.
+class StreamCaps {
+ public:
+  StreamCaps(int per_expert, int total) : per_expert_(per_expert), total_(total) {}
+  // nullptr when the expert or the server is at its cap.
+  std::shared_ptr<void> try_acquire(std::int64_t expert_id);
+  int open() const;
+
+ private:
+  void release(std::int64_t expert_id);
+
+  const int per_expert_, total_;
+  mutable std::mutex mutex_;
+  std::map<std::int64_t, int> by_expert_;
+  int open_ = 0;
+};
+
+}  // namespace prefpush::http

@@ -1,0 +1,172 @@
+#include "http/protocol.hpp"
+
+#include <httplib.h>
+
+#include <nlohmann/json.hpp>
+
+#include "http/access_log.hpp"
+#include "http/guarded_server.hpp"
+
+namespace prefpush::http {
+namespace {
+
+constexpr std::size_t kHttplibHeaderLine = 8192;  // CPPHTTPLIB_HEADER_MAX_LENGTH of the library
+
+std::vector<std::string> split(const std::string& s) {
+  std::vector<std::string> out;
+  std::size_t start = 0;
+  while (true) {
+    const auto slash = s.find('/', start);
+    out.push_back(s.substr(start, slash == std::string::npos ? std::string::npos : slash - start));
+    if (slash == std::string::npos) return out;
+    start = slash + 1;
+  }
+}
+
+// One segment of a template: literal text, or "{id}" (1-18 digits) with literal text around it.
+bool segment_matches(const std::string& tmpl, const std::string& seg) {
+  const auto brace = tmpl.find("{id}");
+  if (brace == std::string::npos) return tmpl == seg;
+  const std::string before = tmpl.substr(0, brace), after = tmpl.substr(brace + 4);
+  if (seg.size() <= before.size() + after.size()) return false;
+  if (seg.compare(0, before.size(), before) != 0) return false;
+  if (seg.compare(seg.size() - after.size(), after.size(), after) != 0) return false;
+  const std::size_t digits = seg.size() - before.size() - after.size();
+  if (digits > 18) return false;
+  for (std::size_t i = before.size(); i < before.size() + digits; ++i)
+    if (seg[i] < '0' || seg[i] > '9') return false;
+  return true;
+}
+
+bool template_matches(const std::string& tmpl, const std::string& path) {
+  const auto t = split(tmpl), p = split(path);
+  if (t.size() != p.size()) return false;
+  for (std::size_t i = 0; i < t.size(); ++i)
+    if (!segment_matches(t[i], p[i])) return false;
+  return true;
+}
+
+bool takes_body(const std::string& method) {
+  return method == "POST" || method == "PUT" || method == "PATCH" || method == "DELETE";
+}
+
+bool has_body(const httplib::Request& req) {
+  return req.has_header("Transfer-Encoding") ||
+         (req.has_header("Content-Length") && req.get_header_value("Content-Length") != "0");
+}
+
+std::string code_for_status(int status) {
+  switch (status) {
+    case 400:
+      return "bad_request";
+    case 404:
+      return "not_found";
+    case 405:
+      return "method_not_allowed";
+    case 408:
+      return "request_timeout";
+    case 413:
+      return "payload_too_large";
+    case 414:
+      return "uri_too_long";
+    case 416:
+      return "range_not_satisfiable";
+    case 431:
+      return "headers_too_large";
+    default:
+      return status >= 500 ? "internal" : "error";
+  }
+}
+
+// An error httplib made itself (its response has no body): the status and a message naming the
+// cause, read from what the guarded stream saw of the request.
+void describe_error(const httplib::Request& req, httplib::Response& res) {
+  ConnectionState* c = current_connection();
+  int status = res.status;
+  std::string message;
+  const bool head_failed = status == 400 && (req.path.empty() || (c && !c->head_complete));
+  if (head_failed && c) c->close_after = true;  // the rest of the stream is not a request
+  if (head_failed && c &&
+      (c->head_error == HeadError::too_large || c->longest_line > kHttplibHeaderLine)) {
+    status = 431;
+    message = "request headers too large (at most 8192 bytes a line, 32 KiB in all)";
+  } else if (head_failed && c && c->head_error == HeadError::timeout) {
+    status = 408;
+    message = "the request head did not arrive in time";
+  } else if (status == 400 && req.path.empty()) {
+    message = "malformed request line (expected 'METHOD /path HTTP/1.1')";
+  } else if (head_failed) {
+    message = "malformed request headers";
+  } else if (status == 400) {
+    message =
+        "bad request: the body is shorter than its Content-Length, arrived too slowly, or "
+        "the method is not supported";
+  } else if (status == 404) {
+    message = "no such resource";
+  } else if (status == 413) {
+    message = "request body too large";
+  } else if (status == 414) {
+    message = "request URI too long";
+  } else {
+    message = "HTTP " + std::to_string(status);
+  }
+  send_json_error(res, status, code_for_status(status), message);
+}
+
+}  // namespace
+
+std::string match_route(const RouteTable& routes, const std::string& path) {
+  for (const auto& [method, tmpl] : routes)
+    if (template_matches(tmpl, path)) return tmpl;
+  return "";
+}
+
+std::string allowed_methods(const RouteTable& routes, const std::string& tmpl) {
+  std::string allow;
+  for (const auto& [method, t] : routes)
+    if (t == tmpl && allow.find(method) == std::string::npos)
+      allow += (allow.empty() ? "" : ", ") + method;
+  return allow;
+}
+
+void send_json_error(httplib::Response& res, int status, const std::string& code,
+                     const std::string& message) {
+  res.status = status;
+  res.set_content(nlohmann::json{{"error", {{"code", code}, {"message", message}}}}.dump(),
+                  "application/json");
+}
+
+void install_protocol_handlers(httplib::Server& server, RouteTable routes) {
+  server.set_pre_routing_handler([routes = std::move(routes)](const httplib::Request& creq,
+                                                              httplib::Response& res) {
+    // httplib passes its own (mutable) request as const; the missing length is filled in here,
+    // before it would read a body that never comes.
+    auto& req = const_cast<httplib::Request&>(creq);
+    if (takes_body(req.method) && !req.has_header("Content-Length") &&
+        !req.has_header("Transfer-Encoding"))
+      req.headers.emplace("Content-Length", "0");
+    RequestTrace& trace = request_trace();
+    trace = RequestTrace{};
+    trace.route = match_route(routes, req.path);
+    if (trace.route.empty()) return httplib::Server::HandlerResponse::Unhandled;
+    const std::string method = req.method == "HEAD" ? "GET" : req.method;
+    const std::string allow = allowed_methods(routes, trace.route);
+    bool allowed = false;
+    for (const auto& [m, t] : routes) allowed = allowed || (t == trace.route && m == method);
+    if (allowed) return httplib::Server::HandlerResponse::Unhandled;
+    res.set_header("Allow", allow);
+    send_json_error(res, 405, "method_not_allowed",
+                    req.method + " is not allowed on " + trace.route + " (allowed: " + allow + ")");
+    if (has_body(req))
+      if (ConnectionState* c = current_connection()) c->close_after = true;  // body left unread
+    return httplib::Server::HandlerResponse::Handled;
+  });
+  // Every error answer carries the JSON error body, also those httplib makes itself.
+  server.set_error_handler(
+      httplib::Server::HandlerWithResponse([](const httplib::Request& req, httplib::Response& res) {
+        if (res.body.empty()) describe_error(req, res);
+        return httplib::Server::HandlerResponse::Handled;
+      }));
+}
+
+}  // namespace prefpush::http

@@ -1,0 +1,78 @@
+// One parser for every subcommand (issue 9, item 6): `--help` of each lists all its flags on
+// stdout with exit 0; bad input is one line "prefpush CMD: ..." on stderr with exit 2; numbers
+// are read the same strict way by every command.
+#include <gtest/gtest.h>
+
+#include <string>
+#include <vector>
+
+#include "cli_process.hpp"
+
+namespace prefpush {
+namespace {
+
+using cli_test::lines;
+using cli_test::Result;
+
+TEST(HelpCli, EveryCommandHasHelpListingItsFlags) {
+  const std::vector<std::pair<std::string, std::vector<std::string>>> commands = {
+      {"serve",
+       {"--db", "--host", "--port", "--web", "--tls-cert", "--tls-key", "--insecure",
+        "--admin-token-file", "--http-threads", "--max-connections", "--workers", "--log"}},
+      {"simulate",
+       {"--tau", "--seed", "--noiseless", "--mu-p", "--weights", "--exact-pd", "--allow-outside"}},
+      {"bench",
+       {"--problem", "--methods", "--seeds", "--init", "--iters", "--json", "--jobs",
+        "--oracle-noise", "--options"}},
+  };
+  for (const auto& [command, flags] : commands) {
+    for (const std::string help : {"--help", "-h"}) {
+      const Result r = cli_test::run_prefpush(command, {help});
+      EXPECT_EQ(r.code, 0) << command;
+      EXPECT_TRUE(r.err.empty()) << command << ": " << r.err;
+      EXPECT_EQ(r.out.rfind("usage: prefpush " + command, 0), 0u) << r.out;
+      for (const auto& f : flags)
+        EXPECT_NE(r.out.find(f), std::string::npos) << command << " " << f;
+    }
+  }
+  const Result top = cli_test::run_prefpush("--help", {});
+  EXPECT_EQ(top.code, 0);
+  for (const char* c : {"serve", "simulate", "bench"})
+    EXPECT_NE(top.out.find(c), std::string::npos) << top.out;
+}
+
+TEST(HelpCli, BadInputIsOneLineAndExitCode2) {
+  struct Case {
+    std::string command;
+    std::vector<std::string> args;
+  };
+  for (const Case& c : std::vector<Case>{
+           {"nope", {}},
+           {"serve", {"--port", "80x"}},
+           {"serve", {"--port", " 80"}},
+           {"serve", {"--port", "70000"}},
+           {"serve", {"--workers", "1.5"}},
+           {"serve", {"--http-threads", "2"}},
+           {"serve", {"--max-connections", "many"}},
+           {"serve", {"--log"}},
+           {"serve", {"--insecure=yes"}},
+           {"serve", {"--db", "a.db", "--db", "b.db"}},
+           {"serve", {"extra"}},
+           {"bench", {"--problem", "branin", "--methods", "eubo", "--seeds", "2x"}},
+           {"bench", {"--problem", "branin", "--methods", "eubo", "--seeds", "+2"}},
+           {"bench", {"--problem", "branin", "--methods", "eubo", "--oracle-noise", "inf"}},
+           {"bench", {"--problem", "branin", "--methods", "eubo", "--iters", "99999999999"}},
+           {"simulate", {"--tau", "1,3.45,0.14,2", "--seed", "+3"}},
+       }) {
+    const Result r = cli_test::run_prefpush(c.command, c.args);
+    std::string shown = c.command;
+    for (const auto& a : c.args) shown += " '" + a + "'";
+    EXPECT_EQ(r.code, 2) << shown;
+    EXPECT_TRUE(r.out.empty()) << shown << ": " << r.out;
+    EXPECT_EQ(lines(r.err), 1) << shown << ": " << r.err;
+    EXPECT_EQ(r.err.rfind("prefpush", 0), 0u) << shown << ": " << r.err;
+  }
+}
+
+}  // namespace
+}  // namespace prefpush

@@ -1,0 +1,141 @@
+// HTTP protocol details (issue 9, item 13): the bearer scheme is case-insensitive, a malformed
+// request line or oversized headers get a JSON 400/431 that names the cause (also on a GET), a
+// method a known path does not take gets 405 with Allow, and a POST without body on a route that
+// takes none is answered at once.
+#include <gtest/gtest.h>
+
+#include <string>
+#include <vector>
+
+#include "raw_http.hpp"
+#include "test_support.hpp"
+
+using namespace prefpush;
+using test::json;
+using test::RawSocket;
+
+namespace {
+
+class HttpProtocol : public ::testing::Test {
+ protected:
+  test::TestServer srv;
+
+  std::string exchange(const std::string& request) {
+    RawSocket s(srv.port);
+    EXPECT_TRUE(s.ok());
+    EXPECT_TRUE(s.send(request));
+    return s.read_response();
+  }
+  std::string get_me(const std::string& authorization) {
+    return exchange("GET /api/v1/me HTTP/1.1\r\nHost: x\r\nAuthorization: " + authorization +
+                    "\r\nConnection: close\r\n\r\n");
+  }
+  std::int64_t none_campaign() {
+    auto c = srv.client();
+    json body = {{"name", "p"},
+                 {"backend", "none"},
+                 {"method", "random"},
+                 {"space", json::array({{{"name", "x"}, {"low", 0.0}, {"high", 1.0}}})},
+                 {"init_duels", 1},
+                 {"budget", 3},
+                 {"seed", 1}};
+    auto r = c.post("/api/v1/campaigns", srv.admin, body);
+    EXPECT_EQ(r.status, 201) << r.text;
+    return r.body.value("id", std::int64_t{0});
+  }
+};
+
+json error_body(const std::string& response) {
+  const json j = json::parse(test::body_of(response), nullptr, false);
+  EXPECT_TRUE(j.is_object() && j.contains("error")) << response;
+  return j.is_object() && j.contains("error") ? j["error"] : json::object();
+}
+
+}  // namespace
+
+TEST_F(HttpProtocol, BearerSchemeIsCaseInsensitiveAndToleratesExtraSpaces) {
+  for (const std::string& h : std::vector<std::string>{
+           "Bearer " + srv.admin, "bearer " + srv.admin, "BEARER " + srv.admin,
+           "Bearer   " + srv.admin, "  Bearer " + srv.admin + "  ", "Bearer\t" + srv.admin}) {
+    const std::string r = get_me(h);
+    EXPECT_EQ(test::status_of(r), 200) << "'" << h << "'\n" << r;
+  }
+  for (const std::string& h :
+       std::vector<std::string>{"Basic " + srv.admin, "Bearer", "Bearer ", "Bearer" + srv.admin,
+                                "Bearer " + srv.admin + " extra", "Token " + srv.admin}) {
+    const std::string r = get_me(h);
+    EXPECT_EQ(test::status_of(r), 401) << "'" << h << "'\n" << r;
+    EXPECT_EQ(error_body(r).value("code", ""), "unauthenticated") << r;
+  }
+}
+
+TEST_F(HttpProtocol, GarbageRequestLineGetsAJsonBadRequestNamingIt) {
+  for (const char* line : {"GARBAGE\r\n\r\n", "GET\r\n\r\n", "GET / HTTP/1.1 extra\r\n\r\n",
+                           "GET /api/v1/health\r\n\r\n"}) {
+    const std::string r = exchange(line);
+    EXPECT_EQ(test::status_of(r), 400) << r;
+    const json e = error_body(r);
+    EXPECT_EQ(e.value("code", ""), "bad_request") << r;
+    EXPECT_EQ(e.value("message", "").find("Content-Length"), std::string::npos) << r;
+    EXPECT_NE(e.value("message", "").find("request line"), std::string::npos) << r;
+  }
+}
+
+TEST_F(HttpProtocol, OversizedHeadersGet431OnGetAndPost) {
+  const std::string big(20000, 'a');
+  for (const std::string method : {"GET", "POST"}) {
+    // One huge header line, and many lines that are each short.
+    std::string many;
+    for (int i = 0; i < 400; ++i)
+      many += "X-Filler-" + std::to_string(i) + ": " + std::string(200, 'b') + "\r\n";
+    for (const std::string& headers : {"X-Big: " + big + "\r\n", many}) {
+      const std::string r =
+          exchange(method + " /api/v1/health HTTP/1.1\r\nHost: x\r\n" + headers + "\r\n");
+      EXPECT_EQ(test::status_of(r), 431) << method << "\n" << r.substr(0, 300);
+      const json e = error_body(r);
+      EXPECT_EQ(e.value("code", ""), "headers_too_large") << r.substr(0, 300);
+      EXPECT_EQ(e.value("message", "").find("Content-Length"), std::string::npos) << r;
+    }
+  }
+}
+
+TEST_F(HttpProtocol, UnsupportedMethodOnAKnownPathIs405WithAllow) {
+  const std::int64_t id = none_campaign();
+  const std::string campaign = "/api/v1/campaigns/" + std::to_string(id);
+  struct Case {
+    std::string method, path, allow;
+  };
+  for (const Case& c :
+       {Case{"PUT", campaign, "GET"}, Case{"PATCH", campaign, "GET"},
+        Case{"DELETE", "/api/v1/health", "GET"}, Case{"GET", "/api/v1/duels/1/vote", "POST"},
+        Case{"PUT", "/api/v1/campaigns", "GET, POST"},
+        Case{"PATCH", "/api/v1/votes/3", "DELETE"}}) {
+    const std::string r =
+        exchange(c.method + " " + c.path + " HTTP/1.1\r\nHost: x\r\nAuthorization: Bearer " +
+                 srv.admin + "\r\nContent-Length: 2\r\nConnection: close\r\n\r\n{}");
+    EXPECT_EQ(test::status_of(r), 405) << c.method << " " << c.path << "\n" << r;
+    EXPECT_EQ(test::header_of(r, "Allow"), c.allow) << c.method << " " << c.path << "\n" << r;
+    EXPECT_EQ(error_body(r).value("code", ""), "method_not_allowed") << r;
+  }
+  // An unknown path stays 404.
+  const std::string r =
+      exchange("PUT /api/v1/nothing HTTP/1.1\r\nHost: x\r\nConnection: close\r\n\r\n");
+  EXPECT_EQ(test::status_of(r), 404) << r;
+}
+
+TEST_F(HttpProtocol, PostWithoutBodyOrContentLengthIsAnsweredAtOnce) {
+  const std::int64_t id = none_campaign();
+  // A client such as `curl -X POST` sends neither Content-Length nor a body: the body is empty
+  // (RFC 9112, 6.3), so the server must not wait for one until its read timeout.
+  RawSocket s(srv.port, 3);
+  ASSERT_TRUE(s.send("POST /api/v1/campaigns/" + std::to_string(id) +
+                     "/duels:next?wait=0&trajectories=false HTTP/1.1\r\nHost: x\r\n"
+                     "Authorization: Bearer " +
+                     srv.admin + "\r\n\r\n"));
+  const std::string r = s.read_response();
+  const int status = test::status_of(r);
+  EXPECT_TRUE(status == 200 || status == 202) << r;
+  // The connection stays usable for the next request.
+  ASSERT_TRUE(s.send("GET /api/v1/health HTTP/1.1\r\nHost: x\r\n\r\n"));
+  EXPECT_EQ(test::status_of(s.read_response()), 200);
+}
