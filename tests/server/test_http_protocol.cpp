@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "http/bearer.hpp"
+#include "http/protocol.hpp"
 #include "raw_http.hpp"
 #include "test_support.hpp"
 
@@ -138,4 +140,32 @@ TEST_F(HttpProtocol, PostWithoutBodyOrContentLengthIsAnsweredAtOnce) {
   // The connection stays usable for the next request.
   ASSERT_TRUE(s.send("GET /api/v1/health HTTP/1.1\r\nHost: x\r\n\r\n"));
   EXPECT_EQ(test::status_of(s.read_response()), 200);
+}
+
+TEST(Bearer, SchemeInAnyCaseSpacesAroundOneWordToken) {
+  EXPECT_EQ(http::bearer_token("Bearer abc"), "abc");
+  EXPECT_EQ(http::bearer_token("bEaReR abc"), "abc");
+  EXPECT_EQ(http::bearer_token(" \tBearer \t abc \t"), "abc");
+  EXPECT_EQ(http::bearer_token("Bearer a.b-c_d~e+f/g="), "a.b-c_d~e+f/g=");
+  for (const char* bad :
+       {"", "Bearer", "Bearer ", "Bearerabc", "Basic abc", "Bearer a b", "Bearers abc", "B abc"})
+    EXPECT_FALSE(http::bearer_token(bad).has_value()) << "'" << bad << "'";
+}
+
+TEST(RouteTemplates, MatchSegmentsAndListAllowedMethods) {
+  const http::RouteTable routes = {{"GET", "/api/v1/campaigns"},
+                                   {"POST", "/api/v1/campaigns"},
+                                   {"GET", "/api/v1/campaigns/{id}"},
+                                   {"POST", "/api/v1/campaigns/{id}:remote"},
+                                   {"DELETE", "/api/v1/votes/{id}"}};
+  EXPECT_EQ(http::match_route(routes, "/api/v1/campaigns"), "/api/v1/campaigns");
+  EXPECT_EQ(http::match_route(routes, "/api/v1/campaigns/12"), "/api/v1/campaigns/{id}");
+  EXPECT_EQ(http::match_route(routes, "/api/v1/campaigns/12:remote"),
+            "/api/v1/campaigns/{id}:remote");
+  for (const char* none : {"/api/v1/campaigns/x", "/api/v1/campaigns/", "/api/v1/campaigns/12/",
+                           "/api/v1/campaigns/1234567890123456789", "/api/v1/campaigns/:remote",
+                           "/api/v1/votes", "/api/v1"})
+    EXPECT_EQ(http::match_route(routes, none), "") << none;
+  EXPECT_EQ(http::allowed_methods(routes, "/api/v1/campaigns"), "GET, POST");
+  EXPECT_EQ(http::allowed_methods(routes, "/api/v1/votes/{id}"), "DELETE");
 }
