@@ -9,7 +9,8 @@
 
 namespace prefpush::http {
 
-void stream_events(Call& call, campaign::EventHub& hub, std::int64_t campaign_id) {
+void stream_events(Call& call, campaign::EventHub& hub, std::int64_t campaign_id,
+                   std::shared_ptr<void> lease) {
   auto last = std::make_shared<std::uint64_t>(hub.last_id());
   const std::string hdr = call.req.get_header_value("Last-Event-ID");
   if (!hdr.empty()) {
@@ -23,7 +24,7 @@ void stream_events(Call& call, campaign::EventHub& hub, std::int64_t campaign_id
   call.res.set_header("Cache-Control", "no-cache");
   call.res.set_header("X-Accel-Buffering", "no");  // nginx: do not buffer the stream
   call.res.set_chunked_content_provider(
-      "text/event-stream", [h, campaign_id, last](size_t offset, httplib::DataSink& sink) {
+      "text/event-stream", [h, campaign_id, last, lease](size_t offset, httplib::DataSink& sink) {
         if (offset == 0) {
           const std::string hello = "retry: 2000\n: connected\n\n";
           if (!sink.write(hello.data(), hello.size())) return false;
@@ -36,7 +37,8 @@ void stream_events(Call& call, campaign::EventHub& hub, std::int64_t campaign_id
         }
         std::string out = events.empty() ? std::string(": keep-alive\n\n") : std::string();
         for (const auto& e : events) {
-          out += "id: " + std::to_string(e.id) + "\nevent: " + e.type + "\ndata: " + e.data + "\n\n";
+          out +=
+              "id: " + std::to_string(e.id) + "\nevent: " + e.type + "\ndata: " + e.data + "\n\n";
           *last = e.id;
         }
         return sink.write(out.data(), out.size());

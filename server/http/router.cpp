@@ -3,9 +3,9 @@
 
 #include <httplib.h>
 
-#include <iostream>
-
 #include "campaign/errors.hpp"
+#include "http/access_log.hpp"
+#include "http/bearer.hpp"
 #include "http/errors.hpp"
 
 namespace prefpush::http {
@@ -105,9 +105,7 @@ void Router::add(const std::string& method, const std::string& tmpl, Access acce
         }
       }
       if (access != Access::public_route) {
-        std::string token;
-        const std::string hdr = req.get_header_value("Authorization");
-        if (hdr.rfind("Bearer ", 0) == 0) token = hdr.substr(7);
+        std::string token = bearer_token(req.get_header_value("Authorization")).value_or("");
         // EventSource cannot set headers: the event stream also takes ?access_token=.
         if (token.empty() && tmpl.size() > 7 && tmpl.substr(tmpl.size() - 7) == "/events")
           token = req.get_param_value("access_token");
@@ -117,6 +115,7 @@ void Router::add(const std::string& method, const std::string& tmpl, Access acce
         if (!allowed(access, e->role))
           throw forbidden("role '" + e->role + "' may not call " + req.method + " " + tmpl);
         call.caller = *e;
+        request_trace().expert_id = e->id;
       }
       h(call);
     } catch (const ApiError& e) {
@@ -129,8 +128,7 @@ void Router::add(const std::string& method, const std::string& tmpl, Access acce
     } catch (const json::exception& e) {
       send_error(res, 400, "invalid_argument", e.what());
     } catch (const std::exception& e) {
-      std::cerr << "prefpush serve: " << req.method << " " << req.path << ": " << e.what() << "\n";
-      send_error(res, 500, "internal", e.what());
+      send_error(res, 500, "internal", e.what());  // the access log keeps the cause
     }
   };
   const std::string re = to_regex(tmpl);

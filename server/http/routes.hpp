@@ -2,12 +2,14 @@
 // The REST API v1: the route table (routes.cpp) over the campaign services.
 #include "backends/registry.hpp"
 #include "campaign/services.hpp"
+#include "http/limits.hpp"
 #include "http/router.hpp"
 
 namespace prefpush::http {
 
 struct ApiInfo {
   bool tls = false;
+  StreamCaps* streams = nullptr;  // open event streams per expert
 };
 
 void install_routes(Router& router, campaign::Services& services,
