@@ -13,3 +13,11 @@ target_link_libraries(prefpush_hw PUBLIC Eigen3::Eigen prefpush_random PRIVATE p
 # Same seed, same episode on every machine: forbid the compiler from fusing a*b+c into an FMA
 # (it would on targets with FMA, e.g. aarch64), which changes the rounding of the simulation.
 target_compile_options(prefpush_hw PRIVATE -ffp-contract=off)
+
+# Robot backend (KUKA RSI + OptiTrack NatNet), its codecs, safety monitor and loopback fakes.
+find_package(pugixml REQUIRED)
+add_library(prefpush_robot STATIC
+  robot/natnet_codec.cpp
+)
+target_include_directories(prefpush_robot PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(prefpush_robot PUBLIC prefpush_hw Threads::Threads PRIVATE pugixml::pugixml prefpush_warnings)

@@ -5,3 +5,7 @@ prefpush_test(test_hw_pusher LABEL unit
   LIBS prefpush_hw)
 # 100 noisy episodes per vector (§7.9).
 prefpush_test(test_hw_statistics LABEL unit SOURCES test_statistics.cpp LIBS prefpush_hw)
+# Robot backend: codecs, safety, fakes on loopback.
+prefpush_test(test_hw_robot LABEL unit
+  SOURCES test_natnet_codec.cpp
+  LIBS prefpush_robot)
