@@ -18,6 +18,9 @@ target_compile_options(prefpush_hw PRIVATE -ffp-contract=off)
 find_package(pugixml REQUIRED)
 add_library(prefpush_robot STATIC
   robot/natnet_codec.cpp
+  robot/udp_socket.cpp
+  robot/natnet_client.cpp
+  robot/fake_natnet_server.cpp
 )
 target_include_directories(prefpush_robot PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(prefpush_robot PUBLIC prefpush_hw Threads::Threads PRIVATE pugixml::pugixml prefpush_warnings)

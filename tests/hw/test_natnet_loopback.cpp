@@ -1,0 +1,146 @@
+// NatNet client against the fake server on 127.0.0.1 (ports chosen by the OS): handshake, model
+// definitions, unicast streaming with keep-alives for every layout, the bitstream request,
+// multicast on lo, and the clear errors of a silent server or a missing body. Every wait is
+// bounded.
+#include <gtest/gtest.h>
+
+#include <thread>
+
+#include "robot/fake_natnet_server.hpp"
+#include "robot/natnet_client.hpp"
+
+using namespace prefpush::hw::robot;
+using namespace std::chrono_literals;
+
+namespace {
+
+// Polls until pred() or 2 s.
+template <typename Pred>
+bool eventually(Pred pred) {
+  const auto deadline = std::chrono::steady_clock::now() + 2s;
+  while (std::chrono::steady_clock::now() < deadline) {
+    if (pred()) return true;
+    std::this_thread::sleep_for(5ms);
+  }
+  return pred();
+}
+
+NatNetClientConfig client_for(const FakeNatNetServer& server) {
+  NatNetClientConfig c;
+  c.server = server.command_endpoint();
+  c.keepalive_period = 100ms;
+  return c;
+}
+
+}  // namespace
+
+TEST(NatNetLoopback, UnicastStreamsTheBodyForEveryLayout) {
+  for (const natnet::Version v : {natnet::Version{3, 1, 0, 0}, natnet::Version{4, 0, 0, 0},
+                                  natnet::Version{4, 1, 0, 0}, natnet::Version{4, 2, 0, 0}}) {
+    SCOPED_TRACE(v.str());
+    FakeNatNetConfig fc;
+    fc.version = v;
+    fc.body_id = 5;
+    FakeNatNetServer server(fc);
+    server.set_pose({0.1, 0.2, 0.0, 0, 0, 0.38268343, 0.92387953, true});
+    NatNetClient client(client_for(server));
+    client.start();
+    EXPECT_EQ(client.version(), v);
+    EXPECT_EQ(client.body_id(), 5);
+    ASSERT_TRUE(eventually([&] { return client.frames() >= 10; }));
+    const auto s = client.latest();
+    ASSERT_TRUE(s.has_value());
+    EXPECT_TRUE(s->present);
+    EXPECT_TRUE(s->tracked);
+    EXPECT_NEAR(s->x, 0.1, 1e-6);
+    EXPECT_NEAR(s->qz, 0.38268343, 1e-6);
+    EXPECT_EQ(client.decode_errors(), 0u);
+    EXPECT_TRUE(eventually([&] { return server.keepalives() >= 2; }));
+  }
+}
+
+TEST(NatNetLoopback, BitstreamRequestChangesTheLayout) {
+  FakeNatNetConfig fc;
+  fc.version = {4, 2, 0, 0};
+  FakeNatNetServer server(fc);
+  auto cfg = client_for(server);
+  cfg.bitstream = {3, 1, 0, 0};
+  NatNetClient client(cfg);
+  client.start();
+  EXPECT_EQ(client.version(), (natnet::Version{3, 1, 0, 0}));
+  ASSERT_TRUE(eventually([&] { return client.frames() >= 5; }));
+  EXPECT_EQ(client.decode_errors(), 0u);
+}
+
+TEST(NatNetLoopback, UntrackedAndMissingBodyAreReported) {
+  FakeNatNetServer server({});
+  NatNetClient client(client_for(server));
+  client.start();
+  ASSERT_TRUE(eventually([&] { return client.latest() && client.latest()->tracked; }));
+  server.set_faults({.untracked = true});
+  ASSERT_TRUE(eventually([&] { return client.latest() && !client.latest()->tracked; }));
+  EXPECT_TRUE(client.latest()->present);
+  server.set_faults({.omit_body = true});
+  ASSERT_TRUE(eventually([&] { return client.latest() && !client.latest()->present; }));
+}
+
+TEST(NatNetLoopback, GarbageDatagramsAreCountedNotFatal) {
+  FakeNatNetServer server({});
+  NatNetClient client(client_for(server));
+  client.start();
+  server.set_faults({.garbage = true});
+  ASSERT_TRUE(eventually([&] { return client.decode_errors() >= 5; }));
+  server.set_faults({});
+  const auto before = client.frames();
+  ASSERT_TRUE(eventually([&] { return client.frames() >= before + 5; }));
+}
+
+TEST(NatNetLoopback, SilentServerFailsTheHandshakeClearly) {
+  UdpSocket mute(Endpoint{"127.0.0.1", 0});
+  NatNetClientConfig c;
+  c.server = mute.local();
+  c.handshake_timeout = 300ms;
+  NatNetClient client(c);
+  try {
+    client.start();
+    FAIL();
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("SERVERINFO"), std::string::npos) << e.what();
+  }
+}
+
+TEST(NatNetLoopback, UnknownBodyNameFailsClearly) {
+  FakeNatNetServer server({});
+  auto c = client_for(server);
+  c.rigid_body = "cup";
+  NatNetClient client(c);
+  try {
+    client.start();
+    FAIL();
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("block"), std::string::npos) << e.what();
+  }
+}
+
+TEST(NatNetLoopback, MulticastOnLoopback) {
+  // Reserve a data port: the client binds the same port with SO_REUSEADDR.
+  UdpSocket reserve(Endpoint{"127.0.0.1", 0}, true);
+  const auto port = reserve.local().port;
+  FakeNatNetConfig fc;
+  fc.multicast = true;
+  fc.multicast_port = port;
+  FakeNatNetServer server(fc);
+  server.set_pose({0.3, 0.1, 0, 0, 0, 0, 1, true});
+  auto c = client_for(server);
+  c.multicast = true;
+  NatNetClient client(c);
+  try {
+    client.start();
+  } catch (const std::runtime_error& e) {
+    GTEST_SKIP() << "multicast unavailable on lo: " << e.what();
+  }
+  if (!eventually([&] { return client.frames() >= 5; }))
+    GTEST_SKIP() << "no multicast datagrams arrived on lo";
+  EXPECT_NEAR(client.latest()->x, 0.3, 1e-6);
+  EXPECT_EQ(server.keepalives(), 0u);  // keep-alives are unicast only
+}
