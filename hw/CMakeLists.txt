@@ -18,6 +18,8 @@ target_compile_options(prefpush_hw PRIVATE -ffp-contract=off)
 find_package(pugixml REQUIRED)
 add_library(prefpush_robot STATIC
   robot/natnet_codec.cpp
+  robot/rsi_codec.cpp
+  robot/correction_shaper.cpp
   robot/udp_socket.cpp
   robot/natnet_client.cpp
   robot/fake_natnet_server.cpp
