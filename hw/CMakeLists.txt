@@ -20,6 +20,8 @@ add_library(prefpush_robot STATIC
   robot/natnet_codec.cpp
   robot/rsi_codec.cpp
   robot/correction_shaper.cpp
+  robot/rsi_server.cpp
+  robot/fake_rsi_robot.cpp
   robot/udp_socket.cpp
   robot/natnet_client.cpp
   robot/fake_natnet_server.cpp

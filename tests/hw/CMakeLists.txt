@@ -7,5 +7,5 @@ prefpush_test(test_hw_pusher LABEL unit
 prefpush_test(test_hw_statistics LABEL unit SOURCES test_statistics.cpp LIBS prefpush_hw)
 # Robot backend: codecs, safety, fakes on loopback.
 prefpush_test(test_hw_robot LABEL unit
-  SOURCES test_natnet_codec.cpp test_natnet_loopback.cpp test_rsi_codec.cpp
+  SOURCES test_natnet_codec.cpp test_natnet_loopback.cpp test_rsi_codec.cpp test_rsi_loopback.cpp
   LIBS prefpush_robot)
