@@ -22,9 +22,15 @@ add_library(prefpush_robot STATIC
   robot/correction_shaper.cpp
   robot/rsi_server.cpp
   robot/fake_rsi_robot.cpp
+  robot/rig_config.cpp
+  robot/safety_monitor.cpp
+  robot/rig_geometry.cpp
+  robot/robot_backend.cpp
+  robot/fake_rig.cpp
+  robot/rig_config_json.cpp
   robot/udp_socket.cpp
   robot/natnet_client.cpp
   robot/fake_natnet_server.cpp
 )
 target_include_directories(prefpush_robot PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(prefpush_robot PUBLIC prefpush_hw Threads::Threads PRIVATE pugixml::pugixml prefpush_warnings)
+target_link_libraries(prefpush_robot PUBLIC prefpush_hw Threads::Threads PRIVATE pugixml::pugixml nlohmann_json::nlohmann_json prefpush_warnings)

@@ -7,8 +7,9 @@ CostTerms cost_terms(const std::vector<TrajectorySample>& trajectory, EpisodeSta
   CostTerms c;
   if (trajectory.empty()) return c;
   const auto n = static_cast<double>(trajectory.size());
-  const bool crashed =
-      status == EpisodeStatus::out_of_bounds || status == EpisodeStatus::contact_lost;
+  const bool crashed = status == EpisodeStatus::out_of_bounds ||
+                       status == EpisodeStatus::contact_lost ||
+                       status == EpisodeStatus::safety_stop;
   // A crash ends the episode early; charging it the full horizon keeps it from beating a push.
   c.j1 = crashed ? (params.max_samples - 1) * params.dt_s : (n - 1) * params.dt_s;
   const TrajectorySample& last = trajectory.back();

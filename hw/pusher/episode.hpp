@@ -16,7 +16,8 @@ struct TrajectorySample {
   double ux = 0, uy = 0;  // input applied from t to t + dt (0 on the last sample)
 };
 
-enum class EpisodeStatus { success, timeout, out_of_bounds, contact_lost };
+// safety_stop: a robot push stopped by its safety monitor (a failed push; see stop_reason).
+enum class EpisodeStatus { success, timeout, out_of_bounds, contact_lost, safety_stop };
 const char* to_string(EpisodeStatus s);
 
 struct CostTerms {
@@ -38,6 +39,7 @@ struct Episode {
   int steps = 0;  // N: recorded samples x_0 .. x_{N-1}
   CostTerms cost;
   std::vector<TrajectorySample> trajectory;
+  std::string stop_reason;  // why a safety_stop stopped (empty otherwise)
 };
 
 }  // namespace prefpush::hw

@@ -12,6 +12,8 @@ const char* to_string(EpisodeStatus s) {
       return "out_of_bounds";
     case EpisodeStatus::contact_lost:
       return "contact_lost";
+    case EpisodeStatus::safety_stop:
+      return "safety_stop";
   }
   return "?";
 }

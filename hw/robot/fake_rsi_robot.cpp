@@ -82,7 +82,8 @@ void FakeRsiRobot::run() {
       if (now >= deadline) break;
       const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - now);
       const auto got = socket_.receive(buf, std::max(left, std::chrono::milliseconds(1)));
-      if (!got || std::chrono::steady_clock::now() > deadline) break;
+      if (std::chrono::steady_clock::now() > deadline) break;  // too late for this cycle
+      if (!got) continue;
       try {
         answer =
             rsi::parse_sen(std::string_view(reinterpret_cast<const char*>(buf.data()), got->size));

@@ -83,6 +83,7 @@ void RsiServer::run() {
           std::chrono::duration<double>(t0 - target_time_).count() <= config_.target_valid_s;
       const Vec2 target = (stop_ || !fresh) ? Vec2{} : target_;
       if (shaper_) {
+        status_.previous_offset = shaper_->offset();  // what this <Rob>'s RIst reflects
         const Vec2 o = shaper_->tick(target);
         reply.correction.x = o.x;
         reply.correction.y = o.y;

@@ -31,6 +31,7 @@ struct RsiStatus {
   long robot_delay = 0;               // last <Delay D>
   std::chrono::steady_clock::time_point last_packet;
   Vec2 start, offset, velocity;  // mm, mm, mm/s
+  Vec2 previous_offset;          // the offset sent before the last one: the last RIst applies it
   bool clamped = false;
   bool start_outside_workspace = false;  // first RIst outside the box: no motion
   bool stop_sent = false;

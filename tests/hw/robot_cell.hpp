@@ -1,0 +1,55 @@
+#pragma once
+// A whole robot cell on loopback for tests: fake NatNet server + fake RSI robot around a block
+// simulated by hw/, and the RobotBackend connected to them. Non-trivial calibrated transforms
+// (Y-up mocap, rotated and shifted frames) so the conversions are exercised.
+#include <memory>
+
+#include "robot/fake_rig.hpp"
+#include "robot/robot_backend.hpp"
+
+namespace prefpush::hw::robot::test {
+
+inline PusherParams cell_params() {
+  PusherParams p;
+  p.noise_enabled = false;
+  return p;
+}
+
+inline RigConfig cell_rig() {
+  RigConfig r;
+  r.up_axis = 'y';
+  r.mocap_to_task = {0.3, 5.0, -3.0};
+  r.body_yaw_offset_rad = 0.2;
+  r.task_to_base = {-0.5, 450.0, 20.0};
+  // Looser than the real-cell defaults (50 ms, 60 ms, 5): the test machine is shared and not
+  // real-time, and a thread starved for 100 ms must not fail a good push.
+  r.stale_pose_s = 0.2;
+  r.rsi_silence_s = 0.2;
+  r.max_robot_delay = 15;
+  r.reset_timeout_s = 2;
+  return r;
+}
+
+inline PusherState cell_start(const PusherParams& p) {
+  return {p.start_x_cm, p.start_y_cm, p.start_theta_rad, p.start_d_cm};
+}
+
+struct Cell {
+  explicit Cell(RigConfig rig = cell_rig(), PusherParams params = cell_params(),
+                natnet::Version version = {4, 1, 0, 0})
+      : params(params), fake(rig, params, version) {
+    backend = std::make_unique<RobotBackend>(params, fake.client_config());
+    fake.attach_robot(backend->rsi_endpoint());
+  }
+  void reset_and_confirm() {
+    fake.reset(cell_start(params));
+    backend->confirm_reset();
+  }
+  PusherParams params;
+  FakeRig fake;
+  std::unique_ptr<RobotBackend> backend;
+};
+
+inline const Tau kGoodTau{1.0, 3.45, 0.14, 2.0};
+
+}  // namespace prefpush::hw::robot::test

@@ -1,0 +1,252 @@
+// Robot backend before the push (item 7): reset confirmation, start-pose check, tau box, abort
+// while waiting; plus the rig config checks, geometry round trips and the safety monitor as pure
+// functions.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <thread>
+
+#include "robot/rig_config_json.hpp"
+#include "robot/rig_geometry.hpp"
+#include "robot/safety_monitor.hpp"
+#include "robot_cell.hpp"
+
+using namespace prefpush::hw;
+using namespace prefpush::hw::robot;
+using namespace prefpush::hw::robot::test;
+using namespace std::chrono_literals;
+
+namespace {
+
+std::string error_of(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const std::exception& e) {
+    return e.what();
+  }
+  return "";
+}
+
+}  // namespace
+
+TEST(RigConfig, DefaultsPassAndEachBadFieldIsNamed) {
+  EXPECT_NO_THROW(RigConfig{}.check());
+  const std::vector<std::pair<std::function<void(RigConfig&)>, std::string>> cases = {
+      {[](RigConfig& r) { r.natnet_server = "motive.local"; }, "natnet_server"},
+      {[](RigConfig& r) { r.natnet_command_port = 0; }, "natnet_command_port"},
+      {[](RigConfig& r) {
+         r.natnet_multicast = true;
+         r.natnet_multicast_group = "10.0.0.1";
+       },
+       "natnet_multicast_group"},
+      {[](RigConfig& r) {
+         r.natnet_version = {2, 9, 0, 0};
+       },
+       "natnet_version"},
+      {[](RigConfig& r) { r.rigid_body = ""; }, "rigid_body"},
+      {[](RigConfig& r) { r.up_axis = 'x'; }, "up_axis"},
+      {[](RigConfig& r) { r.sen_type = "Im Free"; }, "sen_type"},
+      {[](RigConfig& r) { r.rsi_period_s = 0.01; }, "rsi_period_s"},
+      {[](RigConfig& r) { r.task_to_base.tx = NAN; }, "task_to_base"},
+      {[](RigConfig& r) { r.block_box_cm.x_max = -30; }, "block_box_cm"},
+      {[](RigConfig& r) { r.v_max_mm_s = 0; }, "v_max_mm_s"},
+      {[](RigConfig& r) { r.stale_pose_s = -1; }, "stale_pose_s"},
+      {[](RigConfig& r) { r.rsi_silence_s = 0.012; }, "rsi_silence_s"},
+      {[](RigConfig& r) { r.max_robot_delay = -1; }, "max_robot_delay"},
+      {[](RigConfig& r) { r.start_tolerance_cm = 0; }, "start_tolerance_cm"},
+  };
+  for (const auto& [mutate, field] : cases) {
+    RigConfig r;
+    mutate(r);
+    const std::string msg = error_of([&] { r.check(); });
+    EXPECT_NE(msg.find("rig config: " + field), std::string::npos) << field << ": " << msg;
+  }
+}
+
+TEST(RigGeometry, MocapRoundTripBothUpAxes) {
+  for (char up : {'y', 'z'}) {
+    RigConfig rig = cell_rig();
+    rig.up_axis = up;
+    const PlanarPose block{{4.74, -11.43}, -0.876};
+    const BodyPose b = body_pose_of(block, rig);
+    PoseSample s;
+    s.x = b.x, s.y = b.y, s.z = b.z, s.qx = b.qx, s.qy = b.qy, s.qz = b.qz, s.qw = b.qw;
+    const PlanarPose back = block_in_task(s, rig);
+    EXPECT_NEAR(back.p.x, block.p.x, 1e-12) << up;
+    EXPECT_NEAR(back.p.y, block.p.y, 1e-12) << up;
+    EXPECT_NEAR(std::remainder(back.theta - block.theta, 2 * M_PI), 0, 1e-12) << up;
+  }
+}
+
+TEST(RigGeometry, ContactPointAndVelocityMaps) {
+  const PusherParams p = cell_params();
+  const PusherState x{1.0, 2.0, 0.4, -1.5};
+  const Vec2 pusher = pusher_at_contact(x, p);
+  const SliderMeasurement m = slider_state({{x.x, x.y}, x.theta}, pusher, p);
+  EXPECT_NEAR(m.x.d, x.d, 1e-12);
+  EXPECT_NEAR(m.gap_cm, 0, 1e-12);
+  const PusherInput u{3.0, -2.0};
+  const PusherInput back =
+      task_velocity_to_input(input_to_task_velocity(u, x.theta, p), x.theta, p);
+  EXPECT_NEAR(back.ux, u.ux, 1e-12);
+  EXPECT_NEAR(back.uy, u.uy, 1e-12);
+  // At theta = 0 with theta_off = pi/2 the push direction is world +y (pusher-slider.md §7.1).
+  const Vec2 v = input_to_task_velocity({1, 0}, 0, p);
+  EXPECT_NEAR(v.x, 0, 1e-12);
+  EXPECT_NEAR(v.y, 1, 1e-12);
+  const RigConfig rig = cell_rig();
+  const Vec2 tcp = task_to_tcp({3, -4}, rig);
+  EXPECT_NEAR(tcp_to_task(tcp, rig).x, 3, 1e-12);
+  EXPECT_NEAR(tcp_to_task(tcp, rig).y, -4, 1e-12);
+}
+
+namespace {
+Measurements healthy() {
+  Measurements m;
+  m.pose_received = m.body_present = m.tracked = m.rsi_streaming = true;
+  m.pose_age_s = 0.01;
+  m.rsi_age_s = 0.012;
+  m.marker_error_m = 0.0002;
+  m.block_cm = {4, -10};
+  m.pusher_cm = {0, -15};
+  return m;
+}
+}  // namespace
+
+TEST(SafetyMonitor, EachFaultStopsWithItsReason) {
+  const RigConfig rig;
+  EXPECT_FALSE(check_measurements(healthy(), rig).stop);
+  const std::vector<std::pair<std::function<void(Measurements&)>, std::string>> cases = {
+      {[](Measurements& m) { m.operator_abort = "button"; }, "operator abort: button"},
+      {[](Measurements& m) { m.rsi_streaming = false; }, "RSI link lost"},
+      {[](Measurements& m) { m.rsi_age_s = 0.2; }, "RSI link lost"},
+      {[](Measurements& m) { m.pose_received = false; }, "stale pose"},
+      {[](Measurements& m) { m.pose_age_s = 0.051; }, "stale pose: 0.051 s old"},
+      {[](Measurements& m) { m.pose_age_s = NAN; }, "stale pose"},
+      {[](Measurements& m) { m.body_present = false; }, "lost tracking"},
+      {[](Measurements& m) { m.tracked = false; }, "lost tracking"},
+      {[](Measurements& m) { m.marker_error_m = 0.003; }, "marker error"},
+      {[](Measurements& m) {
+         m.block_cm = {25, 0};
+       },
+       "block outside the workspace box"},
+      {[](Measurements& m) {
+         m.block_cm = {0, NAN};
+       },
+       "block outside"},
+      {[](Measurements& m) {
+         m.pusher_cm = {0, 60};
+       },
+       "pusher outside the workspace box"},
+      {[](Measurements& m) { m.workspace_clamped = true; }, "clamped"},
+      {[](Measurements& m) { m.robot_delay_rise = 6; }, "late RSI answers"},
+      {[](Measurements& m) { m.rist_error_mm = 8; }, "diverges"},
+  };
+  for (const auto& [mutate, needle] : cases) {
+    Measurements m = healthy();
+    mutate(m);
+    const SafetyVerdict v = check_measurements(m, rig);
+    EXPECT_TRUE(v.stop) << needle;
+    EXPECT_NE(v.reason.find(needle), std::string::npos) << needle << " vs " << v.reason;
+  }
+  // At the limits exactly: still ok.
+  Measurements edge = healthy();
+  edge.pose_age_s = rig.stale_pose_s;
+  edge.robot_delay_rise = rig.max_robot_delay;
+  EXPECT_FALSE(check_measurements(edge, rig).stop);
+}
+
+TEST(SafetyMonitor, CommandSpeedAndAcceleration) {
+  const RigConfig rig;  // 300 mm/s, 4000 mm/s^2
+  EXPECT_FALSE(check_command({200, 0}, {150, 0}, 0.1, rig).stop);
+  const auto fast = check_command({0, 301}, {0, 300}, 0.1, rig);
+  EXPECT_TRUE(fast.stop);
+  EXPECT_NE(fast.reason.find("commanded speed"), std::string::npos);
+  const auto jerk = check_command({250, 0}, {-200, 0}, 0.1, rig);  // 4500 mm/s^2
+  EXPECT_TRUE(jerk.stop);
+  EXPECT_NE(jerk.reason.find("acceleration"), std::string::npos);
+  EXPECT_TRUE(check_command({NAN, 0}, {0, 0}, 0.1, rig).stop);
+}
+
+TEST(RobotBackend, RefusesBadConfigAndTauOutsideBox) {
+  RigConfig bad = cell_rig();
+  bad.sen_type = "";
+  EXPECT_THROW(RobotBackend(cell_params(), bad), std::invalid_argument);
+  Cell cell;
+  EXPECT_THROW(cell.backend->run({9, 9, 9, 9}, 0), std::invalid_argument);
+}
+
+TEST(RobotBackend, WaitsForResetConfirmation) {
+  RigConfig rig = cell_rig();
+  rig.reset_timeout_s = 0.2;
+  Cell cell(rig);
+  cell.fake.reset(cell_start(cell.params));
+  const std::string msg = error_of([&] { cell.backend->run(kGoodTau, 0); });
+  EXPECT_NE(msg.find("reset not confirmed"), std::string::npos) << msg;
+  EXPECT_EQ(cell.fake.robot().state().tcp.x, cell.fake.robot().state().tcp.x);  // no crash
+}
+
+TEST(RobotBackend, AbortWhileWaitingForReset) {
+  Cell cell;
+  cell.fake.reset(cell_start(cell.params));
+  std::thread t([&] {
+    std::this_thread::sleep_for(50ms);
+    cell.backend->abort("operator");
+  });
+  const std::string msg = error_of([&] { cell.backend->run(kGoodTau, 0); });
+  t.join();
+  EXPECT_NE(msg.find("aborted before it started: operator"), std::string::npos) << msg;
+}
+
+TEST(RobotBackend, StartPoseOutsideToleranceIsRefused) {
+  Cell cell;
+  PusherState off = cell_start(cell.params);
+  off.x += 2.5;  // 2.5 cm from the expected start (tolerance 1 cm)
+  cell.fake.reset(off);
+  cell.backend->confirm_reset();
+  const std::string msg = error_of([&] { cell.backend->run(kGoodTau, 0); });
+  EXPECT_NE(msg.find("push not started: block at"), std::string::npos) << msg;
+  // The robot was never moved.
+  EXPECT_FALSE(cell.fake.robot().state().stop_reason == "Stop");
+}
+
+TEST(RobotBackend, LiveStateShowsPoseWhileIdle) {
+  Cell cell;
+  cell.fake.reset(cell_start(cell.params));
+  cell.backend->connect();
+  const auto deadline = std::chrono::steady_clock::now() + 2s;
+  while (!cell.backend->live_state().pose && std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(5ms);
+  const auto s = cell.backend->live_state();
+  ASSERT_TRUE(s.pose.has_value());
+  EXPECT_TRUE(s.pose->tracked);
+  EXPECT_EQ(s.phase, RobotPhase::idle);
+  EXPECT_STREQ(to_string(s.phase), "idle");
+}
+
+TEST(RigConfigJson, RoundTripAndErrorsNameTheKey) {
+  RigConfig r = cell_rig();
+  r.natnet_version = {4, 1, 0, 0};
+  r.sen_type = "Pusher";
+  const RigConfig back = parse_rig_config(rig_config_to_json(r));
+  EXPECT_EQ(rig_config_to_json(back), rig_config_to_json(r));
+  EXPECT_EQ(back.natnet_version, r.natnet_version);
+  EXPECT_EQ(back.up_axis, 'y');
+  EXPECT_DOUBLE_EQ(back.task_to_base.tx, 450.0);
+  EXPECT_EQ(parse_rig_config("{}").rsi_port, 49152);
+  const std::pair<const char*, const char*> bad[] = {
+      {"[1]", "JSON object"},
+      {"{nope", "not JSON"},
+      {R"({"rsi_prot": 1})", "unknown key \"rsi_prot\""},
+      {R"({"rsi_port": "x"})", "rsi_port"},
+      {R"({"rsi_port": 70000})", "rsi_port"},
+      {R"({"task_to_base": {"tx": 1}})", "task_to_base"},
+      {R"({"natnet_version": "2.9"})", "natnet_version"},
+      {R"({"stale_pose_s": 0})", "stale_pose_s"},
+      {R"({"up_axis": "yz"})", "up_axis"},
+  };
+  for (const auto& [text, needle] : bad) {
+    const std::string msg = error_of([&] { parse_rig_config(text); });
+    EXPECT_NE(msg.find(needle), std::string::npos) << text << " -> " << msg;
+  }
+}

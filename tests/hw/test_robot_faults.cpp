@@ -1,0 +1,186 @@
+// Whole pushes over loopback (item 5): the good tau of pusher-slider.md succeeds through real
+// sockets, and each injected fault stops the robot within a bound measured in control periods,
+// with the episode recorded as safety_stop and its reason. Each test prints its stop times.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cstdio>
+#include <thread>
+
+#include "pusher/simulate.hpp"
+#include "robot_cell.hpp"
+
+using namespace prefpush::hw;
+using namespace prefpush::hw::robot;
+using namespace prefpush::hw::robot::test;
+using namespace std::chrono_literals;
+using Clock = std::chrono::steady_clock;
+
+TEST(RobotLoopback, GoodTauPushSucceeds) {
+  Cell cell;
+  cell.reset_and_confirm();
+  const RobotRun run = cell.backend->run_detailed(kGoodTau);
+  const Episode& ep = run.episode;
+  EXPECT_EQ(ep.status, EpisodeStatus::success) << ep.stop_reason;
+  EXPECT_TRUE(ep.stop_reason.empty());
+  // The simulator's noise-free good run takes N = 60 samples (pusher-slider.md §7.8). Through
+  // real sockets the command reaches the pusher one RSI cycle late and the pose is up to one
+  // mocap frame old; tau_theta = 0.14 s sits just above the loop's stability bound, so the turn
+  // overshoots and the push is slower, but it reaches the goal.
+  const Episode sim = simulate_episode(kGoodTau, cell.params, 0);
+  EXPECT_EQ(sim.status, EpisodeStatus::success);
+  EXPECT_GE(ep.steps, sim.steps - 10);
+  EXPECT_EQ(static_cast<int>(ep.trajectory.size()), ep.steps);
+  const double duration = ep.trajectory.back().t;
+  const double rate = static_cast<double>(run.mocap_trajectory.size()) / duration;
+  EXPECT_GT(rate, 100);  // recorded at mocap rate (120 Hz)
+  EXPECT_LT(rate, 140);
+  const auto& last = ep.trajectory.back();
+  EXPECT_LE(std::hypot(last.x - cell.params.goal_x_cm, last.y - cell.params.goal_y_cm), 2.0);
+  EXPECT_EQ(cell.fake.robot().state().stop_reason, "Stop");  // RSI ended by the PC at rest
+  std::printf("[push] simulator (noise-free): N = %d, J1 %.2f J2 %.3f J3 %.2f\n", sim.steps,
+              sim.cost.j1, sim.cost.j2, sim.cost.j3);
+  std::printf(
+      "[push] good tau: %s, N = %d, %.2f s, J1 %.2f J2 %.3f J3 %.2f, mocap %.1f Hz, "
+      "max RSI reply %.0f us %s\n",
+      to_string(ep.status), ep.steps, duration, ep.cost.j1, ep.cost.j2, ep.cost.j3, rate,
+      run.rsi_max_reply_us, ep.stop_reason.c_str());
+  // A second push after a reset works on the same backend (RSI re-armed).
+  cell.reset_and_confirm();
+  try {
+    const Episode again = cell.backend->run(kGoodTau, 1);
+    EXPECT_EQ(again.status, EpisodeStatus::success) << again.stop_reason;
+  } catch (const std::exception& e) {
+    ADD_FAILURE() << "second push: " << e.what();
+  }
+}
+
+namespace {
+
+struct FaultResult {
+  Episode episode;
+  double hold_periods = 0, stop_periods = 0;
+};
+
+// Runs a push, injects the fault once the controller is at step 5 (0.5 s in), and measures from
+// the injection to the hold (detection) and to RSI Stop, in control periods (0.1 s).
+FaultResult push_with_fault(Cell& cell, const std::function<void()>& inject, const char* name) {
+  cell.reset_and_confirm();
+  std::atomic<bool> done{false};
+  Clock::time_point injected{};
+  std::thread injector([&] {
+    const auto deadline = Clock::now() + 10s;
+    while (!done && cell.backend->live_state().control_step < 5 && Clock::now() < deadline)
+      std::this_thread::sleep_for(1ms);
+    if (done) return;
+    injected = Clock::now();
+    inject();
+  });
+  FaultResult r;
+  r.episode = cell.backend->run(kGoodTau, 0);
+  done = true;
+  injector.join();
+  const auto s = cell.backend->live_state();
+  const double dt = cell.params.dt_s;
+  if (s.hold_time && injected != Clock::time_point{})
+    r.hold_periods = std::chrono::duration<double>(*s.hold_time - injected).count() / dt;
+  if (s.stop_time && injected != Clock::time_point{})
+    r.stop_periods = std::chrono::duration<double>(*s.stop_time - injected).count() / dt;
+  std::printf(
+      "[fault] %-22s -> %s after step %d: hold after %.2f control periods, RSI Stop after "
+      "%.2f; reason: %s\n",
+      name, to_string(r.episode.status), r.episode.steps - 1, r.hold_periods, r.stop_periods,
+      r.episode.stop_reason.c_str());
+  return r;
+}
+
+void expect_stopped(const FaultResult& r, const std::string& reason, double hold_bound,
+                    double stop_bound) {
+  EXPECT_EQ(r.episode.status, EpisodeStatus::safety_stop);
+  EXPECT_NE(r.episode.stop_reason.find(reason), std::string::npos) << r.episode.stop_reason;
+  EXPECT_GT(r.hold_periods, 0);
+  EXPECT_LE(r.hold_periods, hold_bound);
+  EXPECT_LE(r.stop_periods, stop_bound);
+  // A failed push costs the full horizon, like a crash in the simulator.
+  EXPECT_DOUBLE_EQ(r.episode.cost.j1, (cell_params().max_samples - 1) * cell_params().dt_s);
+}
+
+}  // namespace
+
+TEST(RobotLoopback, StalePoseStops) {
+  Cell cell;
+  const auto r = push_with_fault(
+      cell, [&] { cell.fake.natnet().set_faults({.silent = true}); }, "stale pose");
+  expect_stopped(r, "stale pose", 3, 4);
+  EXPECT_EQ(cell.fake.robot().state().stop_reason, "Stop");
+}
+
+TEST(RobotLoopback, LostTrackingStops) {
+  Cell cell;
+  const auto r = push_with_fault(
+      cell, [&] { cell.fake.natnet().set_faults({.untracked = true}); }, "lost tracking");
+  expect_stopped(r, "lost tracking", 1, 3);
+}
+
+TEST(RobotLoopback, LateRsiAnswersStop) {
+  Cell cell;
+  const auto r = push_with_fault(
+      cell, [&] { cell.fake.robot().set_faults({.late_replies = true}); }, "late RSI answers");
+  // The robot holds its last correction while the PC's offset moves on, so the divergence check
+  // may fire before the robot's Delay count passes its limit; either is this fault.
+  const bool late = r.episode.stop_reason.find("late RSI answers") != std::string::npos;
+  expect_stopped(r, late ? "late RSI answers" : "diverges", 2, 3);
+}
+
+TEST(RobotLoopback, DroppedRsiPacketsStop) {
+  Cell cell;
+  const auto r = push_with_fault(
+      cell, [&] { cell.fake.robot().set_faults({.drop_probability = 0.5}); },
+      "dropped RSI packets");
+  expect_stopped(r, "late RSI answers", 6, 7);
+}
+
+TEST(RobotLoopback, RobotDisappearsStops) {
+  Cell cell;
+  const auto r = push_with_fault(
+      cell, [&] { cell.fake.robot().set_faults({.silent = true}); }, "robot disappears");
+  // Stop=1 cannot reach a robot that is gone: the stop is recorded once the hold gave up
+  // (2 x hold_settle_s); the controller's own RSI Timeout ends the motion meanwhile.
+  expect_stopped(r, "RSI link lost", 3, 13);
+}
+
+TEST(RobotLoopback, OutOfBoundsCommandStops) {
+  Cell cell;
+  std::atomic<bool> bad{false};
+  cell.backend->set_command_hook([&](int, Vec2& cmd) {
+    if (bad) cmd = {1000, 0};
+  });
+  const auto r = push_with_fault(
+      cell, [&] { bad = true; }, "out-of-bounds command");
+  expect_stopped(r, "commanded speed", 2, 3);
+}
+
+TEST(RobotLoopback, BlockLeavingTheWorkspaceStops) {
+  RigConfig rig = cell_rig();
+  rig.block_box_cm.y_max = -9.0;  // the block starts at y = -11.43 and heads for +30
+  Cell cell(rig);
+  const auto r = push_with_fault(
+      cell, [] {}, "block leaves workspace");
+  EXPECT_EQ(r.episode.status, EpisodeStatus::safety_stop);
+  EXPECT_NE(r.episode.stop_reason.find("block outside the workspace box"), std::string::npos)
+      << r.episode.stop_reason;
+}
+
+TEST(RobotLoopback, OperatorAbortStops) {
+  Cell cell;
+  const auto r = push_with_fault(
+      cell, [&] { cell.backend->abort("UI button"); }, "operator abort");
+  expect_stopped(r, "operator abort: UI button", 1, 3);
+}
+
+TEST(RobotLoopback, RistDivergenceStops) {
+  Cell cell;
+  const auto r = push_with_fault(
+      cell, [&] { cell.fake.robot().set_faults({.rist_error_mm = 20}); }, "RIst divergence");
+  expect_stopped(r, "diverges", 1, 3);
+}
