@@ -130,7 +130,7 @@ void FakeNatNetServer::serve_commands() {
 void FakeNatNetServer::stream_frame() {
   std::lock_guard lock(mutex_);
   const auto f = faults_;
-  ++frame_number_;  // a dropped frame still consumes its number, as on a real link
+  if (!f.frozen_frame_number) ++frame_number_;  // a dropped frame still consumes its number
   if (f.silent) return;
   if (f.drop_probability > 0 && std::uniform_real_distribution<>(0, 1)(rng_) < f.drop_probability)
     return;

@@ -34,12 +34,13 @@ struct BodyPose {
 };
 
 struct NatNetFaults {
-  double drop_probability = 0;  // each frame independently
-  bool silent = false;          // stop streaming (server gone quiet)
-  bool freeze_pose = false;     // keep sending the pose as of when this was set (stale pose)
-  bool untracked = false;       // tracking-valid bit cleared
-  bool omit_body = false;       // body missing from the frame
-  bool garbage = false;         // send random bytes instead of frames
+  double drop_probability = 0;       // each frame independently
+  bool silent = false;               // stop streaming (server gone quiet)
+  bool freeze_pose = false;          // keep sending the pose as of when this was set (stale pose)
+  bool untracked = false;            // tracking-valid bit cleared
+  bool omit_body = false;            // body missing from the frame
+  bool garbage = false;              // send random bytes instead of frames
+  bool frozen_frame_number = false;  // keep sending the same frame number
 };
 
 class FakeNatNetServer {

@@ -114,6 +114,11 @@ void NatNetClient::handle(std::span<const std::uint8_t> datagram) {
     const auto p = natnet::decode_packet(datagram);
     if (p.id != static_cast<std::uint16_t>(MessageId::frame_of_data)) return;
     const natnet::Frame f = natnet::decode_frame(p.payload, version_);
+    // A repeated frame number is a duplicate or a frozen server: it does not refresh the pose,
+    // so the sample ages and the safety monitor sees it as stale.
+    if (have_frame_ && f.frame_number == last_frame_) return;
+    have_frame_ = true;
+    last_frame_ = f.frame_number;
     PoseSample s;
     s.frame = f.frame_number;
     s.received = received;

@@ -77,6 +77,8 @@ class NatNetClient {
   natnet::ServerInfo info_;
   natnet::Version version_;
   std::int32_t body_id_ = -1;
+  bool have_frame_ = false;
+  std::int32_t last_frame_ = 0;
   std::vector<std::uint8_t> buffer_;
   std::function<void(const PoseSample&)> callback_;
   mutable std::mutex mutex_;

@@ -144,3 +144,17 @@ TEST(NatNetLoopback, MulticastOnLoopback) {
   EXPECT_NEAR(client.latest()->x, 0.3, 1e-6);
   EXPECT_EQ(server.keepalives(), 0u);  // keep-alives are unicast only
 }
+
+TEST(NatNetLoopback, FrozenFrameNumberDoesNotRefreshThePose) {
+  FakeNatNetServer server({});
+  NatNetClient client(client_for(server));
+  client.start();
+  ASSERT_TRUE(eventually([&] { return client.frames() >= 3; }));
+  server.set_faults({.frozen_frame_number = true});
+  std::this_thread::sleep_for(30ms);  // frames in flight
+  const auto before = client.latest()->received;
+  std::this_thread::sleep_for(100ms);
+  EXPECT_EQ(client.latest()->received, before);
+  server.set_faults({});
+  ASSERT_TRUE(eventually([&] { return client.latest()->received > before; }));
+}

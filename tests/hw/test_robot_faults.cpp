@@ -184,3 +184,10 @@ TEST(RobotLoopback, RistDivergenceStops) {
       cell, [&] { cell.fake.robot().set_faults({.rist_error_mm = 20}); }, "RIst divergence");
   expect_stopped(r, "diverges", 1, 3);
 }
+
+TEST(RobotLoopback, FrozenMocapFrameNumberStops) {
+  Cell cell;
+  const auto r = push_with_fault(
+      cell, [&] { cell.fake.natnet().set_faults({.frozen_frame_number = true}); }, "frozen mocap");
+  expect_stopped(r, "stale pose", 3, 4);
+}
