@@ -83,7 +83,10 @@ RobotBackend::~RobotBackend() {
 }
 
 void RobotBackend::connect() {
-  if (natnet_) return;
+  {
+    std::lock_guard lock(mutex_);
+    if (natnet_) return;
+  }
   auto client = std::make_unique<NatNetClient>(natnet_config(rig_));
   client->on_sample([this](const PoseSample& s) {
     std::lock_guard lock(mutex_);
@@ -97,6 +100,7 @@ void RobotBackend::connect() {
     mocap_log_.push_back(t);
   });
   client->start();
+  std::lock_guard lock(mutex_);  // live_state() reads natnet_ from other threads
   natnet_ = std::move(client);
 }
 
