@@ -56,7 +56,7 @@ struct RigConfig {
   double max_marker_error_m = 0.001;  // safety: mean marker error
   double rsi_silence_s = 0.06;        // safety: no <Rob> for this long (5 cycles at 12 ms)
   long max_robot_delay = 5;           // safety: late answers counted by the robot in a push
-  double rist_tolerance_mm = 5;       // safety: |RIst - (start + offset)|
+  double rist_tolerance_mm = 10;      // safety: |RIst - (start + offset)|, ~4 cycles at 250 mm/s
   double target_valid_s = 0.25;       // RSI target expiry (controller watchdog)
   double hold_settle_s = 0.5;         // at most this long holding before Stop
 

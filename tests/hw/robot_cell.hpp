@@ -26,6 +26,7 @@ inline RigConfig cell_rig() {
   r.stale_pose_s = 0.2;
   r.rsi_silence_s = 0.2;
   r.max_robot_delay = 15;
+  r.rist_tolerance_mm = 15;
   r.reset_timeout_s = 2;
   return r;
 }

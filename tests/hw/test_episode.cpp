@@ -204,7 +204,7 @@ TEST(Episode, SeededNoisyEpisodeIsPinned) {
 
 TEST(Episode, EveryStatusMatchesItsTerminalCondition) {
   const PusherParams p;
-  int seen[4] = {0, 0, 0, 0};
+  int seen[5] = {0, 0, 0, 0, 0};
   for (const Tau& tau : {kGood, kBad, Tau{1, 1, 2, 2}})
     for (std::uint64_t seed = 0; seed < 40; ++seed) {
       const Episode e = simulate_episode(tau, p, seed);
@@ -243,6 +243,9 @@ TEST(Episode, EveryStatusMatchesItsTerminalCondition) {
         case EpisodeStatus::contact_lost:
           EXPECT_TRUE(!inside(last) && in_bounds(last) && !in_contact(last));
           EXPECT_NEAR(e.cost.j1, horizon, 1e-12);
+          break;
+        case EpisodeStatus::safety_stop:
+          ADD_FAILURE() << "the simulator never stops for safety";
           break;
       }
     }

@@ -140,7 +140,7 @@ TEST(SafetyMonitor, EachFaultStopsWithItsReason) {
        "pusher outside the workspace box"},
       {[](Measurements& m) { m.workspace_clamped = true; }, "clamped"},
       {[](Measurements& m) { m.robot_delay_rise = 6; }, "late RSI answers"},
-      {[](Measurements& m) { m.rist_error_mm = 8; }, "diverges"},
+      {[](Measurements& m) { m.rist_error_mm = 11; }, "diverges"},
   };
   for (const auto& [mutate, needle] : cases) {
     Measurements m = healthy();
