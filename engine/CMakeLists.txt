@@ -14,6 +14,7 @@ add_library(prefpush_engine STATIC
   model/ep.cpp
   model/gp_regression.cpp
   acquisition/acquisitions.cpp
+  acquisition/chained_acquisitions.cpp
   optimise/quasi_random.cpp
   optimise/maximise.cpp
   testfunc/test_functions.cpp

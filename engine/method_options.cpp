@@ -31,6 +31,8 @@ void MethodOptions::check() const {
   require(restarts >= 0 && restarts <= 256, "restarts", str(restarts), "must be in [0, 256]");
   require(eubo_posterior == "ep" || eubo_posterior == "laplace", "eubo_posterior", eubo_posterior,
           "must be 'ep' or 'laplace'");
+  require(eubo_first_point == "free" || eubo_first_point == "winner" || eubo_first_point == "best",
+          "eubo_first_point", eubo_first_point, "must be 'free', 'winner' or 'best'");
   require(std::isfinite(ucb_quantile) && ucb_quantile > 0.5 && ucb_quantile < 1, "ucb_quantile",
           str(ucb_quantile), "must be in (0.5, 1)");
   require(std::isfinite(ucb_beta_sqrt) && ucb_beta_sqrt >= 0 && ucb_beta_sqrt <= 100,

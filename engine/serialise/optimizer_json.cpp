@@ -64,6 +64,7 @@ json options_to_json(const MethodOptions& o) {
               {"raw_samples", o.raw_samples},
               {"restarts", o.restarts},
               {"eubo_posterior", o.eubo_posterior},
+              {"eubo_first_point", o.eubo_first_point},
               {"ucb_quantile", o.ucb_quantile},
               {"ucb_beta_sqrt", o.ucb_beta_sqrt},
               {"eiig_kappa", o.eiig_kappa},
@@ -91,6 +92,7 @@ MethodOptions options_from_json(const json& j, MethodOptions o) {
   read_opt(j, "raw_samples", o.raw_samples);
   read_opt(j, "restarts", o.restarts);
   read_opt(j, "eubo_posterior", o.eubo_posterior);
+  read_opt(j, "eubo_first_point", o.eubo_first_point);
   read_opt(j, "ucb_quantile", o.ucb_quantile);
   read_opt(j, "ucb_beta_sqrt", o.ucb_beta_sqrt);
   read_opt(j, "eiig_kappa", o.eiig_kappa);

@@ -1,6 +1,6 @@
 #include "strategy/ep_muc_strategy.hpp"
 
-#include "acquisition/acquisitions.hpp"
+#include "acquisition/chained_acquisitions.hpp"
 #include "model/ep.hpp"
 
 namespace prefpush::engine {
@@ -33,15 +33,7 @@ Duel EpMucStrategy::propose(OptimizerState& state, Rng& rng,
              .x;
   }
   // g = (u(x) - u(x1)) / sqrt(2): the latent of P(x beats x1) on the probit scale of the model.
-  const AcquisitionFn muc = [&](const Eigen::VectorXd& x, Eigen::VectorXd* grad) {
-    const PairPosterior p = post.pair(x, x1, grad != nullptr);
-    const double mg = (p.mean1 - p.mean2) / std::sqrt(2.0);
-    const double sg2 = std::max(p.var1 + p.var2 - 2.0 * p.cov, 0.0) / 2.0;
-    const MucTerms t = maximally_uncertain_challenge(mg, sg2);
-    if (grad)
-      *grad = t.d_mg * p.dmean1 / std::sqrt(2.0) + t.d_sg2 * (p.dvar1 - 2.0 * p.dcov_dx1) / 2.0;
-    return t.value;
-  };
+  const AcquisitionFn muc = muc_against(post, x1);
   if (!pool.empty()) {
     const auto others = pool_without(pool, x1);
     return Duel{x1, others[argmax_over(muc, others)], true, true};

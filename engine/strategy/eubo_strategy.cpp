@@ -1,27 +1,26 @@
 #include "strategy/eubo_strategy.hpp"
 
 #include <optional>
-#include "acquisition/acquisitions.hpp"
 
+#include "acquisition/chained_acquisitions.hpp"
 #include "model/ep.hpp"
 
 namespace prefpush::engine {
 namespace {
 
-double eubo_of_pair(const LatentPosterior& post, const Eigen::VectorXd& x1,
-                    const Eigen::VectorXd& x2, Eigen::VectorXd* g1, Eigen::VectorXd* g2) {
-  const bool grad = g1 != nullptr;
-  const PairPosterior p = post.pair(x1, x2, grad);
-  const double v = p.var1 + p.var2 - 2.0 * p.cov;
-  const bool floored = v < kEuboSigmaJitter;
-  const double s = std::sqrt(floored ? kEuboSigmaJitter : v);
-  const EuboTerms t = expected_utility_of_best_option(p.mean1, p.mean2, s);
-  if (grad) {
-    const double ds = floored ? 0.0 : t.d_s / (2.0 * s);
-    *g1 = t.d_mean1 * p.dmean1 + ds * (p.dvar1 - 2.0 * p.dcov_dx1);
-    *g2 = t.d_mean2 * p.dmean2 + ds * (p.dvar2 - 2.0 * p.dcov_dx2);
+// The stored push EUBO keeps as first point under eubo_first_point "winner" or "best".
+Eigen::VectorXd kept_first_point(const OptimizerState& state, const FittedModel& f,
+                                 const LatentPosterior& post) {
+  if (state.options.eubo_first_point == "winner" && !state.comparisons.empty()) {
+    // The winner of the newest duel (BoTorch's "previous winner"); a tie keeps the side the
+    // posterior ranks higher.
+    const Comparison& c = state.comparisons.back();
+    const Eigen::VectorXd a = state.space.to_unit(c.a), b = state.space.to_unit(c.b);
+    if (c.outcome == Outcome::a_better) return a;
+    if (c.outcome == Outcome::b_better) return b;
+    return post.mean(a) >= post.mean(b) ? a : b;
   }
-  return t.value;
+  return f.best_point(state.space.dim());  // "best": the training point of highest mean
 }
 
 }  // namespace
@@ -38,6 +37,7 @@ Duel EuboStrategy::propose(OptimizerState& state, Rng& rng,
   const LatentPosterior& post = ep && ep->result.converged ? ep->posterior : f.laplace.posterior;
   const int d = state.space.dim();
   if (!pool.empty()) {
+    // Both points are stored pushes already: the best pair, whatever eubo_first_point says.
     double best = -std::numeric_limits<double>::infinity();
     std::size_t bi = 0, bj = 1;
     for (std::size_t i = 0; i < pool.size(); ++i)
@@ -48,17 +48,13 @@ Duel EuboStrategy::propose(OptimizerState& state, Rng& rng,
       }
     return Duel{pool[bi], pool[bj], true, true};
   }
-  const AcquisitionFn joint = [&](const Eigen::VectorXd& z, Eigen::VectorXd* grad) {
-    Eigen::VectorXd g1, g2;
-    const double v =
-        eubo_of_pair(post, z.head(d), z.tail(d), grad ? &g1 : nullptr, grad ? &g2 : nullptr);
-    if (grad) {
-      grad->resize(2 * d);
-      grad->head(d) = g1;
-      grad->tail(d) = g2;
-    }
-    return v;
-  };
+  if (state.options.eubo_first_point != "free") {
+    // One side stays at a stored push, so each duel costs one new push instead of two.
+    const Eigen::VectorXd x1 = kept_first_point(state, f, post);
+    const MaximiseResult r =
+        maximise_on_box(eubo_against(post, x1), d, {}, maximise_options(state, 512, 6), rng);
+    return Duel{x1, r.x, !state.comparisons.empty(), false};
+  }
   // Always start one local run from the incumbent paired with a random point.
   std::vector<Eigen::VectorXd> must;
   if (f.best_index >= 0) {
@@ -68,7 +64,7 @@ Duel EuboStrategy::propose(OptimizerState& state, Rng& rng,
     must.push_back(z);
   }
   const MaximiseResult r =
-      maximise_on_box(joint, 2 * d, must, maximise_options(state, 512, 6), rng);
+      maximise_on_box(eubo_joint(post, d), 2 * d, must, maximise_options(state, 512, 6), rng);
   return Duel{r.x.head(d), r.x.tail(d), false, false};
 }
 

@@ -1,6 +1,6 @@
 #include "strategy/la_ei_strategy.hpp"
 
-#include "acquisition/acquisitions.hpp"
+#include "acquisition/chained_acquisitions.hpp"
 
 namespace prefpush::engine {
 
@@ -16,16 +16,7 @@ Duel LaEiStrategy::propose(OptimizerState& state, Rng& rng,
   // against the incumbent's mean alone (Brochu's form): the incumbent's latent is uncertain too,
   // and the marginal form rates x = x1 at 0.4 sd(u(x1)), so it proposes near-copies of the
   // incumbent whose duels carry no information (seen on forrester: 8 duels within 0.001 of x1).
-  const AcquisitionFn ei = [&](const Eigen::VectorXd& x, Eigen::VectorXd* grad) {
-    const PairPosterior p = post.pair(x, x1, grad != nullptr);
-    const double var = p.var1 + p.var2 - 2.0 * p.cov;
-    const double sd = std::sqrt(std::max(var, 0.0));
-    const EiTerms e = expected_improvement(p.mean1 - p.mean2, sd, 0.0);
-    if (grad)
-      *grad = e.d_mean * p.dmean1 +
-              (sd > 1e-12 ? e.d_sd * 0.5 / sd : 0.0) * (p.dvar1 - 2.0 * p.dcov_dx1);
-    return e.value;
-  };
+  const AcquisitionFn ei = ei_against(post, x1);
   if (!pool.empty()) {
     const auto others = pool_without(pool, x1);
     return Duel{x1, others[argmax_over(ei, others)], true, true};

@@ -69,6 +69,27 @@ double levy(const Eigen::VectorXd& x) {
   return s;
 }
 
+// Functions kept out of tuning, to judge defaults on shapes the tuning set lacks: a long curved
+// valley (rosenbrock), two symmetric minima among saddles (six-hump camel), a separable function
+// whose minimum sits near a corner (Styblinski-Tang).
+double rosenbrock(const Eigen::VectorXd& x) {
+  double s = 0;
+  for (Eigen::Index i = 0; i + 1 < x.size(); ++i)
+    s += 100 * std::pow(x[i + 1] - x[i] * x[i], 2) + std::pow(1 - x[i], 2);
+  return s;
+}
+
+double six_hump_camel(const Eigen::VectorXd& x) {
+  const double a = x[0], b = x[1];
+  return (4 - 2.1 * a * a + a * a * a * a / 3) * a * a + a * b + (-4 + 4 * b * b) * b * b;
+}
+
+double styblinski_tang(const Eigen::VectorXd& x) {
+  double s = 0;
+  for (Eigen::Index i = 0; i < x.size(); ++i) s += std::pow(x[i], 4) - 16 * x[i] * x[i] + 5 * x[i];
+  return s / 2;
+}
+
 Space box(int d, double lo, double hi) {
   Space s;
   static const char* names[] = {"x1", "x2", "x3", "x4", "x5", "x6"};
@@ -107,6 +128,21 @@ const std::vector<TestFunction>& all() {
                  hartmann6});
     v.push_back({"ackley4", box(4, -32.768, 32.768), 0.0, {vec({0, 0, 0, 0})}, ackley});
     v.push_back({"levy4", box(4, -10, 10), 0.0, {vec({1, 1, 1, 1})}, levy});
+    v.push_back({"rosenbrock4", box(4, -5, 10), 0.0, {vec({1, 1, 1, 1})}, rosenbrock});
+    Space c;
+    c.params = {{"x1", -3, 3, ""}, {"x2", -2, 2, ""}};
+    v.push_back(
+        {"camel",
+         c,
+         -1.031628453489877,
+         {vec({0.0898420131003, -0.7126564030207}), vec({-0.0898420131003, 0.7126564030207})},
+         six_hump_camel});
+    const double st = -2.903534027771178;
+    v.push_back({"styblinski3",
+                 box(3, -5, 5),
+                 -39.16616570377142 * 3,
+                 {vec({st, st, st})},
+                 styblinski_tang});
     return v;
   }();
   return fns;

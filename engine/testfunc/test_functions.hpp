@@ -16,7 +16,8 @@ struct TestFunction {
   double (*f)(const Eigen::VectorXd&);
 };
 
-// forrester, branin, hartmann3, hartmann6, ackley4, levy4. Throws std::invalid_argument otherwise.
+// forrester, branin, hartmann3, hartmann6, ackley4, levy4 (the tuning set), rosenbrock4, camel,
+// styblinski3 (kept out of tuning). Throws std::invalid_argument otherwise.
 const TestFunction& test_function(const std::string& name);
 std::vector<std::string> test_function_names();
 

@@ -3,6 +3,7 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <mutex>
 #include <stdexcept>
 #include <thread>
@@ -21,6 +22,7 @@ namespace {
 // A problem: its space and the oracle's cost of an experiment (with its own noise seed).
 struct Problem {
   engine::Space space;
+  double minimum;  // NaN when unknown
   std::function<double(const Eigen::VectorXd& x, std::uint64_t noise_seed)> cost;
   std::function<double(const Eigen::VectorXd& x)> noise_free_cost;
 };
@@ -37,12 +39,13 @@ Problem make_problem(const std::string& name) {
       const hw::Tau tau{x[0], x[1], x[2], x[3]};
       return w.total(hw::simulate_episode(tau, p, seed).cost);
     };
-    return {s, [run](const Eigen::VectorXd& x, std::uint64_t seed) { return run(x, seed, true); },
+    return {s, std::numeric_limits<double>::quiet_NaN(),
+            [run](const Eigen::VectorXd& x, std::uint64_t seed) { return run(x, seed, true); },
             [run](const Eigen::VectorXd& x) { return run(x, 0, false); }};
   }
   const engine::TestFunction& f = engine::test_function(name);
   auto fn = f.f;
-  return {f.space, [fn](const Eigen::VectorXd& x, std::uint64_t) { return fn(x); },
+  return {f.space, f.minimum, [fn](const Eigen::VectorXd& x, std::uint64_t) { return fn(x); },
           [fn](const Eigen::VectorXd& x) { return fn(x); }};
 }
 
@@ -57,6 +60,8 @@ RunResult run_one(const BenchConfig& cfg, const Problem& problem, const std::str
   options.initial_random_duels = cfg.init;
   engine::Optimizer opt(problem.space, method, options, seed);
   std::vector<Experiment> experiments;
+  RunResult r;
+  r.seed = seed;
   // Experiment i has noise seed derive_seed(seed ^ 0x5eed, i): the same initial pushes for every
   // method.
   auto evaluate = [&](const Eigen::VectorXd& x, bool known) {
@@ -65,12 +70,12 @@ RunResult run_one(const BenchConfig& cfg, const Problem& problem, const std::str
         if (e.x == x) return e.cost;  // a stored experiment is reused: no new push
     const double c = problem.cost(x, derive_seed(seed ^ 0x5eedULL, experiments.size()));
     experiments.push_back({x, c});
+    r.best_cost_by_experiment.push_back(
+        r.best_cost_by_experiment.empty() ? c : std::min(r.best_cost_by_experiment.back(), c));
     if (engine::uses_costs(method)) opt.tell_cost(x, c);
     return c;
   };
   Rng oracle(derive_seed(seed, 0x0AC1EULL));
-  RunResult r;
-  r.seed = seed;
   double best = std::numeric_limits<double>::infinity();
   const int total = cfg.init + cfg.iters;
   for (int k = 0; k < total; ++k) {
@@ -105,6 +110,18 @@ RunResult run_one(const BenchConfig& cfg, const Problem& problem, const std::str
 }
 
 }  // namespace
+
+MeanAndError mean_and_error(const std::vector<double>& values) {
+  MeanAndError out;
+  if (values.empty()) return out;
+  double s = 0, s2 = 0;
+  for (double v : values) s += v, s2 += v * v;
+  const double n = static_cast<double>(values.size());
+  out.mean = s / n;
+  const double var = n > 1 ? std::max(s2 - n * out.mean * out.mean, 0.0) / (n - 1) : 0.0;
+  out.stderr_of_mean = std::sqrt(var / n);
+  return out;
+}
 
 std::vector<std::string> problem_names() {
   std::vector<std::string> names = {"pusher", "pusher-refined"};
@@ -144,6 +161,7 @@ BenchResult run_bench(const BenchConfig& cfg,
   BenchResult out;
   out.problem = cfg.problem;
   out.dim = problem.space.dim();
+  out.minimum = problem.minimum;
   out.config = cfg;
   const int nm = static_cast<int>(cfg.methods.size());
   std::vector<std::vector<RunResult>> runs(nm, std::vector<RunResult>(cfg.seeds));
@@ -178,14 +196,28 @@ BenchResult run_bench(const BenchConfig& cfg,
     mr.runs = std::move(runs[m]);
     const std::size_t T = mr.runs[0].best_cost.size();
     for (std::size_t k = 0; k < T; ++k) {
-      double s = 0, s2 = 0;
-      for (const auto& r : mr.runs) s += r.best_cost[k], s2 += r.best_cost[k] * r.best_cost[k];
-      const double n = static_cast<double>(mr.runs.size());
-      const double mean = s / n;
-      const double var = n > 1 ? std::max(s2 - n * mean * mean, 0.0) / (n - 1) : 0.0;
-      mr.mean_best_cost.push_back(mean);
-      mr.stderr_best_cost.push_back(std::sqrt(var / n));
+      std::vector<double> at;
+      for (const auto& r : mr.runs) at.push_back(r.best_cost[k]);
+      const MeanAndError e = mean_and_error(at);
+      mr.mean_best_cost.push_back(e.mean);
+      mr.stderr_best_cost.push_back(e.stderr_of_mean);
     }
+    std::size_t pushes = std::numeric_limits<std::size_t>::max();
+    for (const auto& r : mr.runs) pushes = std::min(pushes, r.best_cost_by_experiment.size());
+    for (std::size_t n = 0; n < pushes; ++n) {
+      std::vector<double> at;
+      for (const auto& r : mr.runs) at.push_back(r.best_cost_by_experiment[n]);
+      const MeanAndError e = mean_and_error(at);
+      mr.mean_best_cost_by_experiment.push_back(e.mean);
+      mr.stderr_best_cost_by_experiment.push_back(e.stderr_of_mean);
+    }
+    std::vector<double> rec, count;
+    for (const auto& r : mr.runs) {
+      rec.push_back(r.recommended_cost);
+      count.push_back(static_cast<double>(r.best_cost_by_experiment.size()));
+    }
+    mr.recommended_cost = mean_and_error(rec);
+    mr.pushes = mean_and_error(count);
     out.methods.push_back(std::move(mr));
   }
   return out;

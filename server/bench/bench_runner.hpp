@@ -34,22 +34,37 @@ struct BenchConfig {
 
 struct RunResult {
   std::uint64_t seed = 0;
-  std::vector<double> best_cost;        // index k = after k iterations (0..T)
-  std::vector<int> experiments;         // new pushes executed so far (0..T)
+  std::vector<double> best_cost;  // index k = after k iterations (0..T)
+  std::vector<int> experiments;   // new pushes executed so far (0..T)
+  // Index n - 1: the best cost over the first n pushes, initial ones included (pushes cost more
+  // than votes: 6-20 s on the robot against a few seconds).
+  std::vector<double> best_cost_by_experiment;
   std::vector<double> suggest_seconds;  // iterations 1..T
   Eigen::VectorXd recommended;
   double recommended_cost = 0;  // noise-free cost of the recommendation
 };
 
+struct MeanAndError {
+  double mean = 0, stderr_of_mean = 0;
+};
+// Mean and standard error of the mean (0 for a single value).
+MeanAndError mean_and_error(const std::vector<double>& values);
+
 struct MethodResult {
   std::string name;
   std::vector<RunResult> runs;
   std::vector<double> mean_best_cost, stderr_best_cost;
+  // Over the pushes every run reached (the shortest run's best_cost_by_experiment).
+  std::vector<double> mean_best_cost_by_experiment, stderr_best_cost_by_experiment;
+  MeanAndError recommended_cost;  // noise-free cost of the final recommendation
+  MeanAndError pushes;            // pushes executed by the end of the run
 };
 
 struct BenchResult {
   std::string problem;
   int dim = 0;
+  // The problem's known minimum (test functions; NaN for the pusher): regret = cost - minimum.
+  double minimum = 0;
   BenchConfig config;
   std::vector<MethodResult> methods;
 };

@@ -2,6 +2,7 @@
 // --jobs, and bad arguments refused with one line on stderr, exit code 2 and nothing on stdout.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -46,7 +47,18 @@ TEST(BenchCli, JsonFollowsTheContractAndDoesNotDependOnJobs) {
       for (int k = 1; k < 4; ++k)
         EXPECT_LE(r["best_cost"][k].get<double>(), r["best_cost"][k - 1].get<double>());
       EXPECT_EQ(r["recommended"].size(), 1u);
+      // Best cost by push: one entry per push, non-increasing, and after the pushes of
+      // iteration k it is the best cost of that iteration.
+      const auto& by_push = r["best_cost_by_experiment"];
+      ASSERT_EQ(by_push.size(), r["experiments"][3].get<std::size_t>());
+      for (std::size_t n = 1; n < by_push.size(); ++n)
+        EXPECT_LE(by_push[n].get<double>(), by_push[n - 1].get<double>());
+      for (int k = 0; k < 4; ++k)
+        EXPECT_EQ(by_push[r["experiments"][k].get<std::size_t>() - 1], r["best_cost"][k]);
     }
+    EXPECT_EQ(ja["methods"][m]["mean_best_cost_by_experiment"].size(),
+              runs[0]["best_cost_by_experiment"].size());
+    EXPECT_TRUE(ja["methods"][m]["mean_recommended_cost"].is_number());
     EXPECT_EQ(ja["methods"][m]["mean_best_cost"].size(), 4u);
     // Everything but the timings is identical with one or two threads.
     for (std::size_t s = 0; s < 2; ++s) {
@@ -55,6 +67,11 @@ TEST(BenchCli, JsonFollowsTheContractAndDoesNotDependOnJobs) {
                 jb["methods"][m]["runs"][s]["recommended"]);
     }
   }
+  EXPECT_NEAR(ja["minimum"].get<double>(), -6.0207, 1e-3);
+  // The stderr tables: regret by duel and by push, up to the 7 pushes every method reached.
+  EXPECT_NE(a.err.find("best regret by duel"), std::string::npos) << a.err;
+  EXPECT_NE(a.err.find("push 7"), std::string::npos) << a.err;
+  EXPECT_EQ(a.err.find("push 8"), std::string::npos) << a.err;
   // Winner stays: hb-ei runs one new push per iteration, random two.
   EXPECT_EQ(ja["methods"][2]["runs"][0]["experiments"][3], 4 + 3);
   EXPECT_EQ(ja["methods"][0]["runs"][0]["experiments"][3], 4 + 6);
@@ -73,6 +90,30 @@ TEST(BenchCli, OptionsChooseTheKnockoutInitialDesign) {
     for (const auto& run : m["runs"]) EXPECT_EQ(run["experiments"][0], 3);  // 2 duels, 3 points
 }
 
+TEST(BenchCli, EuboKeepingOneSideRunsAtMostOnePushPerDuel) {
+  // Free EUBO proposes two new points a duel (fewer only when one lands on a stored push).
+  auto increments = [](const std::vector<std::string>& extra) {
+    std::vector<std::string> args = {"--problem", "branin", "--methods", "eubo",    "--seeds",
+                                     "2",         "--init", "3",         "--iters", "5"};
+    args.insert(args.end(), extra.begin(), extra.end());
+    const Result r = bench(args);
+    EXPECT_EQ(r.code, 0) << r.err;
+    std::vector<int> out;
+    const nlohmann::json j = nlohmann::json::parse(r.out);
+    for (const auto& run : j["methods"][0]["runs"]) {
+      EXPECT_EQ(run["experiments"][0], 6);
+      for (int k = 1; k <= 5; ++k)
+        out.push_back(run["experiments"][k].get<int>() - run["experiments"][k - 1].get<int>());
+    }
+    return out;
+  };
+  for (const std::string keep : {"winner", "best"})
+    for (int step : increments({"--options", "{\"eubo_first_point\": \"" + keep + "\"}"}))
+      EXPECT_LE(step, 1) << keep;
+  const std::vector<int> free = increments({});
+  EXPECT_EQ(*std::max_element(free.begin(), free.end()), 2);
+}
+
 TEST(BenchCli, BadArgumentsAreRefused) {
   const std::vector<std::vector<std::string>> bad = {
       {"--problem", "nope", "--methods", "eubo"},
@@ -86,6 +127,7 @@ TEST(BenchCli, BadArgumentsAreRefused) {
       {"--problem", "branin", "--methods", "eubo", "--options", "{\"no_such_option\": 1}"},
       {"--problem", "branin", "--methods", "eubo", "--options", "not json"},
       {"--problem", "branin", "--methods", "eubo", "--options", "{\"initial_design\": \"x\"}"},
+      {"--problem", "branin", "--methods", "eubo", "--options", "{\"eubo_first_point\": 1}"},
       {"--problem", "branin", "--methods", "eubo", "--frobnicate", "1"},
       {"--problem", "branin", "--methods", "eubo", "--jobs"},
   };

@@ -8,6 +8,8 @@ prefpush_test(test_skew_unit LABEL unit
               LIBS prefpush_engine)
 prefpush_test(test_skew_slow LABEL slow SOURCES test_skew_sampler_slow.cpp LIBS prefpush_engine)
 prefpush_test(test_engine_ep LABEL unit SOURCES test_ep.cpp LIBS prefpush_engine)
+prefpush_test(test_engine_chained_acquisitions LABEL unit SOURCES test_chained_acquisitions.cpp
+              LIBS prefpush_engine)
 prefpush_test(test_engine_acquisitions LABEL slow SOURCES test_acquisitions.cpp LIBS prefpush_engine)
 prefpush_test(test_engine_optimizer LABEL unit SOURCES test_optimizer.cpp test_method_behaviour.cpp
               LIBS prefpush_engine prefpush_engine_json)

@@ -102,6 +102,10 @@ TEST(MethodOptions, NewChoicesAreCheckedAndSerialised) {
   EXPECT_EQ(options_from_json(options_to_json(o)).eubo_posterior, "laplace");
   EXPECT_THROW(options_from_json(nlohmann::json{{"eubo_posterior", "mcmc"}}),
                std::invalid_argument);
+  o.eubo_first_point = "winner";
+  EXPECT_EQ(options_from_json(options_to_json(o)).eubo_first_point, "winner");
+  EXPECT_THROW(options_from_json(nlohmann::json{{"eubo_first_point", "loser"}}),
+               std::invalid_argument);
 }
 
 // Votes on the line: 0.30 beat every other point once; its latent is uncertain.
@@ -111,6 +115,23 @@ Optimizer voted_line(const std::string& method) {
   for (double loser : {0.0, 0.1, 0.55, 0.7, 0.85, 1.0})
     opt.tell(at(0.30), at(loser), Outcome::a_better);
   return opt;
+}
+
+TEST(Eubo, KeepsTheNewestWinnerOrTheBestPointAsAStoredPush) {
+  for (const std::string keep : {"winner", "best"}) {
+    MethodOptions o;
+    o.eubo_first_point = keep;
+    Optimizer opt(unit_line(), "eubo", o, 5);
+    const auto at = [](double x) { return Eigen::VectorXd::Constant(1, x); };
+    for (double loser : {0.0, 0.1, 0.55, 0.7, 0.85, 1.0})
+      opt.tell(at(0.30), at(loser), Outcome::a_better);
+    opt.tell(at(0.9), at(0.2), Outcome::a_better);  // newest winner: 0.9, the best point: 0.3
+    const Duel d = opt.next_duel();
+    EXPECT_EQ(d.a[0], keep == "winner" ? 0.9 : 0.30) << keep;
+    EXPECT_TRUE(d.a_is_known) << keep;
+    EXPECT_FALSE(d.b_is_known) << keep;
+    EXPECT_GT(std::abs(d.b[0] - d.a[0]), 1e-3) << keep;
+  }
 }
 
 TEST(LaEi, DoesNotProposeANearCopyOfTheIncumbent) {
