@@ -71,7 +71,8 @@ double levy(const Eigen::VectorXd& x) {
 
 // Functions kept out of tuning, to judge defaults on shapes the tuning set lacks: a long curved
 // valley (rosenbrock), two symmetric minima among saddles (six-hump camel), a separable function
-// whose minimum sits near a corner (Styblinski-Tang).
+// whose minimum sits near a corner (Styblinski-Tang), a bowl with a cosine ripple (Griewank, 6-D
+// on [-10, 10] where the ripple matters).
 double rosenbrock(const Eigen::VectorXd& x) {
   double s = 0;
   for (Eigen::Index i = 0; i + 1 < x.size(); ++i)
@@ -88,6 +89,15 @@ double styblinski_tang(const Eigen::VectorXd& x) {
   double s = 0;
   for (Eigen::Index i = 0; i < x.size(); ++i) s += std::pow(x[i], 4) - 16 * x[i] * x[i] + 5 * x[i];
   return s / 2;
+}
+
+double griewank(const Eigen::VectorXd& x) {
+  double s = 0, p = 1;
+  for (Eigen::Index i = 0; i < x.size(); ++i) {
+    s += x[i] * x[i] / 4000;
+    p *= cos(x[i] / std::sqrt(static_cast<double>(i + 1)));
+  }
+  return s - p + 1;
 }
 
 Space box(int d, double lo, double hi) {
@@ -143,6 +153,12 @@ const std::vector<TestFunction>& all() {
                  -39.16616570377142 * 3,
                  {vec({st, st, st})},
                  styblinski_tang});
+    v.push_back({"styblinski6",
+                 box(6, -5, 5),
+                 -39.16616570377142 * 6,
+                 {vec({st, st, st, st, st, st})},
+                 styblinski_tang});
+    v.push_back({"griewank6", box(6, -10, 10), 0.0, {vec({0, 0, 0, 0, 0, 0})}, griewank});
     return v;
   }();
   return fns;

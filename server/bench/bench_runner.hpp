@@ -15,6 +15,7 @@ namespace prefpush::bench {
 inline engine::MethodOptions contract_options() {
   engine::MethodOptions o;
   o.initial_design = "uniform";
+  o.eubo_first_point = "free";  // BoTorch's EUBO protocol: two new points every duel
   return o;
 }
 
@@ -27,7 +28,8 @@ struct BenchConfig {
   int jobs = 1;
   double oracle_noise = 0.0;  // probit scale on the cost difference; 0 = exact oracle
   // initial_random_duels is set from `init`. The bench keeps the CLI contract's initial design,
-  // K pairs of 2K uniform points (architecture.md), unless the options name another one.
+  // K pairs of 2K uniform points (architecture.md), and EUBO's two new points a duel (BoTorch's
+  // protocol), unless the options name others.
   engine::MethodOptions options = contract_options();
   void check() const;  // throws std::invalid_argument naming the field
 };

@@ -21,7 +21,7 @@ constexpr const char* kUsage =
     "                      [--json FILE] [--jobs N] [--oracle-noise S] [--options JSON]\n"
     "  --problem       pusher, pusher-refined, forrester, branin, hartmann3, hartmann6, ackley4, "
     "levy4,\n"
-    "                  rosenbrock4, camel, styblinski3\n"
+    "                  rosenbrock4, camel, styblinski3, styblinski6, griewank6\n"
     "  --methods       comma-separated: random, bo-ei, la-ei, ep-muc, eubo, ... (see the README)\n"
     "  --seeds N       seeds 0..N-1 (the same for every method)\n"
     "  --init K        K random initial duels (2K uniform points; other designs: --options\n"

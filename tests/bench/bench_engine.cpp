@@ -15,10 +15,11 @@ using namespace prefpush::engine;
 // with its hyperparameters last fitted `since` comparisons ago: since = 1 is the iteration that
 // follows a vote (hyperparameters refitted when the schedule says so: every vote up to 30
 // comparisons); since = 10 forces a hyperparameter refit at any m.
-OptimizerState state_with(const std::string& method, int m, int dim, int since) {
+OptimizerState state_with(const std::string& method, int m, int dim, int since,
+                          const MethodOptions& options) {
   Space s;
   for (int i = 0; i < dim; ++i) s.params.push_back({"x" + std::to_string(i), 0.0, 1.0, ""});
-  Optimizer warm(s, method, MethodOptions{}, 1);
+  Optimizer warm(s, method, options, 1);
   prefpush::Rng rng(11);
   auto cost = [](const Eigen::VectorXd& x) {
     return (x.array() - 0.3).square().sum() + 0.3 * std::sin(5 * x[0]);
@@ -34,14 +35,18 @@ OptimizerState state_with(const std::string& method, int m, int dim, int since) 
   return st;
 }
 
-void NextDuel(benchmark::State& bm, const std::string& method, int dim, int since) {
+void NextDuel(benchmark::State& bm, const std::string& method, int dim, int since,
+              const std::string& eubo_first_point = MethodOptions{}.eubo_first_point) {
   const int m = static_cast<int>(bm.range(0));
-  const OptimizerState st = state_with(method, m, dim, since);
+  MethodOptions options;
+  options.eubo_first_point = eubo_first_point;
+  const OptimizerState st = state_with(method, m, dim, since, options);
   for (auto _ : bm) {
     Optimizer opt(st);
     benchmark::DoNotOptimize(opt.next_duel());
   }
   bm.SetLabel(method + " " + std::to_string(dim) + "-D" +
+              (method == "eubo" ? " first point " + eubo_first_point : "") +
               (since > 1 ? " with hyperparameter refit" : ""));
 }
 
@@ -59,12 +64,23 @@ PREFPUSH_NEXT_DUEL(LaEi6D, "la-ei", 6, 1);
 PREFPUSH_NEXT_DUEL(EpMuc6D, "ep-muc", 6, 1);
 PREFPUSH_NEXT_DUEL(Eubo4DRefit, "eubo", 4, 10);
 
-// Skew-GP methods (issue targets at 30 comparisons: hb-* <= 50 ms, the others <= 500 ms).
+// EUBO with both points free (the bench's reference protocol): the 2d-dimensional search.
+void Eubo4DFree(benchmark::State& s) {
+  NextDuel(s, "eubo", 4, 1, "free");
+}
+BENCHMARK(Eubo4DFree)->Arg(15)->Arg(30)->Arg(60)->Unit(benchmark::kMillisecond);
+void Eubo6DFree(benchmark::State& s) {
+  NextDuel(s, "eubo", 6, 1, "free");
+}
+BENCHMARK(Eubo6DFree)->Arg(15)->Arg(30)->Arg(60)->Unit(benchmark::kMillisecond);
+
+// Skew-GP methods. Targets of issue 11 at 15-30 comparisons: duel-ucb and eiig <= 0.2 s (the
+// Gaussian-approximation methods and eubo above: <= 5 ms).
 #define PREFPUSH_NEXT_DUEL_SKEW(name, method) \
   void name(benchmark::State& s) {            \
     NextDuel(s, method, 4, 1);                \
   }                                           \
-  BENCHMARK(name)->Arg(30)->Arg(120)->Unit(benchmark::kMillisecond)
+  BENCHMARK(name)->Arg(15)->Arg(30)->Arg(120)->Unit(benchmark::kMillisecond)
 
 PREFPUSH_NEXT_DUEL_SKEW(DuelTs4D, "duel-ts");
 PREFPUSH_NEXT_DUEL_SKEW(DuelUcb4D, "duel-ucb");
