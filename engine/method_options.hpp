@@ -38,12 +38,12 @@ struct MethodOptions {
   int restarts = 0;
   // Posterior EUBO reads: "ep" (default, see eubo_strategy.cpp) or "laplace" (BoTorch's).
   std::string eubo_posterior = "ep";
-  // EUBO's first point: "best" (default: the training point of highest posterior mean, a stored
-  // push, so a duel costs one new push), "winner" (the winner of the newest duel, BoTorch's
-  // previous-winner option) or "free" (both points new and chosen jointly, two pushes a duel: the
-  // reference protocol, which the bench keeps). At an equal number of pushes "best" ended lower
-  // than "free" (README, "Benchmarks").
-  std::string eubo_first_point = "best";
+  // EUBO's first point: "free" (default: both points new and chosen jointly, two pushes a duel,
+  // BoTorch's tutorial protocol), "best" (the training point of highest posterior mean, a stored
+  // push, so a duel costs one new push) or "winner" (the winner of the newest duel, BoTorch's
+  // previous-winner option). Per push "best" was ahead on the test functions but behind on the
+  // pusher, the campaigns' problem (README, "Benchmarks"), so the default stays "free".
+  std::string eubo_first_point = "free";
   // DuelUCB quantile of f(x) - f(x1); HB-UCB beta^(1/2); EIIG weight kappa of log p.
   double ucb_quantile = 0.95;
   double ucb_beta_sqrt = 2.0;
