@@ -14,7 +14,8 @@ using namespace prefpush::engine;
 // A state with `m` comparisons of random points on a smooth synthetic cost, as after m votes,
 // with its hyperparameters last fitted `since` comparisons ago: since = 1 is the iteration that
 // follows a vote (hyperparameters refitted when the schedule says so: every vote up to 30
-// comparisons); since = 10 forces a hyperparameter refit at any m.
+// comparisons, from all hyper_starts starts when m is a multiple of 10, so m = 25 is the typical
+// iteration and m = 30 the slowest of 15-30); since = 10 forces a hyperparameter refit at any m.
 OptimizerState state_with(const std::string& method, int m, int dim, int since,
                           const MethodOptions& options) {
   Space s;
@@ -50,11 +51,12 @@ void NextDuel(benchmark::State& bm, const std::string& method, int dim, int sinc
               (since > 1 ? " with hyperparameter refit" : ""));
 }
 
-#define PREFPUSH_NEXT_DUEL(name, method, dim, since) \
-  void name(benchmark::State& s) {                   \
-    NextDuel(s, method, dim, since);                 \
-  }                                                  \
-  BENCHMARK(name)->Arg(15)->Arg(30)->Arg(60)->Arg(120)->Arg(240)->Unit(benchmark::kMillisecond)
+#define PREFPUSH_NEXT_DUEL(name, method, dim, since)                             \
+  void name(benchmark::State& s) {                                               \
+    NextDuel(s, method, dim, since);                                             \
+  }                                                                              \
+  BENCHMARK(name)->Arg(15)->Arg(25)->Arg(30)->Arg(60)->Arg(120)->Arg(240)->Unit( \
+      benchmark::kMillisecond)
 
 PREFPUSH_NEXT_DUEL(Eubo4D, "eubo", 4, 1);
 PREFPUSH_NEXT_DUEL(LaEi4D, "la-ei", 4, 1);
@@ -64,15 +66,15 @@ PREFPUSH_NEXT_DUEL(LaEi6D, "la-ei", 6, 1);
 PREFPUSH_NEXT_DUEL(EpMuc6D, "ep-muc", 6, 1);
 PREFPUSH_NEXT_DUEL(Eubo4DRefit, "eubo", 4, 10);
 
-// EUBO with both points free (the bench's reference protocol): the 2d-dimensional search.
-void Eubo4DFree(benchmark::State& s) {
-  NextDuel(s, "eubo", 4, 1, "free");
+// EUBO keeping the best training point (one new push a duel): a d-dimensional search.
+void Eubo4DBest(benchmark::State& s) {
+  NextDuel(s, "eubo", 4, 1, "best");
 }
-BENCHMARK(Eubo4DFree)->Arg(15)->Arg(30)->Arg(60)->Unit(benchmark::kMillisecond);
-void Eubo6DFree(benchmark::State& s) {
-  NextDuel(s, "eubo", 6, 1, "free");
+BENCHMARK(Eubo4DBest)->Arg(15)->Arg(25)->Arg(30)->Arg(60)->Unit(benchmark::kMillisecond);
+void Eubo6DBest(benchmark::State& s) {
+  NextDuel(s, "eubo", 6, 1, "best");
 }
-BENCHMARK(Eubo6DFree)->Arg(15)->Arg(30)->Arg(60)->Unit(benchmark::kMillisecond);
+BENCHMARK(Eubo6DBest)->Arg(15)->Arg(25)->Arg(30)->Arg(60)->Unit(benchmark::kMillisecond);
 
 // Skew-GP methods. Targets of issue 11 at 15-30 comparisons: duel-ucb and eiig <= 0.2 s (the
 // Gaussian-approximation methods and eubo above: <= 5 ms).
@@ -80,7 +82,7 @@ BENCHMARK(Eubo6DFree)->Arg(15)->Arg(30)->Arg(60)->Unit(benchmark::kMillisecond);
   void name(benchmark::State& s) {            \
     NextDuel(s, method, 4, 1);                \
   }                                           \
-  BENCHMARK(name)->Arg(15)->Arg(30)->Arg(120)->Unit(benchmark::kMillisecond)
+  BENCHMARK(name)->Arg(15)->Arg(25)->Arg(30)->Arg(120)->Unit(benchmark::kMillisecond)
 
 PREFPUSH_NEXT_DUEL_SKEW(DuelTs4D, "duel-ts");
 PREFPUSH_NEXT_DUEL_SKEW(DuelUcb4D, "duel-ucb");
