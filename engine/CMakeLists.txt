@@ -1,6 +1,7 @@
-# Portable random numbers: header-only, shared by engine/ and hw/ (it holds no PBO math).
+# Portable random numbers: header-only, shared by engine/ and hw/ (it holds no PBO math). Its
+# include root is its own folder, so hw/ reaches rng.hpp and no other engine header.
 add_library(prefpush_random INTERFACE)
-target_include_directories(prefpush_random INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(prefpush_random INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/random)
 
 add_library(prefpush_engine STATIC
   core/types.cpp

@@ -16,26 +16,9 @@
 
 #include "core/types.hpp"
 #include "method_options.hpp"
+#include "optimizer_state.hpp"
 
 namespace prefpush::engine {
-
-struct OptimizerState {
-  Space space;
-  std::string method;
-  MethodOptions options;
-  std::uint64_t seed = 0;
-  std::vector<Comparison> comparisons;
-  std::vector<CostObservation> costs;  // only bo-ei sees costs
-  int duels_proposed = 0;              // drives the per-iteration random streams
-
-  // Model caches; empty until the first fit.
-  Eigen::VectorXd lengthscales;  // unit-box units
-  double outputscale = 0.0;
-  int hyper_fitted_at = -1;     // number of data when the hyperparameters were last fitted
-  Eigen::VectorXd latent_warm;  // last MAP latent over the unique points (Laplace warm start)
-  Eigen::VectorXd chain_state;  // last skew-GP chain state (warm start of the sampler)
-  Eigen::VectorXd incumbent;    // winner-stays methods: current first point (caller's units)
-};
 
 class Strategy;
 

@@ -15,7 +15,7 @@
 
 #include "kernel/kernel.hpp"
 #include "model/preference_data.hpp"
-#include "random/rng.hpp"
+#include "rng.hpp"
 
 namespace prefpush::engine {
 

@@ -16,7 +16,7 @@
 #include <Eigen/Dense>
 
 #include "model/duel_space.hpp"
-#include "random/rng.hpp"
+#include "rng.hpp"
 
 namespace prefpush::engine {
 

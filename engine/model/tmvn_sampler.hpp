@@ -15,7 +15,7 @@
 #include <Eigen/Dense>
 #include <string>
 
-#include "random/rng.hpp"
+#include "rng.hpp"
 
 namespace prefpush::engine {
 

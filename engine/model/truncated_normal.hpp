@@ -2,7 +2,7 @@
 // The univariate standard normal truncated to an interval (lower, upper): exact draws and
 // closed-form moments, both robust far in the tails. Used by the Gibbs sampler of the duel-space
 // latents (tmvn_sampler.hpp) and available to EP-style moment matching.
-#include "random/rng.hpp"
+#include "rng.hpp"
 
 namespace prefpush::engine {
 

@@ -9,7 +9,7 @@
 #include <functional>
 #include <vector>
 
-#include "random/rng.hpp"
+#include "rng.hpp"
 
 namespace prefpush::engine {
 

@@ -4,7 +4,7 @@
 #include <Eigen/Dense>
 #include <vector>
 
-#include "random/rng.hpp"
+#include "rng.hpp"
 
 namespace prefpush::engine {
 

@@ -3,7 +3,7 @@
 // from_json(to_json(s)) == s bit for bit and a reloaded optimiser proposes the same next duel.
 #include <nlohmann/json.hpp>
 
-#include "optimizer.hpp"
+#include "optimizer_state.hpp"
 
 namespace prefpush::engine {
 

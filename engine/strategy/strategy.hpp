@@ -6,8 +6,8 @@
 #include <string>
 #include <vector>
 
-#include "optimizer.hpp"
-#include "random/rng.hpp"
+#include "optimizer_state.hpp"
+#include "rng.hpp"
 
 namespace prefpush::engine {
 

@@ -6,7 +6,7 @@
 #include "pusher/controller.hpp"
 #include "pusher/cost.hpp"
 #include "pusher/model.hpp"
-#include "random/rng.hpp"
+#include "rng.hpp"
 
 namespace prefpush::hw {
 namespace {

@@ -4,7 +4,7 @@
 #include <stdexcept>
 
 #include "campaign/points.hpp"
-#include "random/rng.hpp"
+#include "rng.hpp"
 #include "serialise/optimizer_json.hpp"
 #include "store/time.hpp"
 

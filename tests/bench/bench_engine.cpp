@@ -6,7 +6,7 @@
 #include <cmath>
 
 #include "optimizer.hpp"
-#include "random/rng.hpp"
+#include "rng.hpp"
 
 namespace {
 using namespace prefpush::engine;

@@ -4,7 +4,7 @@
 
 #include "acquisition/acquisitions.hpp"
 #include "math/normal.hpp"
-#include "random/rng.hpp"
+#include "rng.hpp"
 
 namespace prefpush::engine {
 namespace {

@@ -13,7 +13,7 @@
 #include "model/duel_space.hpp"
 #include "model/ep.hpp"
 #include "model/laplace.hpp"
-#include "random/rng.hpp"
+#include "rng.hpp"
 
 namespace prefpush::engine {
 namespace {

@@ -1,7 +1,7 @@
 #include <gtest/gtest.h>
 
 #include "kernel/kernel.hpp"
-#include "random/rng.hpp"
+#include "rng.hpp"
 
 namespace prefpush::engine {
 namespace {

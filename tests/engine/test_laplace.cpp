@@ -5,7 +5,7 @@
 #include "model/delta_space.hpp"
 #include "model/laplace.hpp"
 #include "model/likelihood.hpp"
-#include "random/rng.hpp"
+#include "rng.hpp"
 
 namespace prefpush::engine {
 namespace {

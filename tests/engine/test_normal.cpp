@@ -3,7 +3,7 @@
 #include <cmath>
 
 #include "math/normal.hpp"
-#include "random/rng.hpp"
+#include "rng.hpp"
 
 namespace prefpush::engine {
 namespace {

@@ -13,7 +13,7 @@
 #include "model/duel_space.hpp"
 #include "model/sample_path.hpp"
 #include "model/skew_posterior.hpp"
-#include "random/rng.hpp"
+#include "rng.hpp"
 #include "test_skew_stats.hpp"
 
 namespace prefpush::engine {

@@ -7,7 +7,7 @@
 
 #include "model/duel_space.hpp"
 #include "model/tmvn_sampler.hpp"
-#include "random/rng.hpp"
+#include "rng.hpp"
 #include "test_skew_stats.hpp"
 
 namespace prefpush::engine::skew_test {

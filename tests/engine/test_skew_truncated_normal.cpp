@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "model/truncated_normal.hpp"
-#include "random/rng.hpp"
+#include "rng.hpp"
 
 namespace prefpush::engine {
 namespace {

@@ -9,7 +9,7 @@
 
 #include "pusher/controller.hpp"
 #include "pusher/model.hpp"
-#include "random/rng.hpp"
+#include "rng.hpp"
 
 namespace prefpush::hw {
 namespace {

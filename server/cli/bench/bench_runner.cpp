@@ -13,7 +13,7 @@
 #include "optimizer.hpp"
 #include "pusher/params.hpp"
 #include "pusher/simulate.hpp"
-#include "random/rng.hpp"
+#include "rng.hpp"
 #include "testfunc/test_functions.hpp"
 
 namespace prefpush::bench {
