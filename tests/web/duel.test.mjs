@@ -1,0 +1,124 @@
+// Duel view: vote through 5 duels by mouse and 5 by keyboard, undo one, skip, and the model view
+// changes after votes. Each result is checked on the page and through the API.
+import { test, before, after } from 'node:test';
+import assert from 'node:assert/strict';
+import { startServer, launch, openPage, simCampaign, nextDuel, activeVotes, api, hasRoute } from './harness.mjs';
+
+let server, browser;
+before(async () => {
+  server = await startServer();
+  browser = await launch();
+});
+after(async () => {
+  await browser?.close();
+  await server?.stop();
+});
+
+test('vote through 5 duels by mouse, then undo the last one', async () => {
+  const c = await simCampaign(server, server.admin, { name: 'mouse' });
+  const u = await openPage(browser, server, { token: server.admin });
+  await u.page.goto(`${server.url}/#/duel/${c.id}`);
+  let id = null;
+  const seen = [];
+  for (let i = 0; i < 5; i++) {
+    id = await nextDuel(u.page, id);
+    seen.push(id);
+    await u.page.click(['#vote-a', '#vote-b', '#vote-tie', '#vote-a', '#vote-b'][i]);
+    await u.page.waitForSelector('#last-vote:not([hidden])');
+  }
+  assert.equal(new Set(seen).size, 5, 'five different duels');
+  await u.page.waitForFunction(() => !document.querySelector('#undo').disabled);
+  let votes = await activeVotes(server, c.id);
+  assert.equal(votes.length, 5);
+  assert.deepEqual(
+    seen.map((d) => votes.find((v) => v.duel_id === d).outcome),
+    ['a', 'b', 'tie', 'a', 'b'],
+  );
+  assert.match(await u.page.textContent('#last-vote'), /B better/);
+  await u.page.click('#undo');
+  await u.page.waitForFunction(() => /undone/.test(document.querySelector('#duel-status').textContent) || document.querySelector('#undo').disabled);
+  votes = await activeVotes(server, c.id);
+  assert.equal(votes.length, 4, 'the undo reached the server');
+  const log = await api(server, server.admin, 'GET', `/campaigns/${c.id}/votes`);
+  assert.ok(log.body.votes.some((v) => v.kind === 'undo' && v.target_vote_id !== undefined), 'undo record in the log');
+  u.check();
+  await u.context.close();
+});
+
+test('vote through 5 duels by keyboard (← → ↓); the model view changes after votes', async () => {
+  const c = await simCampaign(server, server.admin, { name: 'keyboard', method: 'eubo', init_duels: 2, budget: 14 });
+  const u = await openPage(browser, server, { token: server.admin });
+  // model view before the votes
+  await u.page.goto(`${server.url}/#/model/${c.id}`);
+  await u.page.waitForSelector('#slices .chart.slice[data-hash]', { timeout: 30000 });
+  const before = await u.page.$$eval('#slices .chart.slice', (els) => els.map((e) => e.dataset.hash).join('|'));
+  assert.equal(await u.page.getAttribute('#view', 'data-votes'), '0');
+
+  await u.page.goto(`${server.url}/#/duel/${c.id}`);
+  let id = null;
+  const keys = ['ArrowLeft', 'ArrowRight', 'ArrowDown', 'ArrowLeft', 'ArrowLeft'];
+  const seen = [];
+  for (const k of keys) {
+    id = await nextDuel(u.page, id, 60000);
+    seen.push(id);
+    await u.page.keyboard.press(k);
+  }
+  await nextDuel(u.page, id, 60000);
+  const votes = await activeVotes(server, c.id);
+  assert.equal(votes.length, 5);
+  assert.deepEqual(
+    seen.map((d) => votes.find((v) => v.duel_id === d).outcome),
+    ['a', 'b', 'tie', 'a', 'a'],
+  );
+  // the keys are shown on the buttons
+  for (const [sel, k] of [
+    ['#vote-a', '←'],
+    ['#vote-b', '→'],
+    ['#vote-tie', '↓'],
+  ])
+    assert.ok((await u.page.textContent(sel)).includes(k));
+
+  await u.page.goto(`${server.url}/#/model/${c.id}`);
+  await u.page.waitForFunction(() => document.querySelector('#view').dataset.votes === '5', null, { timeout: 30000 });
+  await u.page.waitForSelector('#vote-table tbody tr');
+  assert.equal(await u.page.$$eval('#vote-table tbody tr', (r) => r.length), 5);
+  const afterHash = await u.page.$$eval('#slices .chart.slice', (els) => els.map((e) => e.dataset.hash).join('|'));
+  assert.notEqual(afterHash, before, 'the posterior slices changed with the votes');
+  const m = await api(server, server.admin, 'GET', `/campaigns/${c.id}/model?vary=tau_x&n=41`);
+  assert.equal(m.status, 200);
+  assert.equal(String(m.body.mean.reduce((a, v) => a + v, 0).toFixed(6)), afterHash.split('|')[0], 'page shows the API slice');
+  u.check();
+  await u.context.close();
+});
+
+test('undo and restore from the vote log', async () => {
+  const c = await simCampaign(server, server.admin, { name: 'log' });
+  const u = await openPage(browser, server, { token: server.admin });
+  await u.page.goto(`${server.url}/#/duel/${c.id}`);
+  let id = await nextDuel(u.page);
+  await u.page.click('#vote-a');
+  id = await nextDuel(u.page, id);
+  await u.page.goto(`${server.url}/#/model/${c.id}`);
+  await u.page.click('#vote-table [data-act="undo"]');
+  await u.page.waitForSelector('#vote-table tr.undone [data-act="restore"]');
+  assert.equal((await activeVotes(server, c.id)).length, 0);
+  await u.page.click('#vote-table [data-act="restore"]');
+  await u.page.waitForSelector('#vote-table [data-act="undo"]');
+  assert.equal((await activeVotes(server, c.id)).length, 1);
+  u.check();
+  await u.context.close();
+});
+
+test('skip sets a duel aside without a vote', async (t) => {
+  if (!(await hasRoute(server, 'POST', '/duels/999999:skip'))) return t.skip('POST /duels/{id}:skip is not on this server yet');
+  const c = await simCampaign(server, server.admin, { name: 'skip' });
+  const u = await openPage(browser, server, { token: server.admin });
+  await u.page.goto(`${server.url}/#/duel/${c.id}`);
+  const id = await nextDuel(u.page);
+  await u.page.keyboard.press('s');
+  const id2 = await nextDuel(u.page, id, 60000);
+  assert.notEqual(id2, id);
+  assert.equal((await activeVotes(server, c.id)).length, 0, 'a skip is not a vote');
+  u.check();
+  await u.context.close();
+});

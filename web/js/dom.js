@@ -1,0 +1,48 @@
+// Small DOM helpers: h('tag.class#id', {attrs, on*: handler}, ...children).
+export function h(spec, attrs = {}, ...children) {
+  const m = /^([a-z0-9]+)?((?:[.#][\w-]+)*)$/i.exec(spec);
+  const el = document.createElement((m && m[1]) || 'div');
+  if (m && m[2])
+    for (const part of m[2].match(/[.#][\w-]+/g)) {
+      if (part[0] === '.') el.classList.add(part.slice(1));
+      else el.id = part.slice(1);
+    }
+  if (attrs && (typeof attrs !== 'object' || attrs instanceof Node || Array.isArray(attrs))) {
+    children.unshift(attrs);
+    attrs = {};
+  }
+  for (const [k, v] of Object.entries(attrs || {})) {
+    if (v === undefined || v === null || v === false) continue;
+    if (k.startsWith('on') && typeof v === 'function') el.addEventListener(k.slice(2), v);
+    else if (k === 'dataset') Object.assign(el.dataset, v);
+    else if (k === 'text') el.textContent = v;
+    else if (k in el && typeof v !== 'string') el[k] = v;
+    else el.setAttribute(k, v === true ? '' : v);
+  }
+  append(el, children);
+  return el;
+}
+
+function append(el, children) {
+  for (const c of children.flat(Infinity)) {
+    if (c === null || c === undefined || c === false) continue;
+    el.appendChild(c instanceof Node ? c : document.createTextNode(String(c)));
+  }
+}
+
+export function clear(el, ...children) {
+  el.replaceChildren();
+  append(el, children);
+  return el;
+}
+
+export const fmt = (v, digits = 3) =>
+  v === null || v === undefined || Number.isNaN(v) ? '–' : typeof v === 'number' ? Number(v.toPrecision(digits)).toString() : String(v);
+
+export const when = (iso) => (iso ? iso.replace('T', ' ').replace(/\.\d+/, '').replace('Z', ' UTC') : '–');
+
+// Current campaign, remembered between views and visits.
+export const currentCampaign = {
+  get: () => Number(localStorage.getItem('prefpush.campaign')) || null,
+  set: (id) => localStorage.setItem('prefpush.campaign', String(id)),
+};

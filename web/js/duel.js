@@ -1,0 +1,414 @@
+// Duel view: both pushes side by side on one clock, blind voting (A / B / tie / skip, undo) by
+// mouse, touch or keyboard, and the next duel fetched as soon as the server has it (SSE).
+import { get, post, del, request, uuid, voteWithRetry, campaignEvents, showError, clearError, ApiError } from './api.js';
+import { h, clear, fmt, currentCampaign } from './dom.js';
+import { Clock, TopView, sceneFor } from './player.js';
+
+const SPEEDS = [0.5, 1, 2, 4];
+const REVEAL_KEY = 'prefpush.reveal';
+
+async function pickCampaign() {
+  const id = currentCampaign.get();
+  if (id) return id;
+  const list = (await get('/campaigns')).campaigns || [];
+  const open = list.find((c) => c.status === 'active') || list[0];
+  return open ? open.id : null;
+}
+
+export async function mount(root, params) {
+  let cid = Number(params[0]) || null;
+  try {
+    cid = cid || (await pickCampaign());
+  } catch (e) {
+    showError(e, () => mount(root, params));
+    return;
+  }
+  if (!cid) {
+    clear(root, h('section.card.pad', h('h1', 'No campaign yet'), h('p', 'Create one first: ', h('a', { href: '#/campaigns' }, 'Campaigns'), '.')));
+    return;
+  }
+  currentCampaign.set(cid);
+
+  let campaign = null;
+  let scene = null;
+  let duel = null; // the duel on screen
+  let lastVote = null; // {id, duel, outcome}
+  let busy = false; // a vote, skip or undo in flight
+  let fetching = false;
+  let again = false;
+  let pushesRun = 0;
+  let reveal = localStorage.getItem(REVEAL_KEY) === '1';
+  let pollTimer = null;
+  let destroyed = false;
+
+  // --- layout
+  const title = h('h1.duel-title', `Campaign #${cid}`);
+  const chip = h('span.chip#campaign-status', '…');
+  const progress = h('span.progress-text#duel-progress', '');
+  const statusLine = h('p.status-line#duel-status', { 'aria-live': 'polite' }, 'Loading…');
+  const streamState = h('span.stream#stream-state', { title: 'event stream' }, '');
+  const canvasA = h('canvas#canvas-a', { 'aria-label': 'push A, top view' });
+  const canvasB = h('canvas#canvas-b', { 'aria-label': 'push B, top view' });
+  const infoA = h('div.info#info-a');
+  const infoB = h('div.info#info-b');
+  const paneA = h('div.pane.side-a', canvasA, infoA);
+  const paneB = h('div.pane.side-b', canvasB, infoB);
+  const overlay = h('div.overlay#duel-overlay', { hidden: true }, h('div.spinner'), h('p#overlay-text', 'Preparing the next duel…'));
+  const stage = h('div.stage#stage', paneA, paneB, overlay);
+
+  const clock = new Clock();
+  const viewA = new TopView(canvasA, 'a');
+  const viewB = new TopView(canvasB, 'b');
+  clock.views.push(viewA, viewB);
+
+  const playBtn = h('button.btn.icon#play', { title: 'play / pause (Space)', onclick: () => clock.toggle() }, '⏸');
+  const scrub = h('input#scrub', { type: 'range', min: 0, max: 1000, value: 0, step: 1, 'aria-label': 'time' });
+  scrub.addEventListener('input', () => {
+    clock.playing = false;
+    clock.seek((scrub.value / 1000) * clock.duration);
+  });
+  const timeText = h('span.time#time-text', '0.00 / 0.00 s');
+  const speedBtns = SPEEDS.map((s) =>
+    h('button.btn.seg', { dataset: { speed: s }, onclick: () => setSpeed(s), title: 'speed ([ and ])' }, `${s}×`),
+  );
+  const loopBtn = h('button.btn.seg#loop', { onclick: () => setLoop(!clock.loop), title: 'loop (L)' }, 'Loop ', h('kbd', 'L'));
+  const transport = h('div.transport', playBtn, scrub, timeText, h('div.segs', speedBtns), loopBtn);
+
+  const key = (k) => h('kbd', k);
+  const btnA = h('button.btn.vote.vote-a#vote-a', { onclick: () => vote('a') }, h('span.big', 'A better'), key('←'));
+  const btnTie = h('button.btn.vote.vote-tie#vote-tie', { onclick: () => vote('tie') }, h('span.big', 'Tie'), key('↓'));
+  const btnB = h('button.btn.vote.vote-b#vote-b', { onclick: () => vote('b') }, h('span.big', 'B better'), key('→'));
+  const btnSkip = h('button.btn.aux#skip', { onclick: skip }, 'Skip ', key('S'));
+  const btnUndo = h('button.btn.aux#undo', { onclick: undo, disabled: true }, 'Undo last vote ', key('U'));
+  const btnReveal = h('button.btn.aux#reveal', { onclick: () => setReveal(!reveal), 'aria-pressed': String(reveal) }, '', key('P'));
+  const voteRow = h('div.votes', btnA, btnTie, btnB);
+  const auxRow = h('div.aux-row', btnSkip, btnUndo, btnReveal);
+  const lastStrip = h('div.last-vote#last-vote', { hidden: true });
+
+  clear(
+    root,
+    h(
+      'section.duel',
+      h('div.duel-head', title, chip, progress, streamState),
+      statusLine,
+      stage,
+      transport,
+      voteRow,
+      auxRow,
+      lastStrip,
+    ),
+  );
+
+  clock.listeners.push(() => {
+    playBtn.textContent = clock.playing ? '⏸' : '▶';
+    playBtn.setAttribute('aria-label', clock.playing ? 'pause' : 'play');
+    if (document.activeElement !== scrub) scrub.value = clock.duration ? Math.round((clock.t / clock.duration) * 1000) : 0;
+    timeText.textContent = `${clock.t.toFixed(2)} / ${clock.duration.toFixed(2)} s`;
+    if (duel && clock.startedAt !== null && window.prefpushDuel && window.prefpushDuel.id === duel.id && !window.prefpushDuel.playingAt)
+      window.prefpushDuel.playingAt = clock.startedAt;
+  });
+
+  function setSpeed(s) {
+    clock.speed = s;
+    for (const b of speedBtns) b.classList.toggle('on', Number(b.dataset.speed) === s);
+  }
+  function setLoop(on) {
+    clock.loop = on;
+    loopBtn.classList.toggle('on', on);
+    loopBtn.setAttribute('aria-pressed', String(on));
+  }
+  function setReveal(on) {
+    reveal = on;
+    localStorage.setItem(REVEAL_KEY, on ? '1' : '0');
+    btnReveal.firstChild.textContent = on ? 'Hide parameters ' : 'Show parameters ';
+    btnReveal.setAttribute('aria-pressed', String(on));
+    renderInfo();
+  }
+  setSpeed(1);
+  setLoop(true);
+  setReveal(reveal);
+
+  const setStatus = (text) => (statusLine.textContent = text);
+  const setBusyOverlay = (text) => {
+    overlay.hidden = !text;
+    if (text) overlay.querySelector('#overlay-text').textContent = text;
+    stage.classList.toggle('dim', !!text);
+  };
+  const enableVotes = (on) => {
+    for (const b of [btnA, btnTie, btnB, btnSkip]) b.disabled = !on;
+  };
+
+  function paramsTable(e) {
+    if (!e) return h('p.muted', '–');
+    const rows = Object.entries(e.params || {}).map(([k, v]) => h('tr', h('th', k), h('td', fmt(v, 4))));
+    rows.push(h('tr', h('th', 'cost'), h('td.cost', fmt(e.cost, 4))));
+    rows.push(h('tr', h('th', 'status'), h('td', e.status || '–')));
+    return h('table.kv', rows);
+  }
+  function renderInfo() {
+    for (const [el, side] of [
+      [infoA, 'a'],
+      [infoB, 'b'],
+    ]) {
+      if (reveal && duel) clear(el, paramsTable(duel[side]));
+      else clear(el);
+      el.hidden = !(reveal && duel);
+    }
+  }
+
+  function showDuel(d) {
+    duel = d;
+    root.dataset.duelId = String(d.id);
+    window.prefpushDuel = { id: d.id, shownAt: performance.now(), playingAt: null };
+    const ta = d.a && d.a.trajectory,
+      tb = d.b && d.b.trajectory;
+    const note = (e, tr) =>
+      tr && tr.length ? '' : e && e.status === 'pending' ? 'waiting for the robot run' : e && e.status === 'error' ? 'push failed: ' + (e.error || '') : '';
+    viewA.set(scene, ta, tb, note(d.a, ta));
+    viewB.set(scene, tb, ta, note(d.b, tb));
+    clock.load([ta, tb]);
+    title.textContent = `${campaign ? campaign.name : 'Campaign'} · duel ${d.seq ?? d.id}`;
+    setBusyOverlay('');
+    enableVotes(true);
+    renderInfo();
+    const srcText = d.source === 'pool' ? 'recorded pushes' : 'new duel';
+    setStatus(`Which push is better? Watch both, then vote (${srcText}).`);
+    clock.draw();
+  }
+
+  async function refreshCampaign() {
+    try {
+      campaign = await get(`/campaigns/${cid}`);
+    } catch (e) {
+      if (e.status === 404) {
+        setStatus(e.message);
+        return;
+      }
+      throw e;
+    }
+    chip.textContent = campaign.status;
+    chip.className = 'chip st-' + campaign.status;
+    const p = campaign.progress || {};
+    progress.textContent = `${p.primary_votes ?? 0} / ${campaign.budget} votes · ${p.experiments_executed ?? 0} pushes`;
+    if (!duel) title.textContent = campaign.name;
+  }
+
+  // Fetches the caller's next duel; while the server prepares it, says what it is doing and
+  // waits for the duel-ready event (with a slow poll as a safety net).
+  async function fetchNext() {
+    if (fetching) {
+      again = true;
+      return;
+    }
+    fetching = true;
+    clearTimeout(pollTimer);
+    try {
+      do {
+        again = false;
+        const r = await request('POST', `/campaigns/${cid}/duels:next`);
+        if (destroyed) return;
+        const st = r.data.status;
+        if (st === 'ready' && r.data.duel) {
+          showDuel(r.data.duel);
+        } else {
+          duel = null;
+          enableVotes(false);
+          renderInfo();
+          const text =
+            st === 'completed'
+              ? 'This campaign is completed: the budget is spent. See the Model view for the result.'
+              : st === 'paused'
+                ? 'This campaign is paused. Resume it in Campaigns to vote.'
+                : st === 'closed'
+                  ? 'This campaign is closed.'
+                  : st === 'waiting'
+                    ? 'Waiting: the remaining duels are held by other experts.'
+                    : 'The server is preparing the next duel…';
+          setStatus(text);
+          setBusyOverlay(st === 'preparing' || st === 'waiting' ? text : '');
+          if (st === 'completed' || st === 'paused' || st === 'closed') {
+            viewA.set(scene, null, null, st);
+            viewB.set(scene, null, null, st);
+            clock.load([]);
+          }
+          if (st === 'preparing' || st === 'waiting') pollTimer = setTimeout(fetchNext, 5000);
+        }
+      } while (again);
+      clearError();
+    } catch (e) {
+      if (!destroyed) {
+        setBusyOverlay('');
+        showError(e, fetchNext);
+        setStatus('Could not get the next duel: ' + e.message);
+      }
+    } finally {
+      fetching = false;
+    }
+  }
+
+  async function vote(outcome) {
+    if (!duel || busy) return;
+    busy = true;
+    enableVotes(false);
+    const btn = { a: btnA, b: btnB, tie: btnTie }[outcome];
+    btn.classList.add('chosen');
+    const voted = duel;
+    const voteId = uuid();
+    const label = outcome === 'tie' ? 'tie' : `${outcome.toUpperCase()} better`;
+    setStatus(`Voted: ${label}. Sending…`);
+    try {
+      const r = await voteWithRetry(voted.id, outcome, voteId, (n, e) => setStatus(`Voted: ${label}. Answer lost (${e.message}); retry ${n} with the same vote id…`));
+      lastVote = { id: r.data.id, duel: voted, outcome };
+      btnUndo.disabled = false;
+      clearError();
+      setStatus(`Recorded: ${label}. Getting the next duel…`);
+      renderLast();
+      setBusyOverlay('Preparing the next duel…');
+      await fetchNext();
+      refreshCampaign().catch(() => {});
+    } catch (e) {
+      enableVotes(true);
+      setStatus(`Vote not recorded: ${e.message}`);
+      showError(e, () => vote(outcome));
+    } finally {
+      setTimeout(() => btn.classList.remove('chosen'), 350);
+      busy = false;
+    }
+  }
+
+  function renderLast() {
+    if (!lastVote) {
+      lastStrip.hidden = true;
+      return;
+    }
+    const d = lastVote.duel;
+    const o = lastVote.outcome;
+    const side = (s) =>
+      h(
+        `div.lv-side.side-${s}${o === s ? '.won' : ''}`,
+        h('b', s.toUpperCase()),
+        ` cost ${fmt(d[s] && d[s].cost, 4)} · `,
+        Object.entries((d[s] && d[s].params) || {})
+          .map(([k, v]) => `${k} ${fmt(v, 3)}`)
+          .join(', '),
+      );
+    clear(lastStrip, h('div.lv-head', `Your last vote (duel ${d.seq ?? d.id}): `, h('b', o === 'tie' ? 'tie' : `${o.toUpperCase()} better`)), side('a'), side('b'));
+    lastStrip.hidden = false;
+  }
+
+  async function undo() {
+    if (!lastVote || busy) return;
+    busy = true;
+    try {
+      await del(`/votes/${lastVote.id}`);
+      setStatus(`Vote on duel ${lastVote.duel.seq ?? lastVote.duel.id} undone.`);
+      lastVote = null;
+      btnUndo.disabled = true;
+      renderLast();
+      clearError();
+      await fetchNext();
+      refreshCampaign().catch(() => {});
+    } catch (e) {
+      showError(e, undo);
+    } finally {
+      busy = false;
+    }
+  }
+
+  async function skip() {
+    if (!duel || busy) return;
+    busy = true;
+    enableVotes(false);
+    try {
+      await post(`/duels/${duel.id}:skip`);
+      setStatus('Duel skipped (not a vote). Getting another one…');
+      clearError();
+      await fetchNext();
+    } catch (e) {
+      enableVotes(true);
+      setStatus('Skip failed: ' + e.message);
+      showError(e, skip);
+    } finally {
+      busy = false;
+    }
+  }
+
+  const onKey = (ev) => {
+    if (ev.target.closest && ev.target.closest('input, textarea, select')) return;
+    if (ev.ctrlKey || ev.metaKey || ev.altKey) return;
+    const k = ev.key;
+    const act = {
+      ArrowLeft: () => vote('a'),
+      ArrowRight: () => vote('b'),
+      ArrowDown: () => vote('tie'),
+      s: skip,
+      S: skip,
+      u: undo,
+      U: undo,
+      ' ': () => clock.toggle(),
+      l: () => setLoop(!clock.loop),
+      L: () => setLoop(!clock.loop),
+      p: () => setReveal(!reveal),
+      P: () => setReveal(!reveal),
+      '[': () => setSpeed(SPEEDS[Math.max(0, SPEEDS.indexOf(clock.speed) - 1)]),
+      ']': () => setSpeed(SPEEDS[Math.min(SPEEDS.length - 1, SPEEDS.indexOf(clock.speed) + 1)]),
+    }[k];
+    if (act) {
+      ev.preventDefault();
+      act();
+    }
+  };
+  document.addEventListener('keydown', onKey);
+  const onResize = () => clock.draw();
+  window.addEventListener('resize', onResize);
+
+  const events = campaignEvents(
+    cid,
+    {
+      'duel-ready': () => {
+        if (!duel && !busy) fetchNext();
+      },
+      progress: (d) => {
+        if (duel) return;
+        if (d.stage === 'push') pushesRun += 1;
+        else pushesRun = 0;
+        const text = d.stage === 'push' ? `Running push ${pushesRun} of up to 2 on the simulator…` : `Fitting the model and choosing the next duel (${d.votes ?? 0} votes)…`;
+        setStatus(text);
+        setBusyOverlay(text);
+      },
+      'vote-recorded': () => refreshCampaign().catch(() => {}),
+      'vote-undone': () => refreshCampaign().catch(() => {}),
+      'vote-restored': () => refreshCampaign().catch(() => {}),
+      'campaign-status': (d) => {
+        refreshCampaign().catch(() => {});
+        if (d && d.status === 'active' && !duel) fetchNext();
+        if (d && d.status !== 'active' && duel) fetchNext();
+      },
+      error: (d) => {
+        if (d && d.message) setStatus('Server: ' + d.message);
+      },
+    },
+    (s) => {
+      streamState.textContent = s === 'open' ? '● live' : '○ reconnecting';
+      streamState.classList.toggle('down', s !== 'open');
+      if (s === 'open' && !duel && !busy) fetchNext();
+    },
+  );
+
+  try {
+    await refreshCampaign();
+    scene = await sceneFor(campaign.backend);
+  } catch (e) {
+    showError(e, () => mount(root, params));
+  }
+  await fetchNext();
+
+  return () => {
+    destroyed = true;
+    clearTimeout(pollTimer);
+    events.close();
+    clock.stop();
+    document.removeEventListener('keydown', onKey);
+    window.removeEventListener('resize', onResize);
+  };
+}

@@ -1,0 +1,129 @@
+// Hash router, sign-in and the header. Each view module exports mount(root, params) and may
+// return a cleanup function (closing its event streams and timers).
+import { get, setToken, token, initBanner, clearError, ApiError } from './api.js';
+import { h, clear } from './dom.js';
+
+const views = {
+  duel: () => import('./duel.js'),
+  model: () => import('./model.js'),
+  campaigns: () => import('./campaigns.js'),
+  experts: () => import('./experts.js'),
+};
+
+export const session = { me: null };
+let cleanup = null;
+
+function signInView(root, message) {
+  const input = h('input#token', {
+    type: 'password',
+    autocomplete: 'off',
+    placeholder: 'paste your token',
+    'aria-label': 'token',
+  });
+  const msg = h('p.field-error#signin-error', { role: 'alert' }, message || '');
+  const submit = async (ev) => {
+    ev.preventDefault();
+    const t = input.value.trim();
+    if (!t) {
+      msg.textContent = 'Paste the token you were given.';
+      return;
+    }
+    setToken(t);
+    try {
+      session.me = await get('/me');
+      clearError();
+      route(true);
+    } catch (e) {
+      setToken('');
+      msg.textContent = e instanceof ApiError && e.status === 401 ? 'This token is not valid: ' + e.message : e.message;
+    }
+  };
+  clear(
+    root,
+    h(
+      'section.card.signin',
+      h('h1', 'Sign in'),
+      h('p.muted', 'Paste the token the lab lead gave you (or the admin token from the server). It stays in this browser until you sign out.'),
+      h('form', { onsubmit: submit }, h('label', { for: 'token' }, 'Token'), input, msg, h('button.btn.primary#signin', { type: 'submit' }, 'Sign in')),
+    ),
+  );
+  input.focus();
+}
+
+function renderHeader() {
+  const who = document.getElementById('who');
+  const out = document.getElementById('signout');
+  if (session.me) {
+    who.textContent = `${session.me.name} · ${session.me.role}`;
+    out.hidden = false;
+  } else {
+    who.textContent = '';
+    out.hidden = true;
+  }
+  const [name] = location.hash.replace(/^#\/?/, '').split('/');
+  for (const a of document.querySelectorAll('#nav a')) {
+    a.classList.toggle('active', a.dataset.view === (name || 'campaigns'));
+    if (a.dataset.view === 'experts') a.hidden = !session.me || session.me.role !== 'admin';
+  }
+}
+
+async function route(force = false) {
+  const root = document.getElementById('view');
+  if (cleanup) {
+    try {
+      cleanup();
+    } catch {}
+    cleanup = null;
+  }
+  if (!token()) {
+    session.me = null;
+    renderHeader();
+    signInView(root);
+    return;
+  }
+  if (!session.me || force) {
+    try {
+      session.me = await get('/me');
+    } catch (e) {
+      if (e.status === 401) {
+        setToken('');
+        session.me = null;
+        renderHeader();
+        signInView(root, 'Signed out: ' + e.message);
+        return;
+      }
+      clear(root, h('p.pad', e.message), h('button.btn', { onclick: () => route(true) }, 'Retry'));
+      return;
+    }
+  }
+  renderHeader();
+  const [name, ...params] = location.hash.replace(/^#\/?/, '').split('/');
+  const load = views[name] || views.campaigns;
+  const mod = await load();
+  clear(root);
+  root.dataset.view = views[name] ? name : 'campaigns';
+  cleanup = (await mod.mount(root, params, session)) || null;
+}
+
+initBanner();
+document.getElementById('signout').addEventListener('click', () => {
+  setToken('');
+  session.me = null;
+  location.hash = '#/campaigns';
+  route();
+});
+// A token revoked while in use: back to the sign-in form with the server's message.
+window.addEventListener('prefpush:unauthenticated', (ev) => {
+  setToken('');
+  session.me = null;
+  if (cleanup) {
+    try {
+      cleanup();
+    } catch {}
+    cleanup = null;
+  }
+  renderHeader();
+  signInView(document.getElementById('view'), 'Signed out: ' + ev.detail);
+});
+window.addEventListener('hashchange', () => route());
+route();
