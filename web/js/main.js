@@ -114,6 +114,7 @@ document.getElementById('signout').addEventListener('click', () => {
 });
 // A token revoked while in use: back to the sign-in form with the server's message.
 window.addEventListener('prefpush:unauthenticated', (ev) => {
+  if (!session.me) return; // the sign-in form shows its own message
   setToken('');
   session.me = null;
   if (cleanup) {
