@@ -17,6 +17,7 @@ export async function mount(root, _params, session) {
   const formBox = h('div#create-box');
   clear(
     root,
+    h('section.card.signed-in', h('span', `Signed in as ${session.me ? session.me.name : '?'} (${session.me ? session.me.role : ''})`), h('button.btn.small#signout-2', { onclick: () => document.getElementById('signout').click() }, 'Sign out')),
     h('section.card', h('div.card-head', h('h1', 'Campaigns'), h('button.btn.small', { onclick: () => guarded(loadList) }, 'Refresh')), listBox),
     canCreate ? h('section.card', h('h2', 'New campaign'), formBox) : null,
   );
@@ -79,7 +80,7 @@ export async function mount(root, _params, session) {
         h('td.actions', actions),
       );
     });
-    clear(listBox, h('div.table-wrap', h('table.list#campaigns-table', h('thead', h('tr', h('th', 'campaign'), h('th', 'status'), h('th', 'progress'), h('th', ''))), h('tbody', rows))));
+    clear(listBox, h('div.table-wrap', h('table.list.stack#campaigns-table', h('thead', h('tr', h('th', 'campaign'), h('th', 'status'), h('th', 'progress'), h('th', ''))), h('tbody', rows))));
   }
 
   async function buildForm() {

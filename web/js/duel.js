@@ -61,7 +61,7 @@ export async function mount(root, params) {
   const viewB = new TopView(canvasB, 'b');
   clock.views.push(viewA, viewB);
 
-  const playBtn = h('button.btn.icon#play', { title: 'play / pause (Space)', onclick: () => clock.toggle() }, '⏸');
+  const playBtn = h('button.btn#play', { title: 'play / pause (Space)', onclick: () => clock.toggle() }, h('span', 'Pause'), h('kbd', 'Space'));
   const scrub = h('input#scrub', { type: 'range', min: 0, max: 1000, value: 0, step: 1, 'aria-label': 'time' });
   scrub.addEventListener('input', () => {
     clock.playing = false;
@@ -71,15 +71,17 @@ export async function mount(root, params) {
   const speedBtns = SPEEDS.map((s) =>
     h('button.btn.seg', { dataset: { speed: s }, onclick: () => setSpeed(s), title: 'speed ([ and ])' }, `${s}×`),
   );
+  // phone: one button cycles the speeds
+  const speedCycle = h('button.btn.seg.on#speed-cycle', { title: 'speed', onclick: () => setSpeed(SPEEDS[(SPEEDS.indexOf(clock.speed) + 1) % SPEEDS.length]) }, '1×');
   const loopBtn = h('button.btn.seg#loop', { onclick: () => setLoop(!clock.loop), title: 'loop (L)' }, 'Loop ', h('kbd', 'L'));
-  const transport = h('div.transport', playBtn, scrub, timeText, h('div.segs', speedBtns), loopBtn);
+  const transport = h('div.transport', playBtn, scrub, timeText, h('div.segs', speedBtns), speedCycle, loopBtn);
 
   const key = (k) => h('kbd', k);
   const btnA = h('button.btn.vote.vote-a#vote-a', { onclick: () => vote('a') }, h('span.big', 'A better'), key('←'));
   const btnTie = h('button.btn.vote.vote-tie#vote-tie', { onclick: () => vote('tie') }, h('span.big', 'Tie'), key('↓'));
   const btnB = h('button.btn.vote.vote-b#vote-b', { onclick: () => vote('b') }, h('span.big', 'B better'), key('→'));
   const btnSkip = h('button.btn.aux#skip', { onclick: skip }, 'Skip ', key('S'));
-  const btnUndo = h('button.btn.aux#undo', { onclick: undo, disabled: true }, 'Undo last vote ', key('U'));
+  const btnUndo = h('button.btn.aux#undo', { onclick: undo, disabled: true }, 'Undo ', key('U'));
   const btnReveal = h('button.btn.aux#reveal', { onclick: () => setReveal(!reveal), 'aria-pressed': String(reveal) }, '', key('P'));
   const voteRow = h('div.votes', btnA, btnTie, btnB);
   const auxRow = h('div.aux-row', btnSkip, btnUndo, btnReveal);
@@ -100,8 +102,8 @@ export async function mount(root, params) {
   );
 
   clock.listeners.push(() => {
-    playBtn.textContent = clock.playing ? '⏸' : '▶';
-    playBtn.setAttribute('aria-label', clock.playing ? 'pause' : 'play');
+    playBtn.firstChild.textContent = clock.playing ? 'Pause' : 'Play';
+    speedCycle.textContent = `${clock.speed}×`;
     if (document.activeElement !== scrub) scrub.value = clock.duration ? Math.round((clock.t / clock.duration) * 1000) : 0;
     timeText.textContent = `${clock.t.toFixed(2)} / ${clock.duration.toFixed(2)} s`;
     if (duel && clock.startedAt !== null && window.prefpushDuel && window.prefpushDuel.id === duel.id && !window.prefpushDuel.playingAt)
@@ -120,7 +122,7 @@ export async function mount(root, params) {
   function setReveal(on) {
     reveal = on;
     localStorage.setItem(REVEAL_KEY, on ? '1' : '0');
-    btnReveal.firstChild.textContent = on ? 'Hide parameters ' : 'Show parameters ';
+    btnReveal.firstChild.textContent = on ? 'Hide params ' : 'Show params ';
     btnReveal.setAttribute('aria-pressed', String(on));
     renderInfo();
   }
@@ -140,7 +142,8 @@ export async function mount(root, params) {
 
   function paramsTable(e) {
     if (!e) return h('p.muted', '–');
-    const rows = Object.entries(e.params || {}).map(([k, v]) => h('tr', h('th', k), h('td', fmt(v, 4))));
+    const names = campaign && campaign.space ? campaign.space.map((p) => p.name) : Object.keys(e.params || {});
+    const rows = names.map((k) => h('tr', h('th', k), h('td', fmt((e.params || {})[k], 4))));
     rows.push(h('tr', h('th', 'cost'), h('td.cost', fmt(e.cost, 4))));
     rows.push(h('tr', h('th', 'status'), h('td', e.status || '–')));
     return h('table.kv', rows);
@@ -288,8 +291,8 @@ export async function mount(root, params) {
         `div.lv-side.side-${s}${o === s ? '.won' : ''}`,
         h('b', s.toUpperCase()),
         ` cost ${fmt(d[s] && d[s].cost, 4)} · `,
-        Object.entries((d[s] && d[s].params) || {})
-          .map(([k, v]) => `${k} ${fmt(v, 3)}`)
+        ((campaign && campaign.space) || Object.keys((d[s] && d[s].params) || {}).map((name) => ({ name })))
+          .map((p) => `${p.name} ${fmt(d[s] && d[s].params ? d[s].params[p.name] : null, 3)}`)
           .join(', '),
       );
     clear(lastStrip, h('div.lv-head', `Your last vote (duel ${d.seq ?? d.id}): `, h('b', o === 'tie' ? 'tie' : `${o.toUpperCase()} better`)), side('a'), side('b'));

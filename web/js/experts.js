@@ -113,7 +113,7 @@ export async function mount(root, _params, session) {
           h('td', t.revoked_at ? '' : h('button.btn.small.ghost.revoke', { onclick: () => revoke(ex, t) }, 'Revoke')),
         ),
       );
-      clear(tokenBox, h('h2', `Tokens of ${ex.name}`), h('div.table-wrap', h('table.list#tokens-table', h('thead', h('tr', h('th', 'token'), h('th', 'created'), h('th', 'state'), h('th', ''))), h('tbody', rows))));
+      clear(tokenBox, h('h2', `Tokens of ${ex.name}`), h('div.table-wrap', h('table.list.stack#tokens-table', h('thead', h('tr', h('th', 'token'), h('th', 'created'), h('th', 'state'), h('th', ''))), h('tbody', rows))));
     } catch (e) {
       clear(tokenBox, h('p.field-error', `Tokens of ${ex.name}: ${e.message}`), h('button.btn.small', { onclick: () => showTokens(ex) }, 'Retry'));
     }
@@ -133,7 +133,7 @@ export async function mount(root, _params, session) {
         h('td.actions', h('button.btn.small', { onclick: () => showTokens(ex) }, 'Tokens'), h('button.btn.small.ghost', { onclick: () => issueToken(ex) }, 'New token')),
       ),
     );
-    clear(listBox, h('div.table-wrap', h('table.list#experts-table', h('thead', h('tr', h('th', 'expert'), h('th', 'role'), h('th', 'kind'), h('th', 'votes (campaign)'), h('th', ''))), h('tbody', rows))));
+    clear(listBox, h('div.table-wrap', h('table.list.stack#experts-table', h('thead', h('tr', h('th', 'expert'), h('th', 'role'), h('th', 'kind'), h('th', 'votes (campaign)'), h('th', ''))), h('tbody', rows))));
   }
 
   let campaigns = [];
@@ -174,7 +174,7 @@ export async function mount(root, _params, session) {
           ? h(
               'div.table-wrap',
               h(
-                'table.list#agree-table',
+                'table.list.stack#agree-table',
                 h('thead', h('tr', h('th', 'expert'), h('th', 'expert'), h('th', 'shared duels'), h('th', 'agree'), h('th', 'rate'))),
                 h(
                   'tbody',

@@ -40,7 +40,7 @@ export async function mount(root, params) {
   clear(
     root,
     h('section.card', head, h('div.rec-grid', recBox, playBox)),
-    h('section.card', h('h2', 'Posterior cost along each parameter'), h('p.muted.small', 'Mean and ±2σ band of the model (cost units, lower is better) on slices through the recommendation; dots: pushes run.'), slicesBox),
+    h('section.card', h('h2', 'Posterior cost along each parameter'), h('p.muted.small', 'Mean and ±2σ band of the model (latent cost, lower is better) on slices through the recommendation; orange ticks: parameter values of the pushes run.'), slicesBox),
     h('section.card.two', h('div', h('h2', 'Two parameters'), h('div.pair', pairA, h('span', '×'), pairB), heatEl), h('div', h('h2', 'Exploration history'), h('p.muted.small', 'Every push, coloured by the order it ran in.'), parEl)),
     h('section.card.two', h('div', h('h2', 'Best so far, per duel'), bestDuelsEl), h('div', h('h2', 'Best so far, per push run'), bestPushEl)),
     h('section.card', h('h2', 'Vote log'), logBox),
@@ -98,7 +98,9 @@ export async function mount(root, params) {
       const lo = m.mean.map((v, k) => v - 2 * m.std[k]);
       const band = m.std.map((sd) => 4 * sd);
       el.dataset.hash = String(m.mean.reduce((a, v) => a + v, 0).toFixed(6));
-      const dots = exps.filter((e) => e.cost !== null && e.params).map((e) => [e.params[s.name], e.cost]);
+      // pushes run, as a rug under the band (their costs are not on the model's latent scale)
+      const floor = Math.min(...lo);
+      const dots = exps.filter((e) => e.params).map((e) => [e.params[s.name], floor]);
       if (!el.__chart) {
         el.replaceChildren();
         el.__chart = chartIn(el);
@@ -112,10 +114,10 @@ export async function mount(root, params) {
           xAxis: { type: 'value', min: s.low, max: s.high, ...AXIS },
           yAxis: { type: 'value', scale: true, ...AXIS, splitLine: { lineStyle: { color: '#e6e6e6' } } },
           series: [
-            { type: 'line', data: xs.map((x, k) => [x, lo[k]]), stack: 'band', lineStyle: { opacity: 0 }, symbol: 'none', tooltip: { show: false } },
-            { name: '±2σ', type: 'line', data: xs.map((x, k) => [x, band[k]]), stack: 'band', lineStyle: { opacity: 0 }, areaStyle: { color: '#0a5cad33' }, symbol: 'none', tooltip: { show: false } },
+            { type: 'line', data: xs.map((x, k) => [x, lo[k]]), stack: 'band', stackStrategy: 'all', lineStyle: { opacity: 0 }, symbol: 'none', tooltip: { show: false } },
+            { name: '±2σ', type: 'line', data: xs.map((x, k) => [x, band[k]]), stack: 'band', stackStrategy: 'all', lineStyle: { opacity: 0 }, areaStyle: { color: '#0a5cad33' }, symbol: 'none', tooltip: { show: false } },
             { name: 'mean', type: 'line', data: xs.map((x, k) => [x, m.mean[k]]), lineStyle: { color: '#0a5cad', width: 2.5 }, symbol: 'none' },
-            { name: 'pushes', type: 'scatter', data: dots, symbolSize: 6, itemStyle: { color: '#b34d00' } },
+            { name: 'pushes', type: 'scatter', data: dots, symbol: 'rect', symbolSize: [3, 12], itemStyle: { color: '#b34d00' }, tooltip: { show: false } },
             campaign.recommended
               ? { type: 'line', markLine: { symbol: 'none', silent: true, lineStyle: { color: '#111', type: 'dashed' }, data: [{ xAxis: campaign.recommended[s.name] }], label: { formatter: 'rec.' } }, data: [] }
               : { type: 'line', data: [] },
@@ -156,8 +158,8 @@ export async function mount(root, params) {
         animation: false,
         tooltip: { formatter: (p) => `${a} ${fmt(xs[p.value[0]], 3)}, ${b} ${fmt(ys[p.value[1]], 3)}: cost ${fmt(p.value[2], 4)}` },
         grid: { left: 56, right: 72, top: 10, bottom: 44 },
-        xAxis: { type: 'category', name: a, nameLocation: 'middle', nameGap: 28, data: xs.map((v) => fmt(v, 3)), ...AXIS },
-        yAxis: { type: 'category', name: b, nameLocation: 'middle', nameGap: 40, data: ys.map((v) => fmt(v, 3)), ...AXIS },
+        xAxis: { type: 'category', name: a, nameLocation: 'middle', nameGap: 28, data: xs.map((v) => fmt(v, 3)), ...AXIS, axisLabel: { ...AXIS.axisLabel, interval: 5 } },
+        yAxis: { type: 'category', name: b, nameLocation: 'middle', nameGap: 40, data: ys.map((v) => fmt(v, 3)), ...AXIS, axisLabel: { ...AXIS.axisLabel, interval: 5 } },
         visualMap: { min, max, calculable: true, orient: 'vertical', right: 0, top: 'middle', text: ['high cost', 'low'], textStyle: { color: '#222' }, inRange: { color: ['#0b3d91', '#3f7fbf', '#f2f2f2', '#e08a3c', '#8a3b00'] } },
         series: [{ type: 'heatmap', data, progressive: 0 }],
       },
@@ -175,7 +177,7 @@ export async function mount(root, params) {
       {
         animation: false,
         parallelAxis: dims.map((d) => ({ ...d, ...AXIS, nameTextStyle: { color: '#111', fontSize: 12 } })),
-        parallel: { left: 40, right: 70, top: 30, bottom: 24 },
+        parallel: { left: 40, right: 110, top: 30, bottom: 24 },
         visualMap: { min: 1, max: Math.max(2, done.length), dimension: space.length + 1, right: 0, top: 'middle', text: ['late', 'early'], textStyle: { color: '#222' }, inRange: { color: ['#c6dbef', '#0a5cad', '#08306b'] }, calculable: true },
         series: [{ type: 'parallel', data, lineStyle: { width: 2, opacity: 0.8 } }],
       },
@@ -245,7 +247,7 @@ export async function mount(root, params) {
     clear(
       logBox,
       h('p.small', 'Active votes per expert: ', Object.entries(byExpert).map(([k, n]) => `${k} ${n}`).join(' · ') || '–'),
-      h('div.table-wrap', h('table.list#vote-table', h('thead', h('tr', h('th', 'time'), h('th', 'duel'), h('th', 'expert'), h('th', 'vote'), h('th', 'state'), h('th', ''))), h('tbody', rows))),
+      h('div.table-wrap', h('table.list.stack#vote-table', h('thead', h('tr', h('th', 'time'), h('th', 'duel'), h('th', 'expert'), h('th', 'vote'), h('th', 'state'), h('th', ''))), h('tbody', rows))),
     );
   }
 

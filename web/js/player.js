@@ -143,20 +143,22 @@ export class TopView {
     const b = this.bounds();
     const bw = b.x_max - b.x_min,
       bh = b.y_max - b.y_min;
-    const m = 14;
-    const sUp = Math.min((w - 2 * m) / bw, (hgt - 2 * m) / bh);
-    const sTurn = Math.min((w - 2 * m) / bh, (hgt - 2 * m) / bw);
+    const m = 12,
+      top = 34; // room for the A/B label and the clock above the workspace
+    const sUp = Math.min((w - 2 * m) / bw, (hgt - m - top) / bh);
+    const sTurn = Math.min((w - 2 * m) / bh, (hgt - m - top) / bw);
     const turned = sTurn > sUp * 1.05;
     const s = turned ? sTurn : sUp;
     const cx = (b.x_min + b.x_max) / 2,
       cy = (b.y_min + b.y_max) / 2;
+    const oy = hgt / 2 + (top - m) / 2;
     return {
       s,
       turned,
       map: turned
-        ? (x, y) => [w / 2 + (y - cy) * s, hgt / 2 + (x - cx) * s]
-        : (x, y) => [w / 2 + (x - cx) * s, hgt / 2 - (y - cy) * s],
-      rot: turned ? (a) => a - Math.PI / 2 : (a) => -a, // canvas angle of a world heading
+        ? (x, y) => [w / 2 + (y - cy) * s, oy + (x - cx) * s]
+        : (x, y) => [w / 2 + (x - cx) * s, oy - (y - cy) * s],
+      rot: turned ? (a) => Math.PI / 2 - a : (a) => -a, // canvas angle of a world heading (turned: clockwise)
     };
   }
   draw(t) {
@@ -215,7 +217,7 @@ export class TopView {
       g.stroke();
       g.fillStyle = '#1a1a1a';
       g.font = '600 12px system-ui, sans-serif';
-      g.fillText('goal', gx + 8, gy - 8);
+      g.fillText('goal', gx + (s.goal_tolerance || 1) * L.s + 5, gy - (s.goal_tolerance || 1) * L.s - 2);
     }
     // the other push's trace, faint, for comparison; then this one's
     const trace = (tr, col, width, dash, upto) => {
@@ -240,8 +242,8 @@ export class TopView {
       g.setLineDash([]);
     };
     const otherColor = this.side === 'a' ? COLORS.b : COLORS.a;
-    trace(this.other, otherColor + '55', 1.5, [4, 4]);
-    trace(this.own, color + '44', 2, []);
+    trace(this.other, otherColor + '99', 2, [6, 5]);
+    trace(this.own, color + '66', 2, []);
     trace(this.own, color, 3, [], t);
     const p = sampleAt(this.own, t);
     if (p) {
@@ -278,7 +280,7 @@ export class TopView {
     g.fillStyle = '#222';
     g.font = '600 13px system-ui, sans-serif';
     const tt = p ? Math.min(t, this.own[this.own.length - 1].t) : 0;
-    g.fillText(`${tt.toFixed(2)} s`, 40, 24);
+    g.fillText(`${tt.toFixed(2)} s`, 36, 24);
     if (!this.own || this.message) {
       g.fillStyle = '#222';
       g.font = '600 15px system-ui, sans-serif';
