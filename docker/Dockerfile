@@ -16,6 +16,9 @@ RUN bash .ci/install-deps && rm -rf /var/lib/apt/lists/*
 # .ci/build build/release
 RUN mkdir -p build && bash .ci/build build/release
 
+# .ci/web-deps: ECharts for the web UI (web/node_modules)
+RUN bash .ci/web-deps
+
 # .ci/start: exec build/release/server/prefpush serve "$@". In a container the server must listen
 # on all interfaces; plain HTTP there is only for a TLS-terminating proxy in front (--insecure), or
 # mount a certificate and pass --tls-cert/--tls-key instead.
