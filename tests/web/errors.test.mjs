@@ -17,14 +17,16 @@ after(async () => {
 test('a failed request shows the server message and a retry that works', async () => {
   const c = await simCampaign(server, server.admin, { name: 'errors' });
   const u = await openPage(browser, server, { token: server.admin });
-  let failed = 0;
+  let failing = true; // every duels:next fails until the test lets them through
   await u.page.route('**/duels:next*', (route) => {
-    if (failed++ > 0) return route.continue();
+    if (!failing) return route.continue();
     return route.fulfill({ status: 503, contentType: 'application/json', body: JSON.stringify({ error: { code: 'internal', message: 'database busy (injected)' } }) });
   });
   await u.page.goto(`${server.url}/#/duel/${c.id}`);
   await u.page.waitForSelector('#banner:not([hidden])');
   assert.match(await u.page.textContent('#banner-text'), /database busy \(injected\)/);
+  assert.match(await u.page.textContent('#duel-status'), /database busy/);
+  failing = false;
   await u.page.click('#banner-retry');
   await nextDuel(u.page);
   assert.ok(await u.page.isHidden('#banner'));

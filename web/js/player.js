@@ -47,9 +47,10 @@ export class Clock {
     this.last = null;
     this.raf = null;
     this.startedAt = null; // performance.now() of the first frame drawn after load()
+    // Frames are drawn only while playing (a paused duel costs no CPU); seek/load/resize draw.
     const tick = (now) => {
-      if (this.last !== null && this.playing && this.duration > 0) {
-        this.t += ((now - this.last) / 1000) * this.speed;
+      if (this.playing && this.duration > 0) {
+        if (this.last !== null) this.t += ((now - this.last) / 1000) * this.speed;
         if (this.t >= this.duration) {
           if (this.loop) this.t = this.t % this.duration;
           else {
@@ -57,9 +58,9 @@ export class Clock {
             this.playing = false;
           }
         }
+        this.draw();
       }
       this.last = now;
-      this.draw();
       this.raf = requestAnimationFrame(tick);
     };
     this.raf = requestAnimationFrame(tick);
