@@ -143,10 +143,12 @@ export async function mount(root, params) {
   function paramsTable(e) {
     if (!e) return h('p.muted', '–');
     const names = campaign && campaign.space ? campaign.space.map((p) => p.name) : Object.keys(e.params || {});
-    const rows = names.map((k) => h('tr', h('th', k), h('td', fmt((e.params || {})[k], 4))));
-    rows.push(h('tr', h('th', 'cost'), h('td.cost', fmt(e.cost, 4))));
-    rows.push(h('tr', h('th', 'status'), h('td', e.status || '–')));
-    return h('table.kv', rows);
+    return h(
+      'div.kv-line',
+      names.map((k) => h('span', h('b', k), ' ', fmt((e.params || {})[k], 4))),
+      h('span.cost', h('b', 'cost'), ' ', fmt(e.cost, 4)),
+      h('span', e.status || '–'),
+    );
   }
   function renderInfo() {
     for (const [el, side] of [
@@ -233,6 +235,7 @@ export async function mount(root, params) {
             viewA.set(scene, null, null, st);
             viewB.set(scene, null, null, st);
             clock.load([]);
+            clock.draw();
           }
           if (st === 'preparing' || st === 'waiting') pollTimer = setTimeout(fetchNext, 5000);
         }

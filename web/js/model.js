@@ -96,7 +96,7 @@ export async function mount(root, params) {
       const m = r.value;
       const xs = m.points.map((p) => p[0]);
       const lo = m.mean.map((v, k) => v - 2 * m.std[k]);
-      const band = m.std.map((sd) => 4 * sd);
+      const hi = m.mean.map((v, k) => v + 2 * m.std[k]);
       el.dataset.hash = String(m.mean.reduce((a, v) => a + v, 0).toFixed(6));
       // pushes run, as a rug under the band (their costs are not on the model's latent scale)
       const floor = Math.min(...lo);
@@ -114,8 +114,21 @@ export async function mount(root, params) {
           xAxis: { type: 'value', min: s.low, max: s.high, ...AXIS },
           yAxis: { type: 'value', scale: true, ...AXIS, splitLine: { lineStyle: { color: '#e6e6e6' } } },
           series: [
-            { type: 'line', data: xs.map((x, k) => [x, lo[k]]), stack: 'band', stackStrategy: 'all', lineStyle: { opacity: 0 }, symbol: 'none', tooltip: { show: false } },
-            { name: '±2σ', type: 'line', data: xs.map((x, k) => [x, band[k]]), stack: 'band', stackStrategy: 'all', lineStyle: { opacity: 0 }, areaStyle: { color: '#0a5cad33' }, symbol: 'none', tooltip: { show: false } },
+            {
+              // the ±2σ band as one polygon (upper edge, then the lower edge backwards)
+              name: '±2σ',
+              type: 'custom',
+              data: xs.map((x, k) => [x, lo[k], hi[k]]),
+              encode: { x: 0, y: [1, 2] },
+              silent: true,
+              tooltip: { show: false },
+              renderItem: (params, api) => {
+                if (params.dataIndex !== 0) return null;
+                const up = xs.map((x, k) => api.coord([x, hi[k]]));
+                const down = xs.map((x, k) => api.coord([x, lo[k]])).reverse();
+                return { type: 'polygon', shape: { points: [...up, ...down] }, style: { fill: '#0a5cad33' } };
+              },
+            },
             { name: 'mean', type: 'line', data: xs.map((x, k) => [x, m.mean[k]]), lineStyle: { color: '#0a5cad', width: 2.5 }, symbol: 'none' },
             { name: 'pushes', type: 'scatter', data: dots, symbol: 'rect', symbolSize: [3, 12], itemStyle: { color: '#b34d00' }, tooltip: { show: false } },
             campaign.recommended
