@@ -127,9 +127,9 @@ export async function mount(root, _params, session) {
         'tr',
         { dataset: { expertId: ex.id } },
         h('td', h('b', ex.name), h('div.muted.small', `#${ex.id} · ${when(ex.created_at)}`)),
-        h('td', ex.role),
-        h('td', ex.kind),
-        h('td.num', String(voteCounts[ex.id] ?? 0)),
+        h('td', { 'data-label': 'role' }, ex.role),
+        h('td', { 'data-label': 'kind' }, ex.kind),
+        h('td.num', { 'data-label': 'votes' }, String(voteCounts[ex.id] ?? 0)),
         h('td.actions', h('button.btn.small', { onclick: () => showTokens(ex) }, 'Tokens'), h('button.btn.small.ghost', { onclick: () => issueToken(ex) }, 'New token')),
       ),
     );

@@ -61,6 +61,7 @@ function renderHeader() {
     out.hidden = true;
   }
   const [name] = location.hash.replace(/^#\/?/, '').split('/');
+  document.getElementById('nav').hidden = !session.me;
   for (const a of document.querySelectorAll('#nav a')) {
     a.classList.toggle('active', a.dataset.view === (name || 'campaigns'));
     if (a.dataset.view === 'experts') a.hidden = !session.me || session.me.role !== 'admin';
