@@ -122,3 +122,27 @@ test('skip sets a duel aside without a vote', async (t) => {
   u.check();
   await u.context.close();
 });
+
+test('the model view plays the push of the recommendation', async (t) => {
+  if (!(await hasRoute(server, 'POST', '/campaigns/999999/recommended:simulate'))) return t.skip('POST /campaigns/{id}/recommended:simulate is not on this server yet');
+  const c = await simCampaign(server, server.admin, { name: 'recommended' });
+  const u = await openPage(browser, server, { token: server.admin });
+  await u.page.goto(`${server.url}/#/duel/${c.id}`);
+  let id = await nextDuel(u.page);
+  await u.page.click('#vote-a');
+  id = await nextDuel(u.page, id);
+  await u.page.goto(`${server.url}/#/model/${c.id}`);
+  await u.page.waitForSelector('#play-rec:not([disabled])');
+  const count = async () => (await api(server, server.admin, 'GET', `/campaigns/${c.id}/experiments`)).body.experiments.length;
+  const before = await count();
+  await u.page.click('#play-rec');
+  await u.page.waitForSelector('#rec-canvas');
+  const shown = await u.page.textContent('#rec-play');
+  const r = await api(server, server.admin, 'POST', `/campaigns/${c.id}/recommended:simulate`);
+  assert.equal(r.status, 200);
+  assert.ok(r.body.trajectory.length > 1);
+  assert.match(shown, new RegExp(`${r.body.status}`), 'the page shows the status of the simulated push');
+  assert.equal(await count(), before, 'the simulated push is not stored as an experiment');
+  u.check();
+  await u.context.close();
+});
