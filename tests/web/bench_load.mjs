@@ -32,8 +32,10 @@ async function firstLoad(browser, server, tok, hash, ready) {
 }
 
 // Vote clicks on the duel page; returns click -> next duel playing per vote.
+const phases = [];
 async function clickToPlaying(page, n) {
   const out = [];
+  phases.length = 0;
   let id = await nextDuel(page, null, 60000);
   await page.evaluate(() => {
     for (const sel of ['#vote-a', '#vote-b'])
@@ -44,6 +46,8 @@ async function clickToPlaying(page, n) {
     const next = await nextDuel(page, id, 60000).catch(() => null);
     if (!next) break;
     out.push(await page.evaluate(() => window.prefpushDuel.playingAt - window.prefpushClickAt));
+    const t = await page.evaluate(() => window.prefpushTimings);
+    if (t && t.acked) phases.push({ vote: t.acked - t.click, gap: t.nextSent - t.acked, next: t.nextGot - t.nextSent });
     id = next;
   }
   return out;
@@ -68,12 +72,8 @@ try {
 
   const remote = await clickToPlaying(duelLoad.u.page, VOTES);
   console.log(`vote click -> next duel playing, remote expert, recorded duels (prepared): median ${ms(median(remote))}, max ${ms(Math.max(...remote))} over ${remote.length} votes`);
-  const parts = await duelLoad.u.page.evaluate(() => {
-    const e = performance.getEntriesByType('resource');
-    const pick = (re) => e.filter((x) => re.test(x.name)).map((x) => x.duration);
-    return { vote: pick(/\/vote$/), next: pick(/duels:next/) };
-  });
-  console.log(`  of which the requests: vote POST median ${ms(median(parts.vote))}, duels:next median ${ms(median(parts.next))}`);
+  const med = (k) => ms(median(phases.map((p) => p[k])));
+  console.log(`  medians: click -> vote acknowledged ${med('vote')}, -> duels:next sent ${med('gap')}, duels:next answer ${med('next')}, rest (drawing the first frame) by difference`);
   duelLoad.u.check();
   await duelLoad.u.context.close();
 

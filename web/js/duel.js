@@ -210,8 +210,10 @@ export async function mount(root, params) {
     try {
       do {
         again = false;
+        const sentAt = performance.now();
         const r = await request('POST', `/campaigns/${cid}/duels:next`);
         if (destroyed) return;
+        if (window.prefpushTimings) Object.assign(window.prefpushTimings, { nextSent: sentAt, nextGot: performance.now() });
         const st = r.data.status;
         if (st === 'ready' && r.data.duel) {
           showDuel(r.data.duel);
@@ -260,17 +262,23 @@ export async function mount(root, params) {
     btn.classList.add('chosen');
     const voted = duel;
     const voteId = uuid();
+    window.prefpushTimings = { click: performance.now() }; // read by tests/web/bench_load.mjs
+    clock.playing = false; // the voted duel stops; its frames would only compete with the next one
     const label = outcome === 'tie' ? 'tie' : `${outcome.toUpperCase()} better`;
     setStatus(`Voted: ${label}. Sending…`);
     try {
       const r = await voteWithRetry(voted.id, outcome, voteId, (n, e) => setStatus(`Voted: ${label}. Answer lost (${e.message}); retry ${n} with the same vote id…`));
+      window.prefpushTimings.acked = performance.now();
       lastVote = { id: r.data.id, duel: voted, outcome };
       btnUndo.disabled = false;
       clearError();
       setStatus(`Recorded: ${label}. Getting the next duel…`);
       renderLast();
-      setBusyOverlay('Preparing the next duel…');
+      // The overlay only when the next duel takes a while: repainting the dimmed panes would
+      // compete with a next duel that is already prepared.
+      const slow = setTimeout(() => duel === voted && setBusyOverlay('Preparing the next duel…'), 250);
       await fetchNext();
+      clearTimeout(slow);
       refreshCampaign().catch(() => {});
     } catch (e) {
       enableVotes(true);
