@@ -270,18 +270,22 @@ export async function mount(root, params) {
       const r = await voteWithRetry(voted.id, outcome, voteId, (n, e) => setStatus(`Voted: ${label}. Answer lost (${e.message}); retry ${n} with the same vote id…`));
       window.prefpushTimings.acked = performance.now();
       lastVote = { id: r.data.id, duel: voted, outcome };
+      // The voted duel is done: no second vote on it, but undo works while the next one loads.
+      if (duel === voted) duel = null;
+      busy = false;
       btnUndo.disabled = false;
       clearError();
       setStatus(`Recorded: ${label}. Getting the next duel…`);
       renderLast();
       // The overlay only when the next duel takes a while: repainting the dimmed panes would
       // compete with a next duel that is already prepared.
-      const slow = setTimeout(() => duel === voted && setBusyOverlay('Preparing the next duel…'), 250);
+      const slow = setTimeout(() => !duel && setBusyOverlay('Preparing the next duel…'), 250);
       await fetchNext();
       clearTimeout(slow);
       refreshCampaign().catch(() => {});
     } catch (e) {
       enableVotes(true);
+      clock.playing = true;
       setStatus(`Vote not recorded: ${e.message}`);
       showError(e, () => vote(outcome));
     } finally {
@@ -310,9 +314,10 @@ export async function mount(root, params) {
     lastStrip.hidden = false;
   }
 
+  let undoing = false;
   async function undo() {
-    if (!lastVote || busy) return;
-    busy = true;
+    if (!lastVote || undoing) return;
+    undoing = true;
     try {
       await del(`/votes/${lastVote.id}`);
       setStatus(`Vote on duel ${lastVote.duel.seq ?? lastVote.duel.id} undone.`);
@@ -325,7 +330,7 @@ export async function mount(root, params) {
     } catch (e) {
       showError(e, undo);
     } finally {
-      busy = false;
+      undoing = false;
     }
   }
 
