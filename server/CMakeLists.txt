@@ -58,13 +58,19 @@ add_library(prefpush_server STATIC
   http/routes.cpp
   http/http_server.cpp
   app.cpp
+  http/access_log.cpp
+  http/bearer.cpp
+  http/guarded_server.cpp
+  http/limits.cpp
+  http/protocol.cpp
+  http/static_files.cpp
 )
 target_include_directories(prefpush_server PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${prefpush_generated})
 target_link_libraries(prefpush_server PUBLIC prefpush_engine prefpush_engine_json prefpush_hw
                                       nlohmann_json::nlohmann_json SQLite::SQLite3
                                       PkgConfig::HTTPLIB OpenSSL::SSL OpenSSL::Crypto
                                       Threads::Threads
-                                      PRIVATE prefpush_warnings)
+                                      PRIVATE prefpush_warnings spdlog::spdlog ZLIB::ZLIB)
 target_link_libraries(prefpush_cli PUBLIC prefpush_server)
 
 target_compile_definitions(prefpush_cli PRIVATE PREFPUSH_SOURCE_WEB_DIR="${PROJECT_SOURCE_DIR}/web")

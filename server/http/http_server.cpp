@@ -5,7 +5,11 @@
 
 #include <chrono>
 
+#include "http/access_log.hpp"
+#include "http/guarded_server.hpp"
+#include "http/protocol.hpp"
 #include "http/routes.hpp"
+#include "http/static_files.hpp"
 
 namespace prefpush::http {
 
@@ -14,44 +18,33 @@ HttpServer::HttpServer(HttpConfig config, campaign::Services& services,
     : config_(std::move(config)) {
   if (config_.tls_cert.has_value() != config_.tls_key.has_value())
     throw std::invalid_argument("TLS needs both a certificate and a key");
-  if (config_.tls_cert) {
-    auto ssl =
-        std::make_unique<httplib::SSLServer>(config_.tls_cert->c_str(), config_.tls_key->c_str());
-    if (!ssl->is_valid())
-      throw std::runtime_error("TLS: cannot load certificate '" + *config_.tls_cert + "' / key '" +
-                               *config_.tls_key + "'");
-    http_ = std::move(ssl);
-  } else {
-    http_ = std::make_unique<httplib::Server>();
-  }
-  const int threads = config_.http_threads;
-  http_->new_task_queue = [threads] {
-    return new httplib::ThreadPool(static_cast<size_t>(threads));
-  };
+  http_ =
+      make_guarded_server(config_.limits, config_.http_threads, config_.tls_cert, config_.tls_key);
+  if (!http_)
+    throw std::runtime_error("TLS: cannot load certificate '" + *config_.tls_cert + "' / key '" +
+                             *config_.tls_key + "'");
   http_->set_payload_max_length(config_.max_body_bytes);
   http_->set_keep_alive_max_count(100000);
-  http_->set_keep_alive_timeout(10);
   http_->set_tcp_nodelay(true);
-  if (config_.web_dir && !http_->set_mount_point("/", *config_.web_dir))
-    throw std::runtime_error("--web: '" + *config_.web_dir + "' is not a directory");
-  // Every error answer carries the JSON error body, also those httplib makes itself (unknown
-  // route, body over the limit).
-  http_->set_error_handler(
-      httplib::Server::HandlerWithResponse([](const httplib::Request&, httplib::Response& res) {
-        if (res.body.empty())
-          send_error(res, res.status, code_for_status(res.status),
-                     res.status == 413   ? "request body too large"
-                     : res.status == 404 ? "no such resource"
-                                         : "bad request (HTTP " + std::to_string(res.status) +
-                                               "; a POST needs a Content-Length)");
-        return httplib::Server::HandlerResponse::Handled;
-      }));
+  if (config_.web_dir) static_files_ = std::make_shared<StaticFiles>(*config_.web_dir);
+  if (config_.access_log) {
+    access_log_ = std::make_shared<AccessLog>(*config_.access_log);
+    http_->set_logger(
+        [log = access_log_](const auto& req, const auto& res) { log->write(req, res); });
+  }
   http_->set_exception_handler(
       [](const httplib::Request&, httplib::Response& res, std::exception_ptr) {
         send_error(res, 500, "internal", "internal error");
       });
   router_ = std::make_unique<Router>(*http_, services.experts);
-  install_routes(*router_, services, backends, ApiInfo{tls()});
+  install_routes(*router_, services, backends, ApiInfo{tls(), &streams_});
+  RouteTable table;
+  for (const auto& r : router_->routes()) table.emplace_back(r.method, r.path);
+  install_protocol_handlers(*http_, std::move(table));
+  if (static_files_)  // after the API routes: httplib tries GET routes in order
+    http_->Get("/.*", [files = static_files_](const auto& req, auto& res) {
+      if (!files->serve(req, res)) res.status = 404;
+    });
 }
 
 HttpServer::~HttpServer() {
@@ -64,6 +57,7 @@ int HttpServer::bind() {
   if (port_ < 0)
     throw std::runtime_error("cannot listen on " + config_.host + ":" +
                              std::to_string(config_.port));
+  raise_listen_backlog(*http_, config_.limits.listen_backlog);
   return port_;
 }
 

@@ -10,6 +10,7 @@
 
 #include "backends/registry.hpp"
 #include "campaign/services.hpp"
+#include "http/limits.hpp"
 #include "http/router.hpp"
 
 namespace httplib {
@@ -24,9 +25,14 @@ struct HttpConfig {
   std::optional<std::string> web_dir;
   std::optional<std::string> tls_cert;  // both set: HTTPS (httplib::SSLServer)
   std::optional<std::string> tls_key;
-  int http_threads = 64;  // each open connection (keep-alive, SSE) holds one
+  int http_threads = 64;  // started at once; the pool grows to limits.max_connections
   std::size_t max_body_bytes = 4u << 20;
+  HttpLimits limits;                      // connections, deadlines, event streams, backlog
+  std::optional<std::string> access_log;  // "-": stderr, else a file; unset: none
 };
+
+class AccessLog;
+class StaticFiles;
 
 class HttpServer {
  public:
@@ -48,6 +54,9 @@ class HttpServer {
 
  private:
   HttpConfig config_;
+  StreamCaps streams_{config_.limits.streams_per_expert, config_.limits.max_streams};
+  std::shared_ptr<AccessLog> access_log_;
+  std::shared_ptr<StaticFiles> static_files_;
   std::unique_ptr<httplib::Server> http_;
   std::unique_ptr<Router> router_;
   std::thread thread_;

@@ -47,7 +47,8 @@ struct Api {
     send_json(c.res, 200, json{{"experts", a}});
   }
   void create_expert(Call& c) {
-    send_json(c.res, 201, new_token_view(s.experts.create(parse_expert_spec(parse_body(c.req, false)))));
+    send_json(c.res, 201,
+              new_token_view(s.experts.create(parse_expert_spec(parse_body(c.req, false)))));
   }
   void issue_token(Call& c) {
     require_no_fields(c.req, "tokens");
@@ -63,12 +64,16 @@ struct Api {
     send_json(c.res, 200, token_view(s.experts.revoke(c.caller, c.id())));
   }
 
-  void list_campaigns(Call& c) { send_json(c.res, 200, campaign_list_view(s.campaigns.list(c.caller))); }
+  void list_campaigns(Call& c) {
+    send_json(c.res, 200, campaign_list_view(s.campaigns.list(c.caller)));
+  }
   void create_campaign(Call& c) {
     const auto spec = parse_campaign_spec(parse_body(c.req, false));
     send_json(c.res, 201, campaign_view(s.campaigns.create(c.caller, spec)));
   }
-  void get_campaign(Call& c) { send_json(c.res, 200, campaign_view(s.campaigns.get(c.caller, c.id()))); }
+  void get_campaign(Call& c) {
+    send_json(c.res, 200, campaign_view(s.campaigns.get(c.caller, c.id())));
+  }
   void set_remote(Call& c) {
     const auto settings = parse_remote_settings(parse_body(c.req, false));
     send_json(c.res, 200, campaign_view(s.campaigns.set_remote(c.caller, c.id(), settings)));
@@ -109,12 +114,16 @@ struct Api {
     for (const auto& e : s.experiments.list(c.caller, c.id())) a.push_back(experiment_view(e));
     send_json(c.res, 200, json{{"experiments", a}});
   }
-  void history(Call& c) { send_json(c.res, 200, history_view(s.insight.history(c.caller, c.id()))); }
+  void history(Call& c) {
+    send_json(c.res, 200, history_view(s.insight.history(c.caller, c.id())));
+  }
   void model(Call& c) {
     const auto q = parse_model_query(c.req);
     send_json(c.res, 200, model_view(c.id(), s.insight.model(c.caller, c.id(), q)));
   }
-  void agreement(Call& c) { send_json(c.res, 200, agreement_view(s.votes.agreement(c.caller, c.id()))); }
+  void agreement(Call& c) {
+    send_json(c.res, 200, agreement_view(s.votes.agreement(c.caller, c.id())));
+  }
   void export_campaign(Call& c) {
     const std::string format = c.req.has_param("format") ? c.req.get_param_value("format") : "json";
     if (format != "csv" && format != "json")
@@ -122,8 +131,8 @@ struct Api {
     const bool traj = format == "json" && bool_param(c.req, "trajectories", false);
     const auto data = s.insight.export_all(c.caller, c.id(), traj);
     if (format == "csv") {
-      c.res.set_header("Content-Disposition",
-                       "attachment; filename=\"campaign-" + std::to_string(c.id()) + "-votes.csv\"");
+      c.res.set_header("Content-Disposition", "attachment; filename=\"campaign-" +
+                                                  std::to_string(c.id()) + "-votes.csv\"");
       c.res.set_content(export_csv(data), "text/csv");
     } else {
       send_json(c.res, 200, export_view(data));
@@ -131,7 +140,11 @@ struct Api {
   }
   void events(Call& c) {
     s.campaigns.get(c.caller, c.id());  // 404 / 403 before the stream starts
-    stream_events(c, s.ctx.events, c.id());
+    auto lease = info.streams->try_acquire(c.caller.id);
+    if (!lease)
+      throw ApiError(429, "too_many_streams",
+                     "too many open event streams for this expert; close one first");
+    stream_events(c, s.ctx.events, c.id(), std::move(lease));
   }
 
   void get_duel(Call& c) {

@@ -12,6 +12,7 @@
 #include <unistd.h>
 
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <random>
 #include <string>
@@ -153,13 +154,19 @@ struct TestServer {
   std::string admin;
   int port = 0;
 
-  explicit TestServer(std::string existing_dir = "") {
+  std::function<void(AppConfig&)> tweak;  // changes the config before each start
+
+  explicit TestServer(std::string existing_dir = "",
+                      std::function<void(AppConfig&)> tweak_config = {})
+      : tweak(std::move(tweak_config)) {
     dir = existing_dir.empty() ? temp_dir() : existing_dir;
     db = dir + "/test.db";
     start();
   }
   void start() {
-    server = std::make_unique<App>(config(db), fake_registry());
+    AppConfig cfg = config(db);
+    if (tweak) tweak(cfg);
+    server = std::make_unique<App>(cfg, fake_registry());
     if (auto t = server->services().experts.ensure_admin(std::nullopt)) admin = t->token;
     server->http().bind();
     server->http().start();
