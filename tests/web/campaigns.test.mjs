@@ -73,7 +73,7 @@ test('pause, resume and close a campaign', async (t) => {
   await u.page.waitForSelector(`${row} .st-paused`);
   assert.equal((await api(server, server.admin, 'GET', `/campaigns/${c.id}`)).body.status, 'paused');
   await u.page.goto(`${server.url}/#/duel/${c.id}`);
-  await u.page.waitForFunction(() => /paused/.test(document.querySelector('#duel-status').textContent));
+  await u.page.waitForFunction(() => /paused/.test((document.querySelector('#duel-status')?.textContent || '')));
   assert.ok(await u.page.isDisabled('#vote-a'));
   await u.page.goto(`${server.url}/#/campaigns`);
   await u.page.click(`${row} [data-act="resume"]`);

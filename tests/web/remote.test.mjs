@@ -52,7 +52,7 @@ test('the remote expert signs in by pasting the token and votes on recorded duel
   await u.page.goto(`${server.url}/`);
   await u.page.fill('#token', 'not-a-token');
   await u.page.click('#signin');
-  await u.page.waitForFunction(() => /not valid/.test(document.querySelector('#signin-error').textContent));
+  await u.page.waitForFunction(() => /not valid/.test((document.querySelector('#signin-error')?.textContent || '')));
   await u.page.fill('#token', state.token);
   await u.page.click('#signin');
   await u.page.waitForFunction(() => /rita · remote/.test(document.querySelector('#who').textContent));
