@@ -62,8 +62,7 @@ ModelSlice Insight::model(const store::ExpertRow& caller, std::int64_t campaign_
     s.at = *c.recommended;
   } else {
     s.at.resize(dim);
-    for (int i = 0; i < dim; ++i)
-      s.at[i] = 0.5 * (c.space.params[i].low + c.space.params[i].high);
+    for (int i = 0; i < dim; ++i) s.at[i] = 0.5 * (c.space.params[i].low + c.space.params[i].high);
   }
   if (q.at) {
     if (static_cast<int>(q.at->size()) != dim)
@@ -107,6 +106,26 @@ ModelSlice Insight::model(const store::ExpertRow& caller, std::int64_t campaign_
   s.mean = pr.mean;
   s.std = pr.std;
   return s;
+}
+
+SimulatedPush Insight::simulate_recommended(const store::ExpertRow& caller,
+                                            std::int64_t campaign_id) {
+  const CampaignData c = ctx_.store.read([&](store::Repo& r) {
+    CampaignData c = load_campaign(r, campaign_id);
+    check_visible(caller, c.row);
+    return c;
+  });
+  backends::BackendEntry* backend = ctx_.backends.find(c.row.backend);
+  if (!backend || !backend->runs_pushes())
+    throw conflict("campaign " + std::to_string(campaign_id) + ": the " + c.row.backend +
+                   " backend runs no pushes of its own");
+  if (!c.recommended)
+    throw conflict("campaign " + std::to_string(campaign_id) +
+                   " has no recommendation yet (no duel proposed)");
+  // Seeded by the campaign: the same recommendation plays the same push every time.
+  const auto seed = static_cast<std::uint64_t>(c.row.seed) ^ 0x7ec0ULL;
+  return SimulatedPush{c.space, *c.recommended,
+                       backend->run(*c.recommended, seed, c.weights.value_or(hw::CostWeights{}))};
 }
 
 ExportData Insight::export_all(const store::ExpertRow& caller, std::int64_t campaign_id,

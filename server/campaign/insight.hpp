@@ -41,6 +41,13 @@ struct ModelSlice {
   bool uses_costs = false;  // bo-ei: cost units; otherwise the latent preference scale
 };
 
+// A push of the campaign's recommendation, run for people to watch; not stored.
+struct SimulatedPush {
+  engine::Space space;
+  Eigen::VectorXd x;
+  backends::PushResult result;
+};
+
 struct ExportData {
   CampaignSummary campaign;
   std::vector<ExperimentDetail> experiments;
@@ -54,6 +61,8 @@ class Insight {
 
   History history(const store::ExpertRow& caller, std::int64_t campaign_id);
   ModelSlice model(const store::ExpertRow& caller, std::int64_t campaign_id, const ModelQuery& q);
+  // Throws DomainError (conflict) for a backend that runs no pushes itself.
+  SimulatedPush simulate_recommended(const store::ExpertRow& caller, std::int64_t campaign_id);
   ExportData export_all(const store::ExpertRow& caller, std::int64_t campaign_id,
                         bool trajectories);
 

@@ -60,7 +60,7 @@ bool allowed(Access access, const std::string& role) {
 
 void send_json(httplib::Response& res, int status, const json& body) {
   res.status = status;
-  res.set_content(body.dump(), "application/json");
+  res.set_content(body.dump(), kJsonType);
 }
 
 void send_error(httplib::Response& res, int status, const std::string& code,

@@ -36,7 +36,8 @@ enum class Access { public_route, any_expert, staff, admin };  // staff: admin o
 
 class Router {
  public:
-  Router(httplib::Server& server, campaign::Experts& experts) : server_(server), experts_(experts) {}
+  Router(httplib::Server& server, campaign::Experts& experts)
+      : server_(server), experts_(experts) {}
   void add(const std::string& method, const std::string& tmpl, Access access, Handler h);
   const std::vector<RouteInfo>& routes() const { return routes_; }
 
@@ -45,6 +46,11 @@ class Router {
   campaign::Experts& experts_;
   std::vector<RouteInfo> routes_;
 };
+
+// The content type of API answers. With the charset parameter httplib does not recompress each
+// answer on the fly (it Brotli-compresses exactly "application/json" at quality 11: tens of ms
+// for a duel with its two trajectories).
+inline constexpr const char* kJsonType = "application/json; charset=utf-8";
 
 void send_json(httplib::Response& res, int status, const nlohmann::json& body);
 void send_error(httplib::Response& res, int status, const std::string& code,

@@ -31,7 +31,7 @@ struct Api {
                    {"methods", methods},
                    {"backends", backends.names()}});
   }
-  void openapi(Call& c) { c.res.set_content(openapi_document(), "application/json"); }
+  void openapi(Call& c) { c.res.set_content(openapi_document(), kJsonType); }
   void me(Call& c) { send_json(c.res, 200, expert_view(c.caller)); }
   void methods(Call& c) {
     json a = json::array();
@@ -91,7 +91,7 @@ struct Api {
       c.res.status = 200;
       c.res.set_content("{\"status\":\"ready\",\"duel\":" +
                             duel_text(s.duels.get(c.caller, *n.duel_id, traj), traj) + "}",
-                        "application/json");
+                        kJsonType);
     } else if (n.status == "preparing" || n.status == "waiting") {
       c.res.set_header("Retry-After", "1");
       send_json(c.res, 202, json{{"status", n.status}, {"duel", nullptr}});
@@ -120,6 +120,10 @@ struct Api {
   void model(Call& c) {
     const auto q = parse_model_query(c.req);
     send_json(c.res, 200, model_view(c.id(), s.insight.model(c.caller, c.id(), q)));
+  }
+  void simulate_recommended(Call& c) {
+    require_no_fields(c.req, "recommended:simulate");
+    send_json(c.res, 200, simulated_push_view(s.insight.simulate_recommended(c.caller, c.id())));
   }
   void agreement(Call& c) {
     send_json(c.res, 200, agreement_view(s.votes.agreement(c.caller, c.id())));
@@ -150,7 +154,7 @@ struct Api {
   void get_duel(Call& c) {
     const bool traj = bool_param(c.req, "trajectories", true);
     c.res.status = 200;
-    c.res.set_content(duel_text(s.duels.get(c.caller, c.id(), traj), traj), "application/json");
+    c.res.set_content(duel_text(s.duels.get(c.caller, c.id(), traj), traj), kJsonType);
   }
   void vote(Call& c) {
     auto [v, created] = s.votes.vote(c.caller, c.id(), parse_vote(parse_body(c.req, false)));
@@ -217,6 +221,8 @@ void install_routes(Router& r, campaign::Services& services, const backends::Reg
   r.add("GET", v1 + "/campaigns/{id}/experiments", A::any_expert, h(&Api::list_experiments));
   r.add("GET", v1 + "/campaigns/{id}/history", A::any_expert, h(&Api::history));
   r.add("GET", v1 + "/campaigns/{id}/model", A::any_expert, h(&Api::model));
+  r.add("POST", v1 + "/campaigns/{id}/recommended:simulate", A::any_expert,
+        h(&Api::simulate_recommended));
   r.add("GET", v1 + "/campaigns/{id}/agreement", A::staff, h(&Api::agreement));
   r.add("GET", v1 + "/campaigns/{id}/export", A::any_expert, h(&Api::export_campaign));
   r.add("GET", v1 + "/campaigns/{id}/events", A::any_expert, h(&Api::events));

@@ -248,6 +248,19 @@ json model_view(std::int64_t campaign_id, const campaign::ModelSlice& s) {
               {"unit", s.uses_costs ? "cost" : "latent"}};
 }
 
+json simulated_push_view(const campaign::SimulatedPush& p) {
+  const auto& r = p.result;
+  json terms = nullptr;
+  if (r.terms) terms = json{{"j1", r.terms->j1}, {"j2", r.terms->j2}, {"j3", r.terms->j3}};
+  return json{{"params", named(p.space, p.x)},
+              {"status", r.status},
+              {"steps", opt(r.steps)},
+              {"cost_terms", terms},
+              {"cost", opt(r.cost)},
+              {"error", opt(r.error)},
+              {"trajectory", r.trajectory_json ? json::parse(*r.trajectory_json) : json(nullptr)}};
+}
+
 json export_view(const campaign::ExportData& e) {
   json exps = json::array();
   for (const auto& x : e.experiments) exps.push_back(experiment_view(x));
@@ -327,9 +340,10 @@ json agreement_view(const campaign::Agreement& a) {
                          {"duels", p.duels},
                          {"agree", p.agree},
                          {"rate", rate(p.agree, p.duels)}});
-  return json{{"experts", experts},
-              {"pairs", pairs},
-              {"overall", {{"duels", a.duels}, {"agree", a.agree}, {"rate", rate(a.agree, a.duels)}}}};
+  return json{
+      {"experts", experts},
+      {"pairs", pairs},
+      {"overall", {{"duels", a.duels}, {"agree", a.agree}, {"rate", rate(a.agree, a.duels)}}}};
 }
 
 json backends_view(const backends::Registry& r) {
@@ -338,14 +352,15 @@ json backends_view(const backends::Registry& r) {
     const auto* b = r.find(name);
     json scene = nullptr;
     if (auto s = b->scene())
-      scene = json{{"units", "cm"},
-                   {"block_side", s->block_side},
-                   {"pusher_radius", s->pusher_radius},
-                   {"start", {{"x", s->start_x}, {"y", s->start_y}, {"theta", s->start_theta}}},
-                   {"goal", {{"x", s->goal_x}, {"y", s->goal_y}}},
-                   {"goal_tolerance", s->goal_tolerance},
-                   {"workspace",
-                    {{"x_min", s->x_min}, {"x_max", s->x_max}, {"y_min", s->y_min}, {"y_max", s->y_max}}}};
+      scene = json{
+          {"units", "cm"},
+          {"block_side", s->block_side},
+          {"pusher_radius", s->pusher_radius},
+          {"start", {{"x", s->start_x}, {"y", s->start_y}, {"theta", s->start_theta}}},
+          {"goal", {{"x", s->goal_x}, {"y", s->goal_y}}},
+          {"goal_tolerance", s->goal_tolerance},
+          {"workspace",
+           {{"x_min", s->x_min}, {"x_max", s->x_max}, {"y_min", s->y_min}, {"y_max", s->y_max}}}};
     a.push_back(json{{"name", name},
                      {"runs_pushes", b->runs_pushes()},
                      {"default_space", space_json(b->default_space())},

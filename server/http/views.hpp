@@ -25,6 +25,7 @@ json duel_view(const campaign::DuelDetail& d);
 std::string duel_text(const campaign::DuelDetail& d, bool trajectories);
 json history_view(const campaign::History& h);
 json model_view(std::int64_t campaign_id, const campaign::ModelSlice& s);
+json simulated_push_view(const campaign::SimulatedPush& p);
 json export_view(const campaign::ExportData& e);
 std::string export_csv(const campaign::ExportData& e);
 json agreement_view(const campaign::Agreement& a);

@@ -266,3 +266,38 @@ TEST_F(Lifecycle, BackendsDescribeTheirSpaceAndScene) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST_F(Lifecycle, TheRecommendationsPushCanBeWatchedWithoutBeingStored) {
+  const auto id = make_campaign({{"name", "s"}, {"budget", 2}, {"init_duels", 1}, {"seed", 4}});
+  const auto d = next(id, srv.admin)["duel"]["id"].get<std::int64_t>();
+  ASSERT_EQ(vote(d, srv.admin, "a", "w1").status, 201);
+  srv.idle();
+  const auto rec = c.get(path(id), srv.admin).body["recommended"];
+  const auto exps = c.get(path(id, "/experiments"), srv.admin).body["experiments"].size();
+  auto p = c.post(path(id, "/recommended:simulate"), srv.admin, json::object());
+  ASSERT_EQ(p.status, 200) << p.text;
+  EXPECT_EQ(p.body["params"], rec);
+  EXPECT_EQ(p.body["status"], "success");
+  EXPECT_EQ(p.body["trajectory"].size(), 3u);  // the fake backend's three samples
+  EXPECT_EQ(c.post(path(id, "/recommended:simulate"), srv.admin, json::object()).body, p.body);
+  EXPECT_EQ(c.get(path(id, "/experiments"), srv.admin).body["experiments"].size(), exps);
+  const auto none = make_campaign(none_campaign());
+  expect_error(c.post(path(none, "/recommended:simulate"), srv.admin, json::object()), 409);
+}
+
+// httplib Brotli-compresses "application/json" answers anew for every request (tens of ms for a
+// duel with trajectories); API answers carry a charset, which it leaves alone.
+TEST_F(Lifecycle, ApiAnswersAreNotRecompressedPerRequest) {
+  const auto id = make_campaign({{"name", "s"}, {"budget", 2}, {"init_duels", 1}});
+  const auto duel = next(id, srv.admin)["duel"]["id"].get<std::int64_t>();
+  httplib::Headers h{{"Authorization", "Bearer " + srv.admin}, {"Accept-Encoding", "br, gzip"}};
+  auto r = c.raw().Get(("/api/v1/duels/" + std::to_string(duel)).c_str(), h);
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->status, 200);
+  EXPECT_EQ(r->get_header_value("Content-Encoding"), "");
+  EXPECT_EQ(r->get_header_value("Content-Type"), "application/json; charset=utf-8");
+}
+
+}  // namespace

@@ -11,9 +11,12 @@
 #include <sqlite3.h>
 #include <unistd.h>
 
+#include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <functional>
 #include <memory>
+#include <mutex>
 #include <random>
 #include <string>
 
@@ -92,6 +95,7 @@ class Client {
     out.status = r->status;
     out.text = r->body;
     out.body = json::parse(r->body, nullptr, false);
+    record(method, path, out);
     return out;
   }
   Reply get(const std::string& p, const std::string& t) { return call("GET", p, t); }
@@ -101,6 +105,18 @@ class Client {
   httplib::Client& raw() { return cli_; }
 
  private:
+  // With PREFPUSH_API_RECORD=FILE every answer is appended to FILE as a JSON line, for the
+  // OpenAPI check (tests/web/openapi.test.mjs validates each against the document).
+  static void record(const std::string& method, const std::string& path, const Reply& r) {
+    static const char* file = std::getenv("PREFPUSH_API_RECORD");
+    if (!file || !r.body.is_object()) return;
+    static std::mutex m;
+    std::lock_guard lk(m);
+    std::ofstream(file, std::ios::app)
+        << json{{"method", method}, {"path", path}, {"status", r.status}, {"body", r.body}}.dump()
+        << "\n";
+  }
+
   httplib::Client cli_;
 };
 
