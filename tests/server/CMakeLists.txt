@@ -20,3 +20,4 @@ prefpush_test(test_server_http_limits LABEL slow SOURCES test_http_limits.cpp LI
 prefpush_test(test_server_http_access_log LABEL slow SOURCES test_http_access_log.cpp LIBS prefpush_server)
 target_compile_definitions(test_server_http_access_log PRIVATE PREFPUSH_BINARY="$<TARGET_FILE:prefpush>")
 add_dependencies(test_server_http_access_log prefpush)
+prefpush_test(test_server_services LABEL unit SOURCES test_services.cpp LIBS prefpush_server)
