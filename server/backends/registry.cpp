@@ -2,9 +2,9 @@
 
 #include <stdexcept>
 
+#include "backend/sim_backend.hpp"
 #include "backends/none_backend.hpp"
 #include "backends/sim_backend_entry.hpp"
-#include "backend/sim_backend.hpp"
 
 namespace prefpush::backends {
 

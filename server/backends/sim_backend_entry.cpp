@@ -26,16 +26,16 @@ void SimBackendEntry::check_space(const engine::Space& space) const {
   for (std::size_t i = 0; i < 4; ++i)
     if (space.params[i].low < box_.tau_min[i] || space.params[i].high > box_.tau_max[i])
       throw std::invalid_argument("space[" + std::to_string(i) + "] (" + space.params[i].name +
-                              "): the " + name() + " backend accepts [" +
-                              std::to_string(box_.tau_min[i]) + ", " +
-                              std::to_string(box_.tau_max[i]) + "]");
+                                  "): the " + name() + " backend accepts [" +
+                                  std::to_string(box_.tau_min[i]) + ", " +
+                                  std::to_string(box_.tau_max[i]) + "]");
 }
 
 std::optional<Scene> SimBackendEntry::scene() const {
   const hw::PusherParams& p = box_;
-  return Scene{p.side_cm,      p.pusher_radius_cm, p.start_x_cm, p.start_y_cm,
-               p.start_theta_rad, p.goal_x_cm,     p.goal_y_cm,  p.success_radius_cm,
-               p.x_min_cm,     p.x_max_cm,         p.y_min_cm,   p.y_max_cm};
+  return Scene{p.side_cm,         p.pusher_radius_cm, p.start_x_cm, p.start_y_cm,
+               p.start_theta_rad, p.goal_x_cm,        p.goal_y_cm,  p.success_radius_cm,
+               p.x_min_cm,        p.x_max_cm,         p.y_min_cm,   p.y_max_cm};
 }
 
 PushResult SimBackendEntry::run(const Eigen::VectorXd& x, std::uint64_t seed,

@@ -82,7 +82,8 @@ ExperimentDetail Experiments::report(const store::ExpertRow& caller, std::int64_
       row.j3 = report.cost_terms->j3;
     }
     row.cost = report.cost;
-    if (!row.cost && report.cost_terms && c.weights) row.cost = c.weights->total(*report.cost_terms);
+    if (!row.cost && report.cost_terms && c.weights)
+      row.cost = c.weights->total(*report.cost_terms);
     if (!row.cost)
       throw invalid("body.cost: required (the campaign has no cost weights for cost_terms)");
     if (!report.metrics.empty()) row.metrics_json = nlohmann::json(report.metrics).dump();

@@ -102,7 +102,8 @@ std::vector<engine::Comparison> to_comparisons(const std::vector<store::Comparis
     const engine::Outcome o = r.outcome == "a"   ? engine::Outcome::a_better
                               : r.outcome == "b" ? engine::Outcome::b_better
                                                  : engine::Outcome::tie;
-    out.push_back(engine::Comparison{parse_point(r.a_params_json), parse_point(r.b_params_json), o});
+    out.push_back(
+        engine::Comparison{parse_point(r.a_params_json), parse_point(r.b_params_json), o});
   }
   return out;
 }

@@ -63,7 +63,7 @@ inline std::optional<std::int64_t> opt_int(const json& j, const char* key, std::
   }
   if (v < lo || v > hi)
     throw bad_request(what + "." + key + ": must be in [" + std::to_string(lo) + ", " +
-                            std::to_string(hi) + "], got " + std::to_string(v));
+                      std::to_string(hi) + "], got " + std::to_string(v));
   return v;
 }
 

@@ -54,7 +54,8 @@ campaign::CampaignSpec parse_campaign_spec(const json& body) {
   }
   if (auto v = opt_int(body, "init_duels", 0, campaign::kMaxBudget, "body"))
     s.init_duels = static_cast<int>(*v);
-  s.budget = static_cast<int>(opt_int(body, "budget", 1, campaign::kMaxBudget, "body").value_or(20));
+  s.budget =
+      static_cast<int>(opt_int(body, "budget", 1, campaign::kMaxBudget, "body").value_or(20));
   s.seed = opt_int(body, "seed", 0, std::int64_t{1} << 53, "body");
   if (auto it = body.find("cost_weights"); it != body.end() && !it->is_null()) {
     require_object(*it, "body.cost_weights");

@@ -90,7 +90,7 @@ struct VoteRow {
 
 // Progress of a campaign, counted in SQL.
 struct CampaignCounts {
-  int method_duels = 0;   // not skipped
+  int method_duels = 0;       // not skipped
   int open_method_duels = 0;  // without an active vote of their expert
   int pool_duels = 0;
   int active_votes = 0;
