@@ -10,6 +10,13 @@
 namespace prefpush::campaign {
 namespace {
 
+// Pausing, closing or opening a campaign to remote voting is for its creator or an admin.
+void require_owner(const store::ExpertRow& caller, const store::CampaignRow& row) {
+  if (caller.role != "admin" && caller.id != row.created_by)
+    throw forbidden("campaign " + std::to_string(row.id) +
+                    " belongs to another expert; its creator or an admin may change it");
+}
+
 std::string joined(const std::vector<std::string>& names) {
   std::string out;
   for (const auto& n : names) out += (out.empty() ? "" : ", ") + n;
@@ -131,6 +138,7 @@ CampaignSummary Campaigns::set_remote(const store::ExpertRow& caller, std::int64
   ctx_.store.write([&](store::Repo& r) {
     auto row = r.campaign(id);
     if (!row) throw not_found("campaign " + std::to_string(id) + " does not exist");
+    require_owner(caller, *row);
     r.update_campaign_remote(id, s.open, s.budget.value_or(row->remote_budget));
   });
   ctx_.trigger(id);
@@ -143,6 +151,7 @@ CampaignSummary Campaigns::set_status(const store::ExpertRow& caller, std::int64
   ctx_.store.write([&](store::Repo& r) {
     auto row = r.campaign(id);
     if (!row) throw not_found("campaign " + std::to_string(id) + " does not exist");
+    require_owner(caller, *row);
     if (row->status == "closed" && status != "closed")
       throw conflict("campaign " + std::to_string(id) + " is closed; closing is final");
     r.update_campaign_status(id, status);

@@ -178,6 +178,20 @@ TEST_F(Lifecycle, PausedAndClosedCampaignsTakeNoVotes) {
   expect_error(c.post(path(id, ":pause"), srv.admin, {{"x", 1}}), 400);
 }
 
+TEST_F(Lifecycle, OnlyItsCreatorOrAnAdminPausesClosesOrOpensACampaign) {
+  const auto eve = make_expert("eve");
+  const auto admins = make_campaign(none_campaign());
+  const auto hers = make_campaign(none_campaign(), eve);
+  srv.idle();  // the worker has prepared both first duels
+  const auto before = test::db_snapshot(srv.db);
+  for (const char* verb : {":pause", ":resume", ":close"})
+    expect_error(c.post(path(admins, verb), eve, json::object()), 403);
+  expect_error(c.post(path(admins, ":remote"), eve, {{"open", true}}), 403);
+  EXPECT_EQ(test::db_snapshot(srv.db), before);
+  EXPECT_EQ(c.post(path(hers, ":pause"), eve, json::object()).body["status"], "paused");
+  EXPECT_EQ(c.post(path(hers, ":resume"), srv.admin, json::object()).body["status"], "active");
+}
+
 TEST_F(Lifecycle, ASkippedDuelIsNoVoteAndAnotherComes) {
   const auto id = make_campaign(none_campaign(4, 2));
   const auto first = next(id, srv.admin)["duel"]["id"].get<std::int64_t>();
