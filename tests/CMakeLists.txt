@@ -7,6 +7,7 @@ function(prefpush_test name)
   add_executable(${name} ${T_SOURCES})
   target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main prefpush_warnings)
   gtest_discover_tests(${name} PROPERTIES LABELS ${T_LABEL} DISCOVERY_TIMEOUT 60)
+  set_property(GLOBAL APPEND PROPERTY PREFPUSH_TESTS_${T_LABEL} ${name})
 endfunction()
 
 # Unit tests carry the label "unit" (also run under the sanitizers); slower statistical or
@@ -18,3 +19,7 @@ add_subdirectory(cli)
 if(PREFPUSH_BENCHMARKS)
   add_subdirectory(bench)
 endif()
+
+# `unit_tests` builds only the unit programs: the sanitizer stage of CI needs no more.
+get_property(unit_programs GLOBAL PROPERTY PREFPUSH_TESTS_unit)
+add_custom_target(unit_tests DEPENDS ${unit_programs})
