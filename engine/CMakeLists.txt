@@ -14,6 +14,8 @@ add_library(prefpush_engine STATIC
   model/laplace.cpp
   model/ep.cpp
   model/gp_regression.cpp
+  model/probit_regression.cpp
+  model/learned_cost.cpp
   acquisition/acquisitions.cpp
   acquisition/chained_acquisitions.cpp
   optimise/quasi_random.cpp
@@ -45,6 +47,6 @@ target_link_libraries(prefpush_engine PUBLIC Eigen3::Eigen PkgConfig::NLOPT pref
 
 # JSON form of the optimiser state: the engine's only contact with a serialisation library, kept
 # in its own target so that the numerical core stays free of it.
-add_library(prefpush_engine_json STATIC serialise/optimizer_json.cpp)
+add_library(prefpush_engine_json STATIC serialise/optimizer_json.cpp serialise/learned_cost_json.cpp)
 target_link_libraries(prefpush_engine_json PUBLIC prefpush_engine nlohmann_json::nlohmann_json
                                            PRIVATE prefpush_warnings)

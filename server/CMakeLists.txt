@@ -4,6 +4,7 @@ add_library(prefpush_cli STATIC
   cli/bench_command.cpp
   cli/bench/bench_runner.cpp
   cli/serve_command.cpp
+  cli/analyse_command.cpp
 )
 target_include_directories(prefpush_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(prefpush_cli PUBLIC prefpush_engine prefpush_engine_json prefpush_hw
@@ -48,6 +49,14 @@ add_library(prefpush_server STATIC
   campaign/votes.cpp
   campaign/experiments.cpp
   campaign/insight.cpp
+  campaign/analysis.cpp
+  analysis/consistency.cpp
+  analysis/cost_models.cpp
+  analysis/experts_agreement.cpp
+  analysis/bo_on_learned.cpp
+  analysis/simulated_expert.cpp
+  analysis/campaign_analysis.cpp
+  http/analysis_view.cpp
   campaign/proposer.cpp
   campaign/services.cpp
   http/openapi.cpp

@@ -3,6 +3,7 @@
 // the background worker that runs the Proposer. Every write is committed before a call returns.
 #include <cstdint>
 
+#include "campaign/analysis.hpp"
 #include "campaign/campaigns.hpp"
 #include "campaign/context.hpp"
 #include "campaign/duels.hpp"
@@ -36,6 +37,7 @@ class Services {
   Experiments experiments{ctx};
   Insight insight{ctx};
   Proposer proposer{ctx};
+  Analyses analyses{ctx.store, ctx.backends};
 
  private:
   Worker worker_;  // last: its threads use the members above

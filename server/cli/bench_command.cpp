@@ -28,7 +28,7 @@ std::vector<std::string> split(const std::string& s) {
 // The command line as given; converted after the parse by the parsers of cli/numbers.hpp.
 struct BenchOptions {
   std::string problem, methods, seeds = "0", init = "-1", iters = "-1", jobs = "1";
-  std::string oracle_noise = "0", options, json_file;
+  std::string oracle_noise = "0", options, json_file, oracle = "cost", oracle_flip = "0.1";
 };
 
 nlohmann::json to_json(const bench::BenchResult& r) {
@@ -67,6 +67,9 @@ nlohmann::json to_json(const bench::BenchResult& r) {
           {"iters", r.config.iters},
           {"seeds", seeds},
           {"oracle_noise", r.config.oracle_noise},
+          {"oracle", r.config.oracle},
+          {"oracle_flip", r.config.oracle == "lexicographic" ? nlohmann::json(r.config.oracle_flip)
+                                                             : nlohmann::json(nullptr)},
           {"methods", methods}};
 }
 
@@ -134,7 +137,8 @@ Run add_bench(CLI::App& parent) {
   app->add_option(
          "--problem", opt->problem,
          "pusher, pusher-refined, forrester, branin, hartmann3, hartmann6, ackley4, levy4, "
-         "rosenbrock4, camel, styblinski3, styblinski6, griewank6")
+         "rosenbrock4, camel, styblinski3, styblinski6, griewank6, learned:FILE (a cost saved by "
+         "learn-cost)")
       ->required()
       ->type_name("P");
   app->add_option("--methods", opt->methods,
@@ -156,6 +160,13 @@ Run add_bench(CLI::App& parent) {
   app->add_option("--oracle-noise", opt->oracle_noise,
                   "probit noise of scale S on the cost difference (a noisy expert)")
       ->type_name("S");
+  app->add_option("--oracle", opt->oracle,
+                  "cost (prefers the lower cost) or lexicographic (pusher: goal, then smoothness, "
+                  "then time; see analysis/simulated_expert.hpp)")
+      ->type_name("O");
+  app->add_option("--oracle-flip", opt->oracle_flip,
+                  "lexicographic oracle: probability of reversing an answer (default 0.1)")
+      ->type_name("P");
   app->add_option("--options", opt->options, "method options, e.g. '{\"refit_every\": 5}'")
       ->type_name("JSON");
   return [opt, app] { return run_bench(*opt, *app); };
@@ -175,6 +186,9 @@ int run_bench(const BenchOptions& opt, const CLI::App& app) {
     if (app.count("--jobs")) cfg.jobs = parse_integer<int>(opt.jobs, "--jobs");
     if (app.count("--oracle-noise"))
       cfg.oracle_noise = parse_number(opt.oracle_noise, "--oracle-noise");
+    cfg.oracle = opt.oracle;
+    if (app.count("--oracle-flip"))
+      cfg.oracle_flip = parse_number(opt.oracle_flip, "--oracle-flip");
     if (app.count("--options")) {
       nlohmann::json j;
       try {

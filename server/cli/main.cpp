@@ -29,6 +29,8 @@ int main(int argc, char** argv) {
   const Run serve = add_serve(app);
   const Run simulate = add_simulate(app);
   const Run bench = add_bench(app);
+  const Run analyse = add_analyse(app);
+  const Run learn_cost = add_learn_cost(app);
   if (argc == 2 && std::string(argv[1]) == "help") {
     std::cout << app.help();
     return 0;
@@ -54,6 +56,8 @@ int main(int argc, char** argv) {
   try {
     if (command == "serve") return serve();
     if (command == "simulate") return simulate();
+    if (command == "analyse") return analyse();
+    if (command == "learn-cost") return learn_cost();
     return bench();
   } catch (const std::exception& e) {
     std::cerr << "prefpush " << command << ": " << e.what() << "\n";

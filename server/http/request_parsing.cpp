@@ -201,3 +201,53 @@ bool bool_param(const httplib::Request& req, const char* key, bool def) {
 }
 
 }  // namespace prefpush::http
+
+namespace prefpush::http {
+
+analysis::AnalysisRequest parse_analysis_query(const httplib::Request& req) {
+  analysis::AnalysisRequest q;
+  try {
+    if (req.has_param("weights"))
+      q.weights = analysis::parse_weights_text(req.get_param_value("weights"), "weights");
+    if (req.has_param("experts"))
+      q.experts = analysis::parse_ids_text(req.get_param_value("experts"), "experts");
+  } catch (const std::invalid_argument& e) {
+    throw bad_request(e.what());
+  }
+  q.folds = int_param(req, "folds", 5, 2, 50);
+  return q;
+}
+
+std::pair<analysis::AnalysisRequest, analysis::BoSettings> parse_bo_body(const json& body) {
+  require_object(body, "body");
+  only_keys(body, {"method", "budget", "seeds", "weights", "folds", "experts"}, "body");
+  analysis::AnalysisRequest q;
+  analysis::BoSettings s;
+  if (auto m = opt_string(body, "method", 32, "body")) s.method = *m;
+  if (auto b = opt_int(body, "budget", 2, 500, "body")) s.budget = static_cast<int>(*b);
+  if (auto n = opt_int(body, "seeds", 1, 50, "body")) s.seeds = static_cast<int>(*n);
+  if (auto f = opt_int(body, "folds", 2, 50, "body")) q.folds = static_cast<int>(*f);
+  if (auto it = body.find("weights"); it != body.end() && !it->is_null()) {
+    require_object(*it, "body.weights");
+    only_keys(*it, {"a1", "a2", "a3"}, "body.weights");
+    q.weights = hw::CostWeights{req_number(*it, "a1", "body.weights"),
+                                req_number(*it, "a2", "body.weights"),
+                                req_number(*it, "a3", "body.weights")};
+  }
+  if (auto it = body.find("experts"); it != body.end() && !it->is_null()) {
+    if (!it->is_array()) throw bad_request("body.experts: must be an array of expert ids");
+    for (const auto& e : *it) {
+      if (!e.is_number_integer() || e.get<std::int64_t>() < 1)
+        throw bad_request("body.experts: must be an array of positive integer ids");
+      q.experts.push_back(e.get<std::int64_t>());
+    }
+  }
+  try {
+    s.check();
+  } catch (const std::invalid_argument& e) {
+    throw bad_request(std::string("body.") + e.what());
+  }
+  return {q, s};
+}
+
+}  // namespace prefpush::http

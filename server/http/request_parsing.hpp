@@ -28,3 +28,14 @@ int int_param(const httplib::Request& req, const char* key, int def, int lo, int
 bool bool_param(const httplib::Request& req, const char* key, bool def);
 
 }  // namespace prefpush::http
+
+#include "analysis/bo_on_learned.hpp"
+#include "analysis/campaign_analysis.hpp"
+
+namespace prefpush::http {
+// GET /campaigns/{id}/analysis?weights=a1,a2,a3&folds=5&experts=1,2
+analysis::AnalysisRequest parse_analysis_query(const httplib::Request& req);
+// POST /campaigns/{id}/analysis:bo {"method", "budget", "seeds", "weights", "folds", "experts"}
+std::pair<analysis::AnalysisRequest, analysis::BoSettings> parse_bo_body(
+    const nlohmann::json& body);
+}  // namespace prefpush::http

@@ -5,6 +5,7 @@
 
 #include <memory>
 
+#include "http/analysis_view.hpp"
 #include "http/errors.hpp"
 #include "http/event_stream.hpp"
 #include "http/openapi.hpp"
@@ -128,6 +129,15 @@ struct Api {
   void agreement(Call& c) {
     send_json(c.res, 200, agreement_view(s.votes.agreement(c.caller, c.id())));
   }
+  void analysis(Call& c) {
+    const auto q = parse_analysis_query(c.req);
+    send_json(c.res, 200, analysis_view(s.analyses.analyse(c.caller, c.id(), q)));
+  }
+  void analysis_bo(Call& c) {
+    const auto [q, settings] = parse_bo_body(parse_body(c.req, true));
+    const auto r = s.analyses.bo(c.caller, c.id(), q, settings);
+    send_json(c.res, 200, analysis_view(r.analysis, r.push));
+  }
   void export_campaign(Call& c) {
     const std::string format = c.req.has_param("format") ? c.req.get_param_value("format") : "json";
     if (format != "csv" && format != "json")
@@ -224,6 +234,8 @@ void install_routes(Router& r, campaign::Services& services, const backends::Reg
   r.add("POST", v1 + "/campaigns/{id}/recommended:simulate", A::any_expert,
         h(&Api::simulate_recommended));
   r.add("GET", v1 + "/campaigns/{id}/agreement", A::staff, h(&Api::agreement));
+  r.add("GET", v1 + "/campaigns/{id}/analysis", A::staff, h(&Api::analysis));
+  r.add("POST", v1 + "/campaigns/{id}/analysis:bo", A::staff, h(&Api::analysis_bo));
   r.add("GET", v1 + "/campaigns/{id}/export", A::any_expert, h(&Api::export_campaign));
   r.add("GET", v1 + "/campaigns/{id}/events", A::any_expert, h(&Api::events));
 

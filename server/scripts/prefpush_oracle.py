@@ -15,6 +15,7 @@ import argparse
 import importlib.util
 import json
 import math
+import random
 import ssl
 import sys
 import time
@@ -81,6 +82,32 @@ def load_module(spec):
     return getattr(mod, func or "cost")
 
 
+def lexicographic(ta, tb, a, rng):
+    """The simulated expert of server/analysis/simulated_expert.hpp: goal, smoothness, time."""
+    if ta is None or tb is None:
+        return "tie"  # a failed push without terms: no basis for a choice
+    r2 = a.goal_radius ** 2
+    ga, gb = ta["j2"] <= r2, tb["j2"] <= r2
+    if ga != gb:
+        o = "a" if ga else "b"
+    elif not ga:
+        o = "tie" if ta["j2"] == tb["j2"] else ("a" if ta["j2"] < tb["j2"] else "b")
+    else:
+        sa, sb = ta["j3"] <= a.smooth_j3, tb["j3"] <= a.smooth_j3
+        if sa != sb:
+            o = "a" if sa else "b"
+        elif not sa:
+            o = "a" if ta["j3"] < tb["j3"] else "b"
+        elif abs(ta["j1"] - tb["j1"]) <= a.time_tie:
+            o = "tie"
+        else:
+            o = "a" if ta["j1"] < tb["j1"] else "b"
+    flipped = rng.random() < a.flip
+    if flipped and o != "tie":
+        o = "b" if o == "a" else "a"
+    return o
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--url", default="http://127.0.0.1:8080")
@@ -99,9 +126,22 @@ def main(argv=None):
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--name", default="oracle")
     ap.add_argument("--tie-tol", type=float, default=0.0, help="|cost_a - cost_b| <= tol votes tie")
+    ap.add_argument("--expert", choices=["cost", "lexicographic"], default="cost",
+                    help="lexicographic (--function sim): a simulated expert that is no linear cost: "
+                         "goal first, then smoothness beyond --smooth-j3, then time (C++ twin: "
+                         "server/analysis/simulated_expert.hpp)")
+    ap.add_argument("--flip", type=float, default=0.1, help="lexicographic: probability of reversing an answer")
+    ap.add_argument("--goal-radius", type=float, default=2.0, help="lexicographic: cm, J2 <= r^2 reaches the goal")
+    ap.add_argument("--smooth-j3", type=float, default=2.0, help="lexicographic: J3 above this is aggressive")
+    ap.add_argument("--time-tie", type=float, default=0.3, help="lexicographic: |J1a - J1b| <= this votes tie")
     ap.add_argument("--cafile", help="CA bundle for an https URL")
     ap.add_argument("--insecure-tls", action="store_true", help="do not verify the server certificate")
     a = ap.parse_args(argv)
+    if a.expert == "lexicographic" and a.function != "sim":
+        ap.error("--expert lexicographic needs the cost terms of --function sim")
+    if not 0.0 <= a.flip <= 1.0:
+        ap.error("--flip must be in [0, 1]")
+    flips = random.Random(a.seed ^ 0x0AC1E)
 
     import os
     token = a.token or os.environ.get("PREFPUSH_TOKEN")
@@ -170,7 +210,10 @@ def main(argv=None):
         d = r["duel"]
         ca, cb = cost_of(d["a"]), cost_of(d["b"])
         best = min(best, ca, cb)
-        outcome = "tie" if abs(ca - cb) <= a.tie_tol else ("a" if ca < cb else "b")
+        if a.expert == "lexicographic":
+            outcome = lexicographic(d["a"]["cost_terms"], d["b"]["cost_terms"], a, flips)
+        else:
+            outcome = "tie" if abs(ca - cb) <= a.tie_tol else ("a" if ca < cb else "b")
         st, v = api.call("POST", f"/api/v1/duels/{d['id']}/vote", {"outcome": outcome, "vote_id": str(uuid.uuid4())})
         if st not in (200, 201):
             print(f"oracle: vote on duel {d['id']}: {st} {v}", file=sys.stderr)

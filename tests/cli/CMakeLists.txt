@@ -11,3 +11,6 @@ prefpush_test(test_regret_against_random LABEL slow SOURCES test_regret_against_
 prefpush_test(test_cli_help LABEL unit SOURCES test_help_cli.cpp)
 target_compile_definitions(test_cli_help PRIVATE PREFPUSH_BINARY="$<TARGET_FILE:prefpush>")
 add_dependencies(test_cli_help prefpush)
+prefpush_test(test_cli_analyse LABEL unit SOURCES test_analyse_cli.cpp LIBS prefpush_server)
+target_compile_definitions(test_cli_analyse PRIVATE PREFPUSH_BINARY="$<TARGET_FILE:prefpush>")
+add_dependencies(test_cli_analyse prefpush)

@@ -8,12 +8,16 @@
 #include <stdexcept>
 #include <thread>
 
+#include <fstream>
+
+#include "analysis/simulated_expert.hpp"
 #include "backends/sim_backend_entry.hpp"
 #include "math/normal.hpp"
 #include "optimizer.hpp"
 #include "pusher/params.hpp"
 #include "pusher/simulate.hpp"
 #include "rng.hpp"
+#include "serialise/learned_cost_json.hpp"
 #include "testfunc/test_functions.hpp"
 
 namespace prefpush::bench {
@@ -25,9 +29,31 @@ struct Problem {
   double minimum;  // NaN when unknown
   std::function<double(const Eigen::VectorXd& x, std::uint64_t noise_seed)> cost;
   std::function<double(const Eigen::VectorXd& x)> noise_free_cost;
+  // The cost terms of a push, for oracles that look at them (pusher problems only).
+  std::function<hw::CostTerms(const Eigen::VectorXd& x, std::uint64_t noise_seed)> terms;
 };
 
+constexpr const char* kLearnedPrefix = "learned:";
+
+bool is_learned(const std::string& name) {
+  return name.rfind(kLearnedPrefix, 0) == 0;
+}
+
+// A cost saved by `prefpush learn-cost`: its own space, no known minimum, noise-free.
+Problem learned_problem(const std::string& name) {
+  const std::string path = name.substr(std::string(kLearnedPrefix).size());
+  std::ifstream in(path);
+  if (!in) throw std::invalid_argument("--problem: cannot read '" + path + "'");
+  const nlohmann::json j = nlohmann::json::parse(in, nullptr, false);
+  if (j.is_discarded()) throw std::invalid_argument("--problem: '" + path + "' is not JSON");
+  auto c = std::make_shared<const engine::LearnedCost>(engine::learned_cost_from_json(j));
+  auto f = [c](const Eigen::VectorXd& x) { return c->cost(x); };
+  return {c->space(), std::numeric_limits<double>::quiet_NaN(),
+          [f](const Eigen::VectorXd& x, std::uint64_t) { return f(x); }, f, nullptr};
+}
+
 Problem make_problem(const std::string& name) {
+  if (is_learned(name)) return learned_problem(name);
   if (name == "pusher" || name == "pusher-refined") {
     const hw::CostWeights w =
         name == "pusher" ? hw::CostWeights::initial() : hw::CostWeights::refined();
@@ -39,19 +65,24 @@ Problem make_problem(const std::string& name) {
       const hw::Tau tau{x[0], x[1], x[2], x[3]};
       return w.total(hw::simulate_episode(tau, p, seed).cost);
     };
+    auto terms = [params](const Eigen::VectorXd& x, std::uint64_t seed) {
+      const hw::Tau tau{x[0], x[1], x[2], x[3]};
+      return hw::simulate_episode(tau, params, seed).cost;
+    };
     return {s, std::numeric_limits<double>::quiet_NaN(),
             [run](const Eigen::VectorXd& x, std::uint64_t seed) { return run(x, seed, true); },
-            [run](const Eigen::VectorXd& x) { return run(x, 0, false); }};
+            [run](const Eigen::VectorXd& x) { return run(x, 0, false); }, terms};
   }
   const engine::TestFunction& f = engine::test_function(name);
   auto fn = f.f;
   return {f.space, f.minimum, [fn](const Eigen::VectorXd& x, std::uint64_t) { return fn(x); },
-          [fn](const Eigen::VectorXd& x) { return fn(x); }};
+          [fn](const Eigen::VectorXd& x) { return fn(x); }, nullptr};
 }
 
 struct Experiment {
   Eigen::VectorXd x;
   double cost;
+  hw::CostTerms terms;  // for the lexicographic oracle
 };
 
 RunResult run_one(const BenchConfig& cfg, const Problem& problem, const std::string& method,
@@ -64,16 +95,22 @@ RunResult run_one(const BenchConfig& cfg, const Problem& problem, const std::str
   r.seed = seed;
   // Experiment i has noise seed derive_seed(seed ^ 0x5eed, i): the same initial pushes for every
   // method.
-  auto evaluate = [&](const Eigen::VectorXd& x, bool known) {
+  const bool lexicographic = cfg.oracle == "lexicographic";
+  analysis::LexicographicExpert expert;
+  expert.flip = cfg.oracle_flip;
+  auto evaluate = [&](const Eigen::VectorXd& x, bool known) -> const Experiment& {
     if (known)
       for (const auto& e : experiments)
-        if (e.x == x) return e.cost;  // a stored experiment is reused: no new push
-    const double c = problem.cost(x, derive_seed(seed ^ 0x5eedULL, experiments.size()));
-    experiments.push_back({x, c});
+        if (e.x == x) return e;  // a stored experiment is reused: no new push
+    const std::uint64_t noise_seed = derive_seed(seed ^ 0x5eedULL, experiments.size());
+    const double c = problem.cost(x, noise_seed);
+    // The same push (same noise seed) gives the terms the lexicographic expert looks at.
+    const hw::CostTerms t = lexicographic ? problem.terms(x, noise_seed) : hw::CostTerms{};
+    experiments.push_back({x, c, t});
     r.best_cost_by_experiment.push_back(
         r.best_cost_by_experiment.empty() ? c : std::min(r.best_cost_by_experiment.back(), c));
     if (engine::uses_costs(method)) opt.tell_cost(x, c);
-    return c;
+    return experiments.back();
   };
   Rng oracle(derive_seed(seed, 0x0AC1EULL));
   double best = std::numeric_limits<double>::infinity();
@@ -83,7 +120,9 @@ RunResult run_one(const BenchConfig& cfg, const Problem& problem, const std::str
     const engine::Duel d = opt.next_duel();
     const double secs =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    const double ca = evaluate(d.a, d.a_is_known), cb = evaluate(d.b, d.b_is_known);
+    const Experiment ea = evaluate(d.a, d.a_is_known);
+    const Experiment eb = evaluate(d.b, d.b_is_known);
+    const double ca = ea.cost, cb = eb.cost;
     best = std::min({best, ca, cb});
     // The oracle prefers the lower cost; with noise S it prefers a with probability Phi((cb -
     // ca)/S).
@@ -92,7 +131,10 @@ RunResult run_one(const BenchConfig& cfg, const Problem& problem, const std::str
       a_wins = oracle.uniform() < engine::normal_cdf((cb - ca) / cfg.oracle_noise);
     else if (ca == cb)
       a_wins = oracle.uniform() < 0.5;
-    opt.tell(d.a, d.b, a_wins ? engine::Outcome::a_better : engine::Outcome::b_better);
+    if (lexicographic)
+      opt.tell(d.a, d.b, expert.prefer(ea.terms, eb.terms, oracle));
+    else
+      opt.tell(d.a, d.b, a_wins ? engine::Outcome::a_better : engine::Outcome::b_better);
     const int iteration = k - cfg.init + 1;  // 0 = end of the initial duels
     if (iteration >= 1) r.suggest_seconds.push_back(secs);
     if (iteration >= 0) {
@@ -130,14 +172,21 @@ std::vector<std::string> problem_names() {
 }
 
 void BenchConfig::check() const {
-  bool known = false;
+  if (is_learned(problem)) make_problem(problem);  // a file that cannot be read is bad input
+  bool known = is_learned(problem);
   for (const auto& p : problem_names()) known = known || p == problem;
   if (!known) {
     std::string list;
     for (const auto& p : problem_names()) list += (list.empty() ? "" : ", ") + p;
     throw std::invalid_argument("--problem: unknown problem '" + problem + "' (known: " + list +
-                                ")");
+                                ", learned:FILE)");
   }
+  if (oracle != "cost" && oracle != "lexicographic")
+    throw std::invalid_argument("--oracle: cost or lexicographic, got '" + oracle + "'");
+  if (oracle == "lexicographic" && problem != "pusher" && problem != "pusher-refined")
+    throw std::invalid_argument("--oracle lexicographic: needs the cost terms of a pusher problem");
+  if (!(oracle_flip >= 0 && oracle_flip <= 1))
+    throw std::invalid_argument("--oracle-flip: must be in [0, 1]");
   if (methods.empty()) throw std::invalid_argument("--methods: give at least one method");
   for (const auto& m : methods)
     if (!engine::is_method(m)) {

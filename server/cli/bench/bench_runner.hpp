@@ -27,6 +27,11 @@ struct BenchConfig {
   int iters = 15;
   int jobs = 1;
   double oracle_noise = 0.0;  // probit scale on the cost difference; 0 = exact oracle
+  // "cost": the oracle prefers the lower cost; "lexicographic": the simulated expert of
+  // analysis/simulated_expert.hpp on the pushes' cost terms (pusher problems only), flipping a
+  // strict answer with probability oracle_flip.
+  std::string oracle = "cost";
+  double oracle_flip = 0.1;
   // initial_random_duels is set from `init`. The bench keeps the CLI contract's initial design,
   // K pairs of 2K uniform points (architecture.md), and EUBO's two new points a duel (BoTorch's
   // protocol), unless the options name others.
@@ -75,7 +80,7 @@ struct BenchResult {
 BenchResult run_bench(const BenchConfig& config,
                       const std::function<void(const std::string&)>& progress);
 
-// Problem names accepted by --problem.
+// Problem names accepted by --problem, besides "learned:FILE" (a cost saved by learn-cost).
 std::vector<std::string> problem_names();
 
 }  // namespace prefpush::bench

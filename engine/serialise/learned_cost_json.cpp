@@ -1,0 +1,103 @@
+#include "serialise/learned_cost_json.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+#include "serialise/optimizer_json.hpp"
+
+namespace prefpush::engine {
+namespace {
+using nlohmann::json;
+
+json vec(const Eigen::VectorXd& v) {
+  json a = json::array();
+  for (Eigen::Index i = 0; i < v.size(); ++i) a.push_back(v[i]);
+  return a;
+}
+
+Eigen::VectorXd vec_from(const json& j, const std::string& field, Eigen::Index size) {
+  if (!j.is_array() || static_cast<Eigen::Index>(j.size()) != size)
+    throw std::invalid_argument(field + ": must be an array of " + std::to_string(size) +
+                                " numbers");
+  Eigen::VectorXd v(size);
+  for (std::size_t i = 0; i < j.size(); ++i) {
+    if (!j[i].is_number() || !std::isfinite(j[i].get<double>()))
+      throw std::invalid_argument(field + "[" + std::to_string(i) + "]: must be a finite number");
+    v[static_cast<Eigen::Index>(i)] = j[i].get<double>();
+  }
+  return v;
+}
+
+const json& field(const json& j, const char* key) {
+  if (!j.is_object() || !j.contains(key))
+    throw std::invalid_argument(std::string("learned cost: ") + key + ": missing");
+  return j.at(key);
+}
+
+}  // namespace
+
+json to_json(const LearnedCost& c) {
+  json comps = json::array();
+  for (const auto& x : c.comparisons())
+    comps.push_back({{"a", vec(x.a)}, {"b", vec(x.b)}, {"outcome", to_string(x.outcome)}});
+  const Kernel& k = c.kernel();
+  return {{"format", kLearnedCostFormat},
+          {"space", space_to_json(c.space())},
+          {"kernel",
+           {{"type", k.type == KernelType::se ? "se" : "matern52"},
+            {"lengthscales", vec(k.lengthscales)},
+            {"outputscale", k.outputscale}}},
+          {"tie_threshold", c.configured_threshold()},
+          {"scale", "latent"},
+          {"comparisons", comps}};
+}
+
+LearnedCost learned_cost_from_json(const json& j) {
+  const json& format = field(j, "format");
+  if (!format.is_string() || format.get<std::string>() != kLearnedCostFormat)
+    throw std::invalid_argument(std::string("learned cost: format: must be \"") +
+                                kLearnedCostFormat + "\"");
+  Space space;
+  try {
+    space = space_from_json(field(j, "space"));
+    space.check();
+  } catch (const std::exception& e) {
+    throw std::invalid_argument(std::string("learned cost: space: ") + e.what());
+  }
+  const Eigen::Index d = space.dim();
+  const json& kj = field(j, "kernel");
+  Kernel k;
+  try {
+    k.type = kernel_type_from_string(field(kj, "type").get<std::string>());
+  } catch (const std::exception&) {
+    throw std::invalid_argument("learned cost: kernel.type: \"se\" or \"matern52\"");
+  }
+  k.lengthscales = vec_from(field(kj, "lengthscales"), "kernel.lengthscales", d);
+  const json& os = field(kj, "outputscale");
+  if (!os.is_number() || !(os.get<double>() > 0) || !std::isfinite(os.get<double>()))
+    throw std::invalid_argument("learned cost: kernel.outputscale: must be a positive number");
+  k.outputscale = os.get<double>();
+  if ((k.lengthscales.array() <= 0).any())
+    throw std::invalid_argument("learned cost: kernel.lengthscales: must be positive");
+  const json& tt = field(j, "tie_threshold");
+  if (!tt.is_number() || !(tt.get<double>() > 0) || !std::isfinite(tt.get<double>()))
+    throw std::invalid_argument("learned cost: tie_threshold: must be a positive number");
+  const json& cj = field(j, "comparisons");
+  if (!cj.is_array() || cj.empty())
+    throw std::invalid_argument("learned cost: comparisons: a non-empty array");
+  std::vector<Comparison> comps;
+  for (const auto& c : cj) {
+    Comparison x;
+    x.a = vec_from(field(c, "a"), "comparisons.a", d);
+    x.b = vec_from(field(c, "b"), "comparisons.b", d);
+    try {
+      x.outcome = outcome_from_string(field(c, "outcome").get<std::string>());
+    } catch (const std::exception&) {
+      throw std::invalid_argument("learned cost: comparisons.outcome: a_better, b_better or tie");
+    }
+    comps.push_back(std::move(x));
+  }
+  return LearnedCost(std::move(space), std::move(comps), std::move(k), tt.get<double>());
+}
+
+}  // namespace prefpush::engine

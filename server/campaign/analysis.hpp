@@ -1,0 +1,42 @@
+#pragma once
+// The analysis of a campaign (issue 12) for the HTTP routes and the CLI: the dataset loaded from
+// the vote log through the read model, the pure analysis of server/analysis/, and BO on the
+// learned cost with, for a backend that runs pushes, the push of the BO optimum (not stored).
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include "analysis/campaign_analysis.hpp"
+#include "backends/registry.hpp"
+#include "campaign/read_model.hpp"
+#include "store/store.hpp"
+
+namespace prefpush::campaign {
+
+// The analysis dataset of one campaign: every experiment, every active vote.
+std::shared_ptr<analysis::Dataset> load_dataset(store::Repo& r, const CampaignData& c);
+
+struct BoResult {
+  analysis::CampaignAnalysis analysis;
+  std::optional<backends::PushResult> push;  // the BO optimum run by the campaign's backend
+};
+
+class Analyses {
+ public:
+  Analyses(store::Store& store, const backends::Registry& backends)
+      : store_(store), backends_(backends) {}
+
+  // Throws DomainError: not_found (campaign), forbidden (remote experts), invalid (request).
+  analysis::CampaignAnalysis analyse(const store::ExpertRow& caller, std::int64_t campaign_id,
+                                     const analysis::AnalysisRequest& req);
+  // The analysis with its "bo" member. Throws DomainError (conflict) without votes.
+  BoResult bo(const store::ExpertRow& caller, std::int64_t campaign_id,
+              const analysis::AnalysisRequest& req, const analysis::BoSettings& settings);
+
+ private:
+  store::Store& store_;
+  const backends::Registry& backends_;
+};
+
+}  // namespace prefpush::campaign

@@ -1,0 +1,224 @@
+// GET /campaigns/{id}/analysis and POST /campaigns/{id}/analysis:bo (issue 12, items 1-5, 7):
+// the counts against the designed cost recomputed here from the experiments, ties as their own
+// class, several experts, BO with the sim backend's push, and clear 4xx answers for bad input,
+// empty campaigns, costs without terms.
+#include <set>
+
+#include "test_support.hpp"
+
+using namespace prefpush;
+using test::json;
+
+namespace {
+
+class Analysis : public test::ApiFixture {
+ protected:
+  std::string path(std::int64_t id, const std::string& tail) {
+    return "/api/v1/campaigns/" + std::to_string(id) + tail;
+  }
+  static double designed(const json& e, const json& w) {
+    const auto& t = e["cost_terms"];
+    return w["a1"].get<double>() * t["j1"].get<double>() +
+           w["a2"].get<double>() * t["j2"].get<double>() +
+           w["a3"].get<double>() * t["j3"].get<double>();
+  }
+  // A sim campaign (fake backend) with `n` votes: for the cheaper push by the campaign's
+  // weights, except the iterations in `against` (the dearer one) and `ties`.
+  std::int64_t voted_campaign(int n, std::set<int> against, std::set<int> ties) {
+    const auto id = make_campaign({{"name", "sim"},
+                                   {"budget", n},
+                                   {"init_duels", 2},
+                                   {"seed", 5},
+                                   {"cost_weights", {{"a1", 0.1}, {"a2", 1}, {"a3", 1}}}});
+    const json w = {{"a1", 0.1}, {"a2", 1.0}, {"a3", 1.0}};
+    for (int i = 1; i <= n; ++i) {
+      const json d = next(id, srv.admin)["duel"];
+      const double ca = designed(d["a"], w), cb = designed(d["b"], w);
+      std::string o = ca < cb ? "a" : "b";
+      if (against.count(i)) o = o == "a" ? "b" : "a";
+      if (ties.count(i)) o = "tie";
+      EXPECT_EQ(vote(d["id"], srv.admin, o, "v" + std::to_string(i)).status, 201);
+    }
+    srv.idle();
+    return id;
+  }
+};
+
+TEST_F(Analysis, CountsAgainstTheDesignedCostWithTiesApart) {
+  const auto id = voted_campaign(8, {3, 6}, {5});
+  auto r = c.get(path(id, "/analysis"), srv.admin);
+  ASSERT_EQ(r.status, 200) << r.text;
+  const json& a = r.body;
+  EXPECT_EQ(a["duels"], 8);
+  EXPECT_EQ(a["weights"]["a1"], 0.1);
+  EXPECT_EQ(a["designed"]["agree"], 5);
+  EXPECT_EQ(a["designed"]["disagree"], 2);
+  EXPECT_EQ(a["designed"]["tie"], 1);
+  EXPECT_NEAR(a["designed"]["share"].get<double>(), 5.0 / 7.0, 1e-12);
+  ASSERT_EQ(a["designed"]["by_iteration"].size(), 8u);
+  EXPECT_EQ(a["designed"]["by_iteration"][2]["outcome"], "disagree");
+  EXPECT_EQ(a["designed"]["by_iteration"][4]["outcome"], "tie");
+  EXPECT_EQ(a["designed"]["by_iteration"][4]["choice"], "tie");
+  ASSERT_EQ(a["designed"]["disagreements"].size(), 2u);
+  EXPECT_EQ(a["designed"]["disagreements"][0]["iteration"], 3);
+  ASSERT_EQ(a["designed"]["by_terms"].size(), 7u);
+  EXPECT_EQ(a["designed"]["by_terms"][6]["agree"], 5);  // all three terms = the designed cost
+  int in_gaps = 0;
+  for (const auto& g : a["designed"]["by_gap"])
+    in_gaps += g["agree"].get<int>() + g["disagree"].get<int>() + g["tie"].get<int>();
+  EXPECT_EQ(in_gaps, 8);
+  EXPECT_EQ(a["designed"]["by_rank"].back()["top_fraction"], 1.0);
+  EXPECT_EQ(a["designed"]["by_rank"].back()["agree"], 5);
+  // Experiments sorted by learned cost, each with term shares summing to one.
+  const auto& ex = a["experiments"];
+  ASSERT_GE(ex.size(), 9u);
+  for (std::size_t i = 1; i < ex.size(); ++i)
+    EXPECT_LE(ex[i - 1]["learned_cost"].get<double>(), ex[i]["learned_cost"].get<double>());
+  const auto& s = ex[0]["term_shares"];
+  EXPECT_NEAR(s["j1"].get<double>() + s["j2"].get<double>() + s["j3"].get<double>(), 1.0, 1e-12);
+  EXPECT_EQ(a["learned"]["folds"], 5);
+  EXPECT_EQ(a["learned"]["scale"], "latent");
+  EXPECT_EQ(a["learned"]["heldout"]["tie"], 1);
+  EXPECT_EQ(a["fitted_linear"]["duels_used"], 8);
+  EXPECT_FALSE(a["fitted_linear"]["weights"].is_null());
+  EXPECT_FALSE(a.contains("bo"));
+  // Other weights from the query: a cost of J1 alone.
+  auto j1 = c.get(path(id, "/analysis?weights=1,0,0&folds=3"), srv.admin);
+  ASSERT_EQ(j1.status, 200) << j1.text;
+  EXPECT_EQ(j1.body["designed"]["agree"], a["designed"]["by_terms"][0]["agree"]);
+  EXPECT_EQ(j1.body["learned"]["folds"], 3);
+}
+
+TEST_F(Analysis, EmptyCampaignAndOneVoteGiveClearAnswers) {
+  const auto id = make_campaign({{"name", "sim"}, {"budget", 4}, {"init_duels", 1}});
+  auto r = c.get(path(id, "/analysis"), srv.admin);
+  ASSERT_EQ(r.status, 200) << r.text;
+  EXPECT_EQ(r.body["duels"], 0);
+  EXPECT_TRUE(r.body["designed"]["share"].is_null());
+  EXPECT_EQ(r.body["fitted_linear"]["unavailable"], "no votes");
+  EXPECT_EQ(r.body["learned"]["unavailable"], "no votes");
+  EXPECT_TRUE(r.body["learned"]["heldout_share"].is_null());
+  expect_error(c.post(path(id, "/analysis:bo"), srv.admin, json::object()), 409, "conflict");
+  // One vote: in-sample figures, no held-out ones.
+  const json d = next(id, srv.admin)["duel"];
+  ASSERT_EQ(vote(d["id"], srv.admin, "a", "only").status, 201);
+  srv.idle();
+  r = c.get(path(id, "/analysis"), srv.admin);
+  ASSERT_EQ(r.status, 200) << r.text;
+  EXPECT_EQ(r.body["duels"], 1);
+  EXPECT_EQ(r.body["learned"]["folds"], 0);
+  EXPECT_TRUE(r.body["learned"]["heldout_share"].is_null());
+  EXPECT_EQ(r.body["learned"]["in_sample_share"], 1.0);
+}
+
+TEST_F(Analysis, AllTiesAreCountedNotDropped) {
+  const auto id = voted_campaign(4, {}, {1, 2, 3, 4});
+  auto r = c.get(path(id, "/analysis"), srv.admin);
+  ASSERT_EQ(r.status, 200) << r.text;
+  EXPECT_EQ(r.body["designed"]["tie"], 4);
+  EXPECT_TRUE(r.body["designed"]["share"].is_null());
+  EXPECT_EQ(r.body["learned"]["in_sample"]["tie"], 4);
+  EXPECT_EQ(r.body["learned"]["heldout"]["tie"], 4);
+  EXPECT_TRUE(r.body["learned"]["heldout_share"].is_null());
+  EXPECT_EQ(r.body["fitted_linear"]["in_sample"]["tie"], 4);
+}
+
+TEST_F(Analysis, CostsWithoutTermsAreUnscoredForTheDesignedAndLinearCost) {
+  // Backend none, reports give a cost but no terms.
+  const auto id = make_campaign(test::none_campaign(3, 2));
+  for (int i = 0; i < 3; ++i) {
+    const json d = next(id, srv.admin)["duel"];
+    ASSERT_EQ(vote(d["id"], srv.admin, "a", "n" + std::to_string(i)).status, 201);
+  }
+  srv.idle();
+  auto r = c.get(path(id, "/analysis?weights=1,1,1"), srv.admin);
+  ASSERT_EQ(r.status, 200) << r.text;
+  EXPECT_EQ(r.body["designed"]["unscored"], 3);
+  EXPECT_TRUE(r.body["designed"]["share"].is_null());
+  EXPECT_EQ(r.body["fitted_linear"]["unavailable"],
+            "no voted duel has the cost terms of both pushes");
+  EXPECT_EQ(r.body["learned"]["in_sample"]["agree"].get<int>() +
+                r.body["learned"]["in_sample"]["disagree"].get<int>(),
+            3);
+  // Without weights (the campaign has none): no designed block at all.
+  r = c.get(path(id, "/analysis"), srv.admin);
+  ASSERT_EQ(r.status, 200) << r.text;
+  EXPECT_TRUE(r.body["designed"].is_null());
+  EXPECT_TRUE(r.body["weights"].is_null());
+}
+
+TEST_F(Analysis, BadInputIs4xx) {
+  const auto id = voted_campaign(3, {}, {});
+  for (const char* q : {"weights=1,2", "weights=-1,1,1", "weights=nan,1,1", "weights=0,0,0",
+                        "weights=1e400,1,1", "weights=,1,1", "folds=1", "folds=x", "folds=51",
+                        "experts=abc", "experts=999", "experts=0", "experts="})
+    expect_error(c.get(path(id, std::string("/analysis?") + q), srv.admin), 400);
+  expect_error(c.get(path(999, "/analysis"), srv.admin), 404);
+  expect_error(c.get(path(id, "/analysis"), ""), 401);
+  const auto rex = make_expert("rex", "remote");
+  expect_error(c.get(path(id, "/analysis"), rex), 403);
+  for (const json& b : {json{{"budget", 1}}, json{{"seeds", 0}}, json{{"method", "nope"}},
+                        json{{"budget", "ten"}}, json{{"extra", 1}}, json{{"folds", 1}},
+                        json{{"weights", {{"a1", 1}}}}, json{{"experts", {"x"}}}})
+    expect_error(c.post(path(id, "/analysis:bo"), srv.admin, b), 400);
+  expect_error(c.post(path(999, "/analysis:bo"), srv.admin, json::object()), 404);
+}
+
+TEST_F(Analysis, BoOnTheLearnedCostRunsTheOptimumOnTheSimBackend) {
+  const auto id = voted_campaign(6, {}, {});
+  auto r = c.post(path(id, "/analysis:bo"), srv.admin, {{"budget", 10}, {"seeds", 2}});
+  ASSERT_EQ(r.status, 200) << r.text;
+  const json& bo = r.body["bo"];
+  EXPECT_EQ(bo["method"], "bo-ei");
+  ASSERT_EQ(bo["curve"].size(), 10u);
+  for (std::size_t k = 1; k < bo["curve"].size(); ++k)
+    EXPECT_LE(bo["curve"][k]["mean"].get<double>(), bo["curve"][k - 1]["mean"].get<double>());
+  // The optimum is no worse than the best either seed reached, and its push was run.
+  for (const auto& s : bo["seed_best"])
+    EXPECT_LE(bo["optimum"]["learned_cost"].get<double>(), s.get<double>());
+  EXPECT_EQ(bo["optimum"]["push"]["status"], "success");
+  EXPECT_EQ(bo["optimum"]["push"]["trajectory"].size(), 3u);
+  ASSERT_EQ(bo["campaign"].size(), r.body["experiments"].size());
+  // The campaign's own pushes remapped: the last best is the lowest learned cost of them all.
+  double lowest = 1e300;
+  for (const auto& e : r.body["experiments"])
+    lowest = std::min(lowest, e["learned_cost"].get<double>());
+  EXPECT_DOUBLE_EQ(bo["campaign"].back()["best"].get<double>(), lowest);
+}
+
+TEST_F(Analysis, SeveralExpertsAgreementAndEachAgainstTheOthers) {
+  const auto id = voted_campaign(3, {}, {3});
+  ASSERT_EQ(c.post(path(id, ":remote"), srv.admin, {{"open", true}, {"budget", 0}}).status, 200);
+  const auto rita = make_expert("rita", "remote");
+  std::vector<json> duels;
+  auto mine = c.get(path(id, "/analysis"), srv.admin).body["designed"]["by_iteration"];
+  for (int i = 0; i < 3; ++i) {
+    const auto d = next(id, rita)["duel"]["id"].get<std::int64_t>();
+    // Rita agrees with the admin on the first two duels and answers b on the third.
+    std::string o = "b";
+    for (const auto& row : mine)
+      if (row["duel_id"] == d && i < 2) o = row["choice"];
+    ASSERT_EQ(vote(d, rita, o, "r" + std::to_string(i)).status, 201);
+  }
+  srv.idle();
+  auto r = c.get(path(id, "/analysis"), srv.admin);
+  ASSERT_EQ(r.status, 200) << r.text;
+  const auto& e = r.body["experts"];
+  ASSERT_EQ(e["pairs"].size(), 1u);
+  EXPECT_EQ(e["pairs"][0]["common_duels"], 3);
+  EXPECT_EQ(e["pairs"][0]["agree"], 2);
+  ASSERT_EQ(e["against_others"].size(), 2u);
+  for (const auto& x : e["against_others"]) {
+    EXPECT_EQ(x["duels"], 3);
+    EXPECT_EQ(x["others_votes"], 3);
+    EXPECT_TRUE(x["unavailable"].is_null());
+  }
+  // The experts filter: every vote of both (6), not only the campaign's own (3).
+  const auto ids = std::to_string(e["against_others"][0]["expert_id"].get<std::int64_t>()) + "," +
+                   std::to_string(e["against_others"][1]["expert_id"].get<std::int64_t>());
+  auto both = c.get(path(id, "/analysis?experts=" + ids), srv.admin);
+  ASSERT_EQ(both.status, 200) << both.text;
+  EXPECT_EQ(both.body["duels"], 6);
+}
+
+}  // namespace
