@@ -12,6 +12,8 @@ const char* to_string(Verdict v) {
       return "agree";
     case Verdict::disagree:
       return "disagree";
+    case Verdict::even:
+      return "even";
     case Verdict::tie:
       return "tie";
     case Verdict::unscored:
@@ -28,6 +30,9 @@ void Tally::add(Verdict v) {
     case Verdict::disagree:
       ++disagree;
       break;
+    case Verdict::even:
+      ++even;
+      break;
     case Verdict::tie:
       ++tie;
       break;
@@ -37,15 +42,21 @@ void Tally::add(Verdict v) {
   }
 }
 
+void Tally::add(const Tally& t) {
+  agree += t.agree, disagree += t.disagree, even += t.even, tie += t.tie, unscored += t.unscored;
+}
+
 std::optional<double> Tally::share() const {
-  if (agree + disagree == 0) return std::nullopt;
-  return static_cast<double>(agree) / (agree + disagree);
+  const int strict = agree + disagree + even;
+  if (strict == 0) return std::nullopt;
+  return (agree + 0.5 * even) / strict;
 }
 
 Verdict verdict(engine::Outcome outcome, double cost_a, double cost_b) {
   if (outcome == engine::Outcome::tie) return Verdict::tie;
   if (!std::isfinite(cost_a) || !std::isfinite(cost_b)) return Verdict::unscored;
   const bool a_cheaper = cost_a < cost_b, b_cheaper = cost_b < cost_a;
+  if (!a_cheaper && !b_cheaper) return Verdict::even;
   if (outcome == engine::Outcome::a_better) return a_cheaper ? Verdict::agree : Verdict::disagree;
   return b_cheaper ? Verdict::agree : Verdict::disagree;
 }

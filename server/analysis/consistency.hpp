@@ -1,8 +1,8 @@
 #pragma once
 // Consistency of votes with a cost: in how many duels the expert chose the push of lower cost.
 // Ties are their own class (never dropped, never in the share); a duel where a cost is missing
-// (a failed push without terms) is "unscored"; equal costs with a strict vote count as a
-// disagreement (the cost did not predict the choice).
+// (a failed push without terms) is "unscored"; equal costs under a strict vote are "even" (the
+// cost makes no prediction) and count half in the share, as a coin flip would.
 #include <array>
 #include <optional>
 #include <string>
@@ -12,13 +12,14 @@
 
 namespace prefpush::analysis {
 
-enum class Verdict { agree, disagree, tie, unscored };
+enum class Verdict { agree, disagree, even, tie, unscored };
 const char* to_string(Verdict v);
 
 struct Tally {
-  int agree = 0, disagree = 0, tie = 0, unscored = 0;
+  int agree = 0, disagree = 0, even = 0, tie = 0, unscored = 0;
   void add(Verdict v);
-  // agree / (agree + disagree); nullopt when no strict vote was scored.
+  void add(const Tally& t);
+  // (agree + even / 2) / (agree + disagree + even); nullopt when no strict vote was scored.
   std::optional<double> share() const;
 };
 

@@ -85,9 +85,7 @@ LinearFit fit_linear_cost(const Dataset& d, const std::vector<const Vote*>& vote
         out.heldout.add(v->outcome == engine::Outcome::tie ? Verdict::tie : Verdict::unscored);
       continue;
     }
-    const Tally t = score(linear_costs(d, ff->weights), test);
-    out.heldout.agree += t.agree, out.heldout.disagree += t.disagree;
-    out.heldout.tie += t.tie, out.heldout.unscored += t.unscored;
+    out.heldout.add(score(linear_costs(d, ff->weights), test));
   }
   return out;
 }
@@ -117,9 +115,7 @@ LearnedFit fit_learned(const Dataset& d, const std::vector<const Vote*>& votes,
     for (const Vote* v : test)
       for (int k : {v->a, v->b})
         c[static_cast<std::size_t>(k)] = m.cost(d.pushes[static_cast<std::size_t>(k)].x);
-    const Tally t = score(c, test);
-    out.heldout.agree += t.agree, out.heldout.disagree += t.disagree;
-    out.heldout.tie += t.tie, out.heldout.unscored += t.unscored;
+    out.heldout.add(score(c, test));
   }
   return out;
 }

@@ -4,22 +4,33 @@
 
 namespace prefpush::analysis {
 
-engine::Outcome LexicographicExpert::rule(const hw::CostTerms& a, const hw::CostTerms& b) const {
-  using engine::Outcome;
-  auto lower = [](double x, double y) { return x < y ? Outcome::a_better : Outcome::b_better; };
-  const double r2 = goal_radius_cm * goal_radius_cm;
-  const bool ga = a.j2 <= r2, gb = b.j2 <= r2;
-  if (ga != gb) return ga ? Outcome::a_better : Outcome::b_better;
-  if (!ga) return a.j2 == b.j2 ? Outcome::tie : lower(a.j2, b.j2);
-  const bool sa = a.j3 <= smooth_j3, sb = b.j3 <= smooth_j3;
-  if (sa != sb) return sa ? Outcome::a_better : Outcome::b_better;
-  if (!sa) return lower(a.j3, b.j3);
-  if (std::abs(a.j1 - b.j1) <= time_tie_s) return Outcome::tie;
-  return lower(a.j1, b.j1);
+SeenPush seen(const hw::Episode& e) {
+  return SeenPush{e.cost, e.trajectory.empty() ? 0.0 : e.trajectory.back().theta};
 }
 
-engine::Outcome LexicographicExpert::prefer(const hw::CostTerms& a, const hw::CostTerms& b,
-                                            Rng& rng) const {
+engine::Outcome LexicographicExpert::rule(const SeenPush& a, const SeenPush& b) const {
+  using engine::Outcome;
+  auto lower = [](double x, double y) {
+    return x < y ? Outcome::a_better : y < x ? Outcome::b_better : Outcome::tie;
+  };
+  const double r2 = goal_radius_cm * goal_radius_cm;
+  auto reached = [&](const SeenPush& p) {
+    return p.terms.j2 <= r2 && std::abs(p.final_theta) <= heading_tol_rad;
+  };
+  auto miss = [&](const SeenPush& p) {
+    return std::sqrt(p.terms.j2) + half_side_cm * std::abs(p.final_theta);
+  };
+  const bool ga = reached(a), gb = reached(b);
+  if (ga != gb) return ga ? Outcome::a_better : Outcome::b_better;
+  if (!ga) return lower(miss(a), miss(b));
+  const bool sa = a.terms.j3 <= smooth_j3, sb = b.terms.j3 <= smooth_j3;
+  if (sa != sb) return sa ? Outcome::a_better : Outcome::b_better;
+  if (!sa) return lower(a.terms.j3, b.terms.j3);
+  if (std::abs(a.terms.j1 - b.terms.j1) <= time_tie_s) return Outcome::tie;
+  return lower(a.terms.j1, b.terms.j1);
+}
+
+engine::Outcome LexicographicExpert::prefer(const SeenPush& a, const SeenPush& b, Rng& rng) const {
   const engine::Outcome o = rule(a, b);
   // One draw per answer, flipped or not, so the stream does not depend on the outcome.
   const bool flipped = rng.uniform() < flip;

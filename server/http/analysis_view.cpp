@@ -33,11 +33,8 @@ json terms_json(const std::optional<hw::CostTerms>& t) {
 }
 
 json tally_json(const analysis::Tally& t) {
-  return {{"agree", t.agree},
-          {"disagree", t.disagree},
-          {"tie", t.tie},
-          {"unscored", t.unscored},
-          {"share", num(t.share())}};
+  return {{"agree", t.agree}, {"disagree", t.disagree}, {"even", t.even},
+          {"tie", t.tie},     {"unscored", t.unscored}, {"share", num(t.share())}};
 }
 
 const char* choice(engine::Outcome o) {

@@ -97,9 +97,22 @@ TEST(ProbitRegression, NoGridPointBeatsTheFit) {
 TEST(ProbitRegression, NegativeDirectionIsClampedAtZero) {
   // Votes that prefer the larger first feature: the best non-negative weight on it is 0.
   const Votes v = simulate({-1.0, 0.5, 0.0}, 0.0, {1, 1, 1}, 500, 5);
-  const ProbitFit f = fit_nonnegative_probit(v.D, v.y);
+  const ProbitFit f = fit_nonnegative_probit(v.D, v.y, 0.0);
   EXPECT_EQ(f.weights[0], 0.0);
-  EXPECT_GT(f.weights[1], 0.2);
+  EXPECT_GT(f.weights[1], 0.1);
+  // KKT at the bound: moving into w0 > 0 lowers the likelihood; the free coordinates are
+  // stationary (a step either way does not raise it).
+  const Eigen::VectorXd w = f.weights;
+  const double at = probit_objective(v.D, v.y, w, false, 0.0, nullptr);
+  Eigen::VectorXd step = w;
+  step[0] += 1e-3;
+  EXPECT_GT(probit_objective(v.D, v.y, step, false, 0.0, nullptr), at);
+  for (int j : {1, 2})
+    for (double h : {-1e-3, 1e-3}) {
+      step = w;
+      step[j] = std::max(0.0, step[j] + h);
+      EXPECT_GE(probit_objective(v.D, v.y, step, false, 0.0, nullptr), at - 1e-9);
+    }
 }
 
 TEST(ProbitRegression, SeparableAndAllTieVotesStayFinite) {

@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <limits>
 
 #include "analysis/campaign_analysis.hpp"
 #include "analysis/simulated_expert.hpp"
@@ -28,6 +29,7 @@ std::shared_ptr<Dataset> expert_campaign(const LexicographicExpert& expert, int 
   const hw::PusherParams params;
   d->space = backends::tau_space(params);
   Rng rng(seed);
+  std::vector<SeenPush> what;
   for (int i = 0; i < pushes; ++i) {
     Eigen::VectorXd x(4);
     for (int j = 0; j < 4; ++j) x[j] = rng.uniform(d->space.params[j].low, d->space.params[j].high);
@@ -35,6 +37,7 @@ std::shared_ptr<Dataset> expert_campaign(const LexicographicExpert& expert, int 
         hw::simulate_episode({x[0], x[1], x[2], x[3]}, params, derive_seed(seed, 100 + i));
     d->pushes.push_back(
         Push{i + 1, x, e.cost, hw::CostWeights{}.total(e.cost), hw::to_string(e.status)});
+    what.push_back(seen(e));
   }
   Rng votes(derive_seed(seed, 7));
   for (int k = 0; k < duels; ++k) {
@@ -44,7 +47,7 @@ std::shared_ptr<Dataset> expert_campaign(const LexicographicExpert& expert, int 
     v.a = static_cast<int>(votes.uniform() * pushes);
     do v.b = static_cast<int>(votes.uniform() * pushes);
     while (v.b == v.a);
-    v.outcome = expert.prefer(*d->pushes[v.a].terms, *d->pushes[v.b].terms, votes);
+    v.outcome = expert.prefer(what[v.a], what[v.b], votes);
     v.primary = true;
     d->votes.push_back(v);
   }
@@ -62,22 +65,27 @@ std::string pct(const std::optional<double>& s) {
 TEST(SimulatedExpert, LexicographicRule) {
   LexicographicExpert e;
   e.flip = 0;
-  const hw::CostTerms reach{9.0, 1.0, 5.0}, miss{3.0, 30.0, 0.1};
-  EXPECT_EQ(e.rule(reach, miss), Outcome::a_better);  // the goal first, whatever the time
+  const SeenPush reach{{19.0, 1.0, 50.0}, 0.1}, miss{{3.0, 30.0, 0.1}, 0.0};
+  EXPECT_EQ(e.rule(reach, miss), Outcome::a_better);  // the goal first, whatever the rest
   EXPECT_EQ(e.rule(miss, reach), Outcome::b_better);
-  const hw::CostTerms smooth_slow{12.0, 2.0, 1.0}, rough_fast{6.0, 0.5, 8.0};
+  const SeenPush askew{{3.0, 1.0, 0.1}, 0.5};  // at the goal, but turned: not reached
+  EXPECT_EQ(e.rule(reach, askew), Outcome::a_better);
+  EXPECT_EQ(e.rule(askew, miss), Outcome::a_better);  // misses by 1 + 2.25 cm against 5.5 cm
+  const SeenPush smooth_slow{{12.0, 2.0, 10.0}, 0.0}, rough_fast{{6.0, 0.5, 30.0}, 0.0};
   EXPECT_EQ(e.rule(smooth_slow, rough_fast), Outcome::a_better);  // then smoothness
-  const hw::CostTerms fast{6.0, 2.0, 1.0}, slow{8.0, 0.1, 0.5};
+  const SeenPush rougher{{6.0, 0.5, 40.0}, 0.0};
+  EXPECT_EQ(e.rule(rough_fast, rougher), Outcome::a_better);
+  const SeenPush fast{{6.0, 2.0, 19.0}, 0.0}, slow{{8.0, 0.1, 0.5}, 0.0};
   EXPECT_EQ(e.rule(fast, slow), Outcome::a_better);  // then time, not J2 nor J3
-  EXPECT_EQ(e.rule(fast, hw::CostTerms{6.1, 3.0, 1.9}), Outcome::tie);
+  const SeenPush close{{6.1, 3.0, 1.9}, 0.2};
+  EXPECT_EQ(e.rule(fast, close), Outcome::tie);
   // Flips: about the configured share of strict answers is reversed, ties never.
   e.flip = 0.25;
   Rng rng(3);
   int flipped = 0;
   for (int i = 0; i < 4000; ++i) flipped += e.prefer(fast, slow, rng) == Outcome::b_better;
   EXPECT_NEAR(flipped / 4000.0, 0.25, 0.03);
-  for (int i = 0; i < 100; ++i)
-    EXPECT_EQ(e.prefer(fast, hw::CostTerms{6.1, 3.0, 1.9}, rng), Outcome::tie);
+  for (int i = 0; i < 100; ++i) EXPECT_EQ(e.prefer(fast, close, rng), Outcome::tie);
 }
 
 TEST(Consistency, CountsMatchABruteForceRecount) {
@@ -88,7 +96,7 @@ TEST(Consistency, CountsMatchABruteForceRecount) {
   std::vector<const Vote*> votes;
   for (const auto& v : d->votes) votes.push_back(&v);
   const DesignedConsistency c = designed_consistency(*d, votes, w);
-  int agree = 0, disagree = 0, tie = 0, unscored = 0;
+  int agree = 0, disagree = 0, even = 0, tie = 0, unscored = 0;
   for (const auto& v : d->votes) {
     if (v.outcome == Outcome::tie) {
       ++tie;
@@ -100,24 +108,37 @@ TEST(Consistency, CountsMatchABruteForceRecount) {
       ++unscored;
       continue;
     }
+    if (w.total(*ta) == w.total(*tb)) {
+      ++even;
+      continue;
+    }
     const bool a_cheaper = w.total(*ta) < w.total(*tb);
     ((v.outcome == Outcome::a_better) == a_cheaper ? agree : disagree)++;
   }
   EXPECT_EQ(c.tally.agree, agree);
   EXPECT_EQ(c.tally.disagree, disagree);
+  EXPECT_EQ(c.tally.even, even);
   EXPECT_EQ(c.tally.tie, tie);
   EXPECT_EQ(c.tally.unscored, unscored);
   EXPECT_EQ(c.by_terms.size(), 7u);
   EXPECT_EQ(c.by_terms[6].tally.agree, agree);
   int binned = 0;
-  for (const auto& g : c.by_gap) binned += g.tally.agree + g.tally.disagree + g.tally.tie;
+  for (const auto& g : c.by_gap)
+    binned += g.tally.agree + g.tally.disagree + g.tally.even + g.tally.tie;
   EXPECT_EQ(binned, static_cast<int>(d->votes.size()) - unscored);
   EXPECT_EQ(c.by_rank.back().tally.agree, agree);
+  // A constant cost predicts nothing: every strict vote is even, the share that of a coin.
+  const Tally flat = score(std::vector<double>(d->pushes.size(), 1.0), votes);
+  EXPECT_EQ(flat.even, static_cast<int>(d->votes.size()) - tie);
+  EXPECT_DOUBLE_EQ(*flat.share(), 0.5);
 }
 
-TEST(SimulatedExpert, LearnedCostBeatsTheBestLinearCostOnHeldOutVotes) {
-  LexicographicExpert expert;  // flip 0.1
-  double learned_sum = 0, linear_sum = 0;
+namespace {
+struct Shares {
+  double learned = 0, linear = 0;
+};
+Shares heldout(const LexicographicExpert& expert, const char* label) {
+  Shares sum;
   const int campaigns = 3;
   for (int s = 0; s < campaigns; ++s) {
     auto d = expert_campaign(expert, 60, 90, 1000 + s);
@@ -126,17 +147,35 @@ TEST(SimulatedExpert, LearnedCostBeatsTheBestLinearCostOnHeldOutVotes) {
     req.folds = 5;
     const CampaignAnalysis a = analyse(s + 1, d, req, std::nullopt);
     std::printf(
-        "[item 8] campaign %d: %d duels (%d ties), designed (0.1,1,1) %s, fitted linear "
+        "[item 8] %s, campaign %d: %d duels (%d ties), designed (0.1,1,1) %s, fitted linear "
         "(%.3g, %.3g, %.3g) in-sample %s held-out %s, learned in-sample %s held-out %s\n",
-        s + 1, static_cast<int>(a.votes.size()), a.designed->tally.tie,
+        label, s + 1, static_cast<int>(a.votes.size()), a.designed->tally.tie,
         pct(a.designed->tally.share()).c_str(), a.linear.weights.a1, a.linear.weights.a2,
         a.linear.weights.a3, pct(a.linear.in_sample.share()).c_str(),
         pct(a.linear.heldout.share()).c_str(), pct(a.learned.in_sample.share()).c_str(),
         pct(a.learned.heldout.share()).c_str());
-    learned_sum += *a.learned.heldout.share();
-    linear_sum += *a.linear.heldout.share();
+    sum.learned += *a.learned.heldout.share() / campaigns;
+    sum.linear += *a.linear.heldout.share() / campaigns;
   }
-  std::printf("[item 8] mean held-out share over %d campaigns: learned %.3f, fitted linear %.3f\n",
-              campaigns, learned_sum / campaigns, linear_sum / campaigns);
-  EXPECT_GT(learned_sum / campaigns, linear_sum / campaigns);
+  std::printf(
+      "[item 8] %s: mean held-out share over %d campaigns: learned %.3f, fitted linear %.3f\n",
+      label, campaigns, sum.learned, sum.linear);
+  return sum;
+}
+}  // namespace
+
+TEST(SimulatedExpert, LearnedCostBeatsTheBestLinearCostOnHeldOutVotes) {
+  const Shares s = heldout(LexicographicExpert{}, "goal reached square");  // flip 0.1
+  EXPECT_GT(s.learned, s.linear);
+}
+
+TEST(SimulatedExpert, OnTheTermsAloneTheLinearCostIsHardToBeat) {
+  // The same rule without the heading (it looks at J1, J2, J3 only): reported, not asserted
+  // either way; the fitted linear cost sees the very terms the rule orders.
+  LexicographicExpert terms_only;
+  terms_only.heading_tol_rad = std::numeric_limits<double>::infinity();
+  terms_only.half_side_cm = 0;
+  const Shares s = heldout(terms_only, "terms only");
+  EXPECT_GT(s.linear, 0.5);
+  EXPECT_GT(s.learned, 0.5);
 }

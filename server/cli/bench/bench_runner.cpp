@@ -30,7 +30,7 @@ struct Problem {
   std::function<double(const Eigen::VectorXd& x, std::uint64_t noise_seed)> cost;
   std::function<double(const Eigen::VectorXd& x)> noise_free_cost;
   // The cost terms of a push, for oracles that look at them (pusher problems only).
-  std::function<hw::CostTerms(const Eigen::VectorXd& x, std::uint64_t noise_seed)> terms;
+  std::function<analysis::SeenPush(const Eigen::VectorXd& x, std::uint64_t noise_seed)> seen;
 };
 
 constexpr const char* kLearnedPrefix = "learned:";
@@ -67,7 +67,7 @@ Problem make_problem(const std::string& name) {
     };
     auto terms = [params](const Eigen::VectorXd& x, std::uint64_t seed) {
       const hw::Tau tau{x[0], x[1], x[2], x[3]};
-      return hw::simulate_episode(tau, params, seed).cost;
+      return analysis::seen(hw::simulate_episode(tau, params, seed));
     };
     return {s, std::numeric_limits<double>::quiet_NaN(),
             [run](const Eigen::VectorXd& x, std::uint64_t seed) { return run(x, seed, true); },
@@ -82,7 +82,7 @@ Problem make_problem(const std::string& name) {
 struct Experiment {
   Eigen::VectorXd x;
   double cost;
-  hw::CostTerms terms;  // for the lexicographic oracle
+  analysis::SeenPush seen;  // for the lexicographic oracle
 };
 
 RunResult run_one(const BenchConfig& cfg, const Problem& problem, const std::string& method,
@@ -105,7 +105,7 @@ RunResult run_one(const BenchConfig& cfg, const Problem& problem, const std::str
     const std::uint64_t noise_seed = derive_seed(seed ^ 0x5eedULL, experiments.size());
     const double c = problem.cost(x, noise_seed);
     // The same push (same noise seed) gives the terms the lexicographic expert looks at.
-    const hw::CostTerms t = lexicographic ? problem.terms(x, noise_seed) : hw::CostTerms{};
+    const analysis::SeenPush t = lexicographic ? problem.seen(x, noise_seed) : analysis::SeenPush{};
     experiments.push_back({x, c, t});
     r.best_cost_by_experiment.push_back(
         r.best_cost_by_experiment.empty() ? c : std::min(r.best_cost_by_experiment.back(), c));
@@ -132,7 +132,7 @@ RunResult run_one(const BenchConfig& cfg, const Problem& problem, const std::str
     else if (ca == cb)
       a_wins = oracle.uniform() < 0.5;
     if (lexicographic)
-      opt.tell(d.a, d.b, expert.prefer(ea.terms, eb.terms, oracle));
+      opt.tell(d.a, d.b, expert.prefer(ea.seen, eb.seen, oracle));
     else
       opt.tell(d.a, d.b, a_wins ? engine::Outcome::a_better : engine::Outcome::b_better);
     const int iteration = k - cfg.init + 1;  // 0 = end of the initial duels
