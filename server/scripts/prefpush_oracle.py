@@ -82,26 +82,41 @@ def load_module(spec):
     return getattr(mod, func or "cost")
 
 
-def lexicographic(ta, tb, a, rng):
-    """The simulated expert of server/analysis/simulated_expert.hpp: goal, smoothness, time."""
+def lexicographic(ea, eb, a, rng):
+    """The simulated expert of server/analysis/simulated_expert.hpp: the goal reached square
+    (position and final heading), then smoothness beyond --smooth-j3, then time."""
+    ta, tb = ea.get("cost_terms"), eb.get("cost_terms")
     if ta is None or tb is None:
         return "tie"  # a failed push without terms: no basis for a choice
-    r2 = a.goal_radius ** 2
-    ga, gb = ta["j2"] <= r2, tb["j2"] <= r2
+
+    def theta(e):
+        t = e.get("trajectory") or []
+        return t[-1]["theta"] if t else 0.0
+
+    def reached(t, e):
+        return t["j2"] <= a.goal_radius ** 2 and abs(theta(e)) <= a.heading_tol
+
+    def miss(t, e):
+        return math.sqrt(t["j2"]) + a.half_side * abs(theta(e))
+
+    def lower(x, y):
+        return "a" if x < y else ("b" if y < x else "tie")
+
+    ga, gb = reached(ta, ea), reached(tb, eb)
     if ga != gb:
         o = "a" if ga else "b"
     elif not ga:
-        o = "tie" if ta["j2"] == tb["j2"] else ("a" if ta["j2"] < tb["j2"] else "b")
+        o = lower(miss(ta, ea), miss(tb, eb))
     else:
         sa, sb = ta["j3"] <= a.smooth_j3, tb["j3"] <= a.smooth_j3
         if sa != sb:
             o = "a" if sa else "b"
         elif not sa:
-            o = "a" if ta["j3"] < tb["j3"] else "b"
+            o = lower(ta["j3"], tb["j3"])
         elif abs(ta["j1"] - tb["j1"]) <= a.time_tie:
             o = "tie"
         else:
-            o = "a" if ta["j1"] < tb["j1"] else "b"
+            o = lower(ta["j1"], tb["j1"])
     flipped = rng.random() < a.flip
     if flipped and o != "tie":
         o = "b" if o == "a" else "a"
@@ -128,11 +143,13 @@ def main(argv=None):
     ap.add_argument("--tie-tol", type=float, default=0.0, help="|cost_a - cost_b| <= tol votes tie")
     ap.add_argument("--expert", choices=["cost", "lexicographic"], default="cost",
                     help="lexicographic (--function sim): a simulated expert that is no linear cost: "
-                         "goal first, then smoothness beyond --smooth-j3, then time (C++ twin: "
+                         "goal reached square, then smoothness beyond --smooth-j3, then time (C++ twin: "
                          "server/analysis/simulated_expert.hpp)")
     ap.add_argument("--flip", type=float, default=0.1, help="lexicographic: probability of reversing an answer")
     ap.add_argument("--goal-radius", type=float, default=2.0, help="lexicographic: cm, J2 <= r^2 reaches the goal")
-    ap.add_argument("--smooth-j3", type=float, default=2.0, help="lexicographic: J3 above this is aggressive")
+    ap.add_argument("--heading-tol", type=float, default=0.3, help="lexicographic: rad, |final heading| <= this is square")
+    ap.add_argument("--half-side", type=float, default=4.5, help="lexicographic: cm, block half side (miss distance)")
+    ap.add_argument("--smooth-j3", type=float, default=20.0, help="lexicographic: J3 above this is aggressive")
     ap.add_argument("--time-tie", type=float, default=0.3, help="lexicographic: |J1a - J1b| <= this votes tie")
     ap.add_argument("--cafile", help="CA bundle for an https URL")
     ap.add_argument("--insecure-tls", action="store_true", help="do not verify the server certificate")
@@ -199,7 +216,8 @@ def main(argv=None):
     votes = 0
     best = math.inf
     while True:
-        st, r = api.call("POST", f"/api/v1/campaigns/{cid}/duels:next?wait=30&trajectories=false")
+        traj = "" if a.expert == "lexicographic" else "&trajectories=false"  # it looks at the heading
+        st, r = api.call("POST", f"/api/v1/campaigns/{cid}/duels:next?wait=30{traj}")
         if st not in (200, 202):
             print(f"oracle: duels:next: {st} {r}", file=sys.stderr)
             return 1
@@ -211,7 +229,7 @@ def main(argv=None):
         ca, cb = cost_of(d["a"]), cost_of(d["b"])
         best = min(best, ca, cb)
         if a.expert == "lexicographic":
-            outcome = lexicographic(d["a"]["cost_terms"], d["b"]["cost_terms"], a, flips)
+            outcome = lexicographic(d["a"], d["b"], a, flips)
         else:
             outcome = "tie" if abs(ca - cb) <= a.tie_tol else ("a" if ca < cb else "b")
         st, v = api.call("POST", f"/api/v1/duels/{d['id']}/vote", {"outcome": outcome, "vote_id": str(uuid.uuid4())})

@@ -23,7 +23,11 @@ TEST(HelpCli, EveryCommandHasHelpListingItsFlags) {
        {"--tau", "--seed", "--noiseless", "--mu-p", "--weights", "--exact-pd", "--allow-outside"}},
       {"bench",
        {"--problem", "--methods", "--seeds", "--init", "--iters", "--json", "--jobs",
-        "--oracle-noise", "--options"}},
+        "--oracle-noise", "--options", "--oracle", "--oracle-flip"}},
+      {"analyse",
+       {"--db", "--campaign", "--weights", "--folds", "--experts", "--json", "--bo-budget",
+        "--bo-seeds", "--bo-method"}},
+      {"learn-cost", {"--db", "--campaign", "--experts", "--out"}},
   };
   for (const auto& [command, flags] : commands) {
     for (const std::string help : {"--help", "-h"}) {
@@ -37,7 +41,7 @@ TEST(HelpCli, EveryCommandHasHelpListingItsFlags) {
   }
   const Result top = cli_test::run_prefpush("--help", {});
   EXPECT_EQ(top.code, 0);
-  for (const char* c : {"serve", "simulate", "bench"})
+  for (const char* c : {"serve", "simulate", "bench", "analyse", "learn-cost"})
     EXPECT_NE(top.out.find(c), std::string::npos) << top.out;
 }
 
