@@ -25,3 +25,5 @@ prefpush_test(test_server_services LABEL unit SOURCES test_services.cpp LIBS pre
 prefpush_test(test_server_analysis_api LABEL unit SOURCES test_analysis_api.cpp LIBS prefpush_server)
 # Issue 12, item 8: the lexicographic simulated expert; learned against fitted linear cost.
 prefpush_test(test_server_analysis LABEL unit SOURCES test_analysis_expert.cpp LIBS prefpush_server)
+prefpush_test(test_server_analysis_heldout LABEL slow SOURCES test_analysis_heldout.cpp
+              LIBS prefpush_server)

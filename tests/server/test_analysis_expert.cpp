@@ -1,66 +1,10 @@
-// Issue 12, item 8: on a simulated expert whose preferences are not a linear cost (lexicographic:
-// goal, then smoothness beyond a threshold, then time; 10 % of answers flipped), the learned
-// cost predicts held-out votes better than the best non-negative linear cost of the terms, as the
-// reference paper found with a human. Also the pure consistency counts against a brute-force
-// recount, and the expert's rule itself. The figures are printed (lines starting "[item 8]").
-#include <gtest/gtest.h>
-
-#include <cmath>
-#include <cstdio>
-#include <limits>
-
-#include "analysis/campaign_analysis.hpp"
-#include "analysis/simulated_expert.hpp"
-#include "backends/sim_backend_entry.hpp"
-#include "pusher/params.hpp"
-#include "pusher/simulate.hpp"
-#include "rng.hpp"
+// Issue 12, item 8 (unit part): the lexicographic simulated expert's rule and flips, and the
+// consistency counts against a brute-force recount (ties, even and unscored duels apart).
+#include "analysis_expert_support.hpp"
 
 using namespace prefpush;
 using namespace prefpush::analysis;
-using engine::Outcome;
-
-namespace {
-
-// `pushes` simulated pushes at uniform tau, `duels` random pairs voted by the expert.
-std::shared_ptr<Dataset> expert_campaign(const LexicographicExpert& expert, int pushes, int duels,
-                                         std::uint64_t seed) {
-  auto d = std::make_shared<Dataset>();
-  const hw::PusherParams params;
-  d->space = backends::tau_space(params);
-  Rng rng(seed);
-  std::vector<SeenPush> what;
-  for (int i = 0; i < pushes; ++i) {
-    Eigen::VectorXd x(4);
-    for (int j = 0; j < 4; ++j) x[j] = rng.uniform(d->space.params[j].low, d->space.params[j].high);
-    const hw::Episode e =
-        hw::simulate_episode({x[0], x[1], x[2], x[3]}, params, derive_seed(seed, 100 + i));
-    d->pushes.push_back(
-        Push{i + 1, x, e.cost, hw::CostWeights{}.total(e.cost), hw::to_string(e.status)});
-    what.push_back(seen(e));
-  }
-  Rng votes(derive_seed(seed, 7));
-  for (int k = 0; k < duels; ++k) {
-    Vote v;
-    v.duel_id = k + 1;
-    v.expert_id = 1;
-    v.a = static_cast<int>(votes.uniform() * pushes);
-    do v.b = static_cast<int>(votes.uniform() * pushes);
-    while (v.b == v.a);
-    v.outcome = expert.prefer(what[v.a], what[v.b], votes);
-    v.primary = true;
-    d->votes.push_back(v);
-  }
-  return d;
-}
-
-std::string pct(const std::optional<double>& s) {
-  char b[16];
-  std::snprintf(b, sizeof b, "%.3f", s.value_or(NAN));
-  return b;
-}
-
-}  // namespace
+using namespace prefpush::analysis::test;
 
 TEST(SimulatedExpert, LexicographicRule) {
   LexicographicExpert e;
@@ -131,51 +75,4 @@ TEST(Consistency, CountsMatchABruteForceRecount) {
   const Tally flat = score(std::vector<double>(d->pushes.size(), 1.0), votes);
   EXPECT_EQ(flat.even, static_cast<int>(d->votes.size()) - tie);
   EXPECT_DOUBLE_EQ(*flat.share(), 0.5);
-}
-
-namespace {
-struct Shares {
-  double learned = 0, linear = 0;
-};
-Shares heldout(const LexicographicExpert& expert, const char* label) {
-  Shares sum;
-  const int campaigns = 3;
-  for (int s = 0; s < campaigns; ++s) {
-    auto d = expert_campaign(expert, 60, 90, 1000 + s);
-    AnalysisRequest req;
-    req.weights = hw::CostWeights{0.1, 1.0, 1.0};
-    req.folds = 5;
-    const CampaignAnalysis a = analyse(s + 1, d, req, std::nullopt);
-    std::printf(
-        "[item 8] %s, campaign %d: %d duels (%d ties), designed (0.1,1,1) %s, fitted linear "
-        "(%.3g, %.3g, %.3g) in-sample %s held-out %s, learned in-sample %s held-out %s\n",
-        label, s + 1, static_cast<int>(a.votes.size()), a.designed->tally.tie,
-        pct(a.designed->tally.share()).c_str(), a.linear.weights.a1, a.linear.weights.a2,
-        a.linear.weights.a3, pct(a.linear.in_sample.share()).c_str(),
-        pct(a.linear.heldout.share()).c_str(), pct(a.learned.in_sample.share()).c_str(),
-        pct(a.learned.heldout.share()).c_str());
-    sum.learned += *a.learned.heldout.share() / campaigns;
-    sum.linear += *a.linear.heldout.share() / campaigns;
-  }
-  std::printf(
-      "[item 8] %s: mean held-out share over %d campaigns: learned %.3f, fitted linear %.3f\n",
-      label, campaigns, sum.learned, sum.linear);
-  return sum;
-}
-}  // namespace
-
-TEST(SimulatedExpert, LearnedCostBeatsTheBestLinearCostOnHeldOutVotes) {
-  const Shares s = heldout(LexicographicExpert{}, "goal reached square");  // flip 0.1
-  EXPECT_GT(s.learned, s.linear);
-}
-
-TEST(SimulatedExpert, OnTheTermsAloneTheLinearCostIsHardToBeat) {
-  // The same rule without the heading (it looks at J1, J2, J3 only): reported, not asserted
-  // either way; the fitted linear cost sees the very terms the rule orders.
-  LexicographicExpert terms_only;
-  terms_only.heading_tol_rad = std::numeric_limits<double>::infinity();
-  terms_only.half_side_cm = 0;
-  const Shares s = heldout(terms_only, "terms only");
-  EXPECT_GT(s.linear, 0.5);
-  EXPECT_GT(s.learned, 0.5);
 }
