@@ -39,9 +39,8 @@ Votes simulate(const Eigen::Vector3d& w, double delta, const Eigen::Vector3d& sc
 TEST(ProbitRegression, GradientMatchesFiniteDifferences) {
   const Votes v = simulate({0.7, 0.2, 1.5}, 0.4, {1, 3, 0.5}, 60, 1);
   for (bool fit_delta : {false, true}) {
-    Eigen::VectorXd theta(fit_delta ? 4 : 3);
-    theta << 0.3, 0.1, 0.9;
-    if (fit_delta) theta[3] = 0.6;
+    Eigen::VectorXd theta = Eigen::VectorXd::Constant(fit_delta ? 4 : 3, 0.6);
+    theta.head(3) << 0.3, 0.1, 0.9;
     Eigen::VectorXd g;
     probit_objective(v.D, v.y, theta, fit_delta, 0.01, &g);
     for (Eigen::Index i = 0; i < theta.size(); ++i) {
