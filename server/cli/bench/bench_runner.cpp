@@ -3,12 +3,11 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <fstream>
 #include <limits>
 #include <mutex>
 #include <stdexcept>
 #include <thread>
-
-#include <fstream>
 
 #include "analysis/simulated_expert.hpp"
 #include "backends/sim_backend_entry.hpp"
@@ -29,7 +28,8 @@ struct Problem {
   double minimum;  // NaN when unknown
   std::function<double(const Eigen::VectorXd& x, std::uint64_t noise_seed)> cost;
   std::function<double(const Eigen::VectorXd& x)> noise_free_cost;
-  // The cost terms of a push, for oracles that look at them (pusher problems only).
+  // What an expert sees of a push (terms, final heading), for the lexicographic oracle (pusher
+  // problems only; the same noise seed gives the same push as `cost`).
   std::function<analysis::SeenPush(const Eigen::VectorXd& x, std::uint64_t noise_seed)> seen;
 };
 
@@ -65,13 +65,13 @@ Problem make_problem(const std::string& name) {
       const hw::Tau tau{x[0], x[1], x[2], x[3]};
       return w.total(hw::simulate_episode(tau, p, seed).cost);
     };
-    auto terms = [params](const Eigen::VectorXd& x, std::uint64_t seed) {
+    auto seen_push = [params](const Eigen::VectorXd& x, std::uint64_t seed) {
       const hw::Tau tau{x[0], x[1], x[2], x[3]};
       return analysis::seen(hw::simulate_episode(tau, params, seed));
     };
     return {s, std::numeric_limits<double>::quiet_NaN(),
             [run](const Eigen::VectorXd& x, std::uint64_t seed) { return run(x, seed, true); },
-            [run](const Eigen::VectorXd& x) { return run(x, 0, false); }, terms};
+            [run](const Eigen::VectorXd& x) { return run(x, 0, false); }, seen_push};
   }
   const engine::TestFunction& f = engine::test_function(name);
   auto fn = f.f;
