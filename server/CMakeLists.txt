@@ -1,3 +1,18 @@
+# HTML reports (bench, analysis): self-contained pages with inline SVG charts, drawn from JSON.
+add_library(prefpush_report STATIC
+  report/text.cpp
+  report/scale.cpp
+  report/chart_frame.cpp
+  report/xy_chart.cpp
+  report/bar_chart.cpp
+  report/html_page.cpp
+  report/bench_report.cpp
+  report/analysis_charts.cpp
+  report/analysis_report.cpp
+)
+target_include_directories(prefpush_report PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(prefpush_report PUBLIC nlohmann_json::nlohmann_json PRIVATE prefpush_warnings)
+
 # Command-line front end: one file per subcommand.
 add_library(prefpush_cli STATIC
   cli/simulate_command.cpp
@@ -7,7 +22,7 @@ add_library(prefpush_cli STATIC
 )
 target_include_directories(prefpush_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(prefpush_cli PUBLIC prefpush_engine prefpush_engine_json prefpush_hw
-                                   nlohmann_json::nlohmann_json Threads::Threads
+                                   prefpush_report nlohmann_json::nlohmann_json Threads::Threads
                                    PRIVATE prefpush_warnings)
 
 add_executable(prefpush cli/main.cpp)

@@ -14,6 +14,8 @@ endfunction()
 add_subdirectory(engine)
 add_subdirectory(hw)
 add_subdirectory(server)
+find_package(pugixml REQUIRED)  # the report tests read the charts' SVG back
+add_subdirectory(report)
 add_subdirectory(cli)
 if(PREFPUSH_BENCHMARKS)
   add_subdirectory(bench)

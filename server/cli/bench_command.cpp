@@ -2,6 +2,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <limits>
@@ -12,6 +13,7 @@
 #include "cli/bench/bench_runner.hpp"
 #include "cli/commands.hpp"
 #include "cli/numbers.hpp"
+#include "report/bench_report.hpp"
 #include "serialise/optimizer_json.hpp"
 
 namespace prefpush::cli {
@@ -25,10 +27,19 @@ std::vector<std::string> split(const std::string& s) {
   return out;
 }
 
+// Can FILE be written? Checked without truncating it, and leaving no file behind.
+bool writable(const std::string& file) {
+  std::error_code ec;
+  const bool existed = std::filesystem::exists(file, ec);
+  const bool ok = static_cast<bool>(std::ofstream(file, std::ios::app));
+  if (ok && !existed) std::filesystem::remove(file, ec);
+  return ok;
+}
+
 // The command line as given; converted after the parse by the parsers of cli/numbers.hpp.
 struct BenchOptions {
   std::string problem, methods, seeds = "0", init = "-1", iters = "-1", jobs = "1";
-  std::string oracle_noise = "0", options, json_file;
+  std::string oracle_noise = "0", options, json_file, report_file;
 };
 
 nlohmann::json to_json(const bench::BenchResult& r) {
@@ -150,6 +161,9 @@ Run add_bench(CLI::App& parent) {
   app->add_option("--iters", opt->iters, "T duels chosen by the method")->type_name("T");
   app->add_option("--json", opt->json_file, "write the JSON result to FILE instead of stdout")
       ->type_name("FILE");
+  app->add_option("--report", opt->report_file,
+                  "also write an HTML report (best so far by duel and by push, mean +- s.e.)")
+      ->type_name("FILE.html");
   app->add_option("--jobs", opt->jobs,
                   "run (method, seed) pairs on N threads; results do not depend on N")
       ->type_name("N");
@@ -185,12 +199,23 @@ int run_bench(const BenchOptions& opt, const CLI::App& app) {
       cfg.options = engine::options_from_json(j, bench::contract_options());
     }
     cfg.check();
+    const std::pair<std::string, const std::string*> outputs[] = {{"--json", &json_file},
+                                                                  {"--report", &opt.report_file}};
+    if (!opt.report_file.empty() && opt.report_file == json_file)
+      throw std::invalid_argument("--report and --json name the same file");
+    // Before the run, not after minutes of it: the output files must be writable.
+    for (const auto& [flag, file] : outputs) {
+      if (app.count(flag) && file->empty()) throw std::invalid_argument(flag + ": empty file name");
+      if (!file->empty() && !writable(*file))
+        throw std::invalid_argument(flag + ": cannot write " + *file);
+    }
   } catch (const std::invalid_argument& e) {
     return usage_error("bench", e.what());
   }
   const bench::BenchResult result =
       bench::run_bench(cfg, [](const std::string& s) { std::cerr << s << "\n"; });
-  const std::string text = to_json(result).dump(1);
+  const nlohmann::json json = to_json(result);
+  const std::string text = json.dump(1);
   if (json_file.empty()) {
     std::cout << text << "\n";
   } else {
@@ -198,6 +223,14 @@ int run_bench(const BenchOptions& opt, const CLI::App& app) {
     out << text << "\n";
     if (!out) {
       std::cerr << "prefpush bench: cannot write " << json_file << "\n";
+      return 1;
+    }
+  }
+  if (!opt.report_file.empty()) {
+    std::ofstream out(opt.report_file);
+    out << report::bench_report_html(json);
+    if (!out) {
+      std::cerr << "prefpush bench: cannot write " << opt.report_file << "\n";
       return 1;
     }
   }

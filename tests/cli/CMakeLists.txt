@@ -11,3 +11,9 @@ prefpush_test(test_regret_against_random LABEL slow SOURCES test_regret_against_
 prefpush_test(test_cli_help LABEL unit SOURCES test_help_cli.cpp)
 target_compile_definitions(test_cli_help PRIVATE PREFPUSH_BINARY="$<TARGET_FILE:prefpush>")
 add_dependencies(test_cli_help prefpush)
+# The HTML reports read back: the charts' pixels against the JSON they were drawn from.
+prefpush_test(test_cli_report LABEL unit SOURCES test_report_cli.cpp
+  LIBS nlohmann_json::nlohmann_json pugixml::pugixml)
+target_include_directories(test_cli_report PRIVATE ${PROJECT_SOURCE_DIR}/tests/report)
+target_compile_definitions(test_cli_report PRIVATE PREFPUSH_BINARY="$<TARGET_FILE:prefpush>")
+add_dependencies(test_cli_report prefpush)
