@@ -22,7 +22,7 @@ TEST(HelpCli, EveryCommandHasHelpListingItsFlags) {
       {"simulate",
        {"--tau", "--seed", "--noiseless", "--mu-p", "--weights", "--exact-pd", "--allow-outside"}},
       {"bench",
-       {"--problem", "--methods", "--seeds", "--init", "--iters", "--json", "--jobs",
+       {"--problem", "--methods", "--seeds", "--init", "--iters", "--json", "--report", "--jobs",
         "--oracle-noise", "--options"}},
   };
   for (const auto& [command, flags] : commands) {

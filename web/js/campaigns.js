@@ -44,6 +44,7 @@ export async function mount(root, _params, session) {
       const actions = [
         h('a.btn.small.primary', { href: `#/duel/${c.id}`, onclick: () => currentCampaign.set(c.id) }, 'Vote'),
         h('a.btn.small', { href: `#/model/${c.id}`, onclick: () => currentCampaign.set(c.id) }, 'Model'),
+        h('a.btn.small', { href: `#/analysis/${c.id}`, onclick: () => currentCampaign.set(c.id), dataset: { act: 'analysis' } }, 'Analysis'),
       ];
       if (canCreate) {
         if (c.status === 'active') actions.push(h('button.btn.small', { onclick: () => act(c, 'pause'), dataset: { act: 'pause' } }, 'Pause'));

@@ -6,6 +6,7 @@ import { h, clear } from './dom.js';
 const views = {
   duel: () => import('./duel.js'),
   model: () => import('./model.js'),
+  analysis: () => import('./analysis.js'),
   campaigns: () => import('./campaigns.js'),
   experts: () => import('./experts.js'),
 };

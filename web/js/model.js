@@ -26,7 +26,7 @@ export async function mount(root, params) {
     return c;
   };
 
-  const head = h('div.card-head', h('h1#model-title', `Campaign #${cid}`), h('span.muted#model-summary'));
+  const head = h('div.card-head', h('h1#model-title', `Campaign #${cid}`), h('span.muted#model-summary'), h('a.btn.small#analysis-link', { href: `#/analysis/${cid}` }, 'Analysis →'));
   const recBox = h('div#rec-box');
   const slicesBox = h('div.slices#slices');
   const pairA = h('select#pair-a', { 'aria-label': 'first parameter' });

@@ -1,0 +1,174 @@
+// The analysis view against the real server: a sim campaign voted through the API by a scripted
+// oracle that disagrees with the designed cost now and then (and ties once), then the page is
+// opened and checked for what a person sees: every chart has as many points as the API gives,
+// the disagreements are marked at their iterations, the pushes are sorted by learned cost with
+// each term's share, new weights recompute, and BO on the learned cost runs with progress shown.
+import { test, before, after } from 'node:test';
+import assert from 'node:assert/strict';
+import { startServer, launch, openPage, api, simCampaign, PHONE, hasRoute } from './harness.mjs';
+
+let server;
+let browser;
+let cid;
+const DUELS = 9;
+
+// Votes by the designed cost a·J with a = (0.1, 1, 1), except: iterations 3 and 7 go to the
+// worse push, iteration 5 is a tie.
+async function voteCampaign() {
+  const c = await simCampaign(server, server.admin, { name: 'analysis', method: 'random', init_duels: 2, budget: DUELS, seed: 5, cost_weights: { a1: 0.1, a2: 1, a3: 1 } });
+  for (let i = 1; i <= DUELS; i++) {
+    const n = await api(server, server.admin, 'POST', `/campaigns/${c.id}/duels:next?wait=60&trajectories=false`);
+    assert.equal(n.status, 200, JSON.stringify(n.body));
+    const d = n.body.duel;
+    const better = d.a.cost <= d.b.cost ? 'a' : 'b';
+    const outcome = i === 5 ? 'tie' : i === 3 || i === 7 ? (better === 'a' ? 'b' : 'a') : better;
+    const v = await api(server, server.admin, 'POST', `/duels/${d.id}/vote`, { outcome, vote_id: `an-${d.id}` });
+    assert.ok(v.status === 200 || v.status === 201, JSON.stringify(v.body));
+  }
+  return c.id;
+}
+
+before(async () => {
+  server = await startServer();
+  browser = await launch();
+  cid = await voteCampaign();
+});
+after(async () => {
+  await browser?.close();
+  await server?.stop();
+});
+
+// What the page's charts hold: series name -> data, per chart element.
+const chartData = (page, sel) =>
+  page.evaluate(async (s) => {
+    const el = document.querySelector(s);
+    const ec = await import('/node_modules/echarts/dist/echarts.esm.min.js');
+    const c = ec.getInstanceByDom(el);
+    const o = c.getOption();
+    return o.series.map((x) => ({ name: x.name, data: x.data, marks: x.markArea ? x.markArea.data.map((d) => (d[0].xAxis + d[1].xAxis) / 2) : [] }));
+  }, sel);
+
+test('the analysis page shows what the API computes', async () => {
+  assert.ok(await hasRoute(server, 'GET', `/campaigns/${cid}/analysis`), 'GET /campaigns/{id}/analysis is not on this server');
+  const r = await api(server, server.admin, 'GET', `/campaigns/${cid}/analysis`);
+  assert.equal(r.status, 200, JSON.stringify(r.body));
+  const an = r.body;
+  assert.equal(an.duels, DUELS);
+  const dis = an.designed.by_iteration.filter((x) => x.outcome === 'disagree').map((x) => x.iteration);
+  assert.ok(dis.length >= 2, 'the oracle disagreed twice: ' + JSON.stringify(an.designed.by_iteration));
+  assert.equal(an.designed.tie, 1);
+
+  const u = await openPage(browser, server, { token: server.admin });
+  const p = u.page;
+  // From the campaign page (the model view) by its link.
+  await p.goto(`${server.url}/#/model/${cid}`);
+  await p.click('#analysis-link');
+  await p.waitForSelector('#an-exp-table');
+  await p.waitForFunction(() => document.querySelector('#view').dataset.analysisDuels);
+  assert.match(await p.textContent('#an-overall'), new RegExp(`${an.designed.agree} agree, ${an.designed.disagree} disagree, 1 ties`));
+
+  // Agreement per iteration: one mark per vote, the disagreements as crosses and shaded bands.
+  const agree = await chartData(p, '#an-agreement');
+  const byName = Object.fromEntries(agree.map((s) => [s.name, s]));
+  assert.equal(byName.agree.data.length, an.designed.agree);
+  assert.equal(byName.tie.data.length, an.designed.tie);
+  assert.deepEqual(byName.disagree.data.map((d) => d[0]), dis);
+  assert.deepEqual(byName.disagree.marks, dis);
+  assert.ok(byName.disagree.data.every((d) => d[1] === 0));
+  assert.equal(byName['share so far'].data.length, an.designed.by_iteration.length);
+
+  // Cost terms: per term, the chosen push of every voted duel, disagreements shaded.
+  for (const t of ['j1', 'j2', 'j3']) {
+    const s = Object.fromEntries((await chartData(p, `#an-term-${t}`)).map((x) => [x.name, x]));
+    const voted = an.designed.by_iteration.filter((x) => x.choice !== 'tie');
+    if (an.designed.by_iteration.every((x) => x.a && (x.a.terms || x.a.experiment_id))) {
+      assert.equal(s['chosen push'].data.length, voted.length, t);
+      assert.equal(s['other push'].data.length, voted.length + 2 * an.designed.tie, t);
+    }
+    assert.deepEqual(s['chosen push'].marks, dis, t);
+  }
+
+  // Learned against designed: one point per push, at its costs.
+  const sc = Object.fromEntries((await chartData(p, '#an-scatter')).map((x) => [x.name, x]));
+  assert.equal(sc.push.data.length, an.experiments.length);
+  for (const [k, e] of an.experiments.entries()) assert.deepEqual(sc.push.data[k].slice(0, 2), [e.designed_cost, e.learned_cost]);
+  const ringed = new Set(an.designed.disagreements.flatMap((d) => [d.a.experiment_id, d.b.experiment_id]));
+  assert.equal(sc['in a disagreement'].data.length, ringed.size);
+
+  // Pushes sorted by learned cost, each with its term shares as bar widths.
+  const rows = await p.$$eval('#an-exp-table tbody tr', (trs) =>
+    trs.map((tr) => ({ id: Number(tr.dataset.experimentId), widths: [...tr.querySelectorAll('.seg')].map((s) => s.style.width) })),
+  );
+  const sorted = an.experiments.slice().sort((x, y) => x.learned_cost - y.learned_cost);
+  assert.deepEqual(rows.map((x) => x.id), sorted.map((e) => e.experiment_id));
+  for (const [k, e] of sorted.entries())
+    assert.deepEqual(rows[k].widths.map(parseFloat), ['j1', 'j2', 'j3'].map((t) => Number((100 * e.term_shares[t]).toFixed(2))));
+  await p.selectOption('#an-sort', 'designed');
+  const byDesigned = await p.$$eval('#an-exp-table tbody tr', (trs) => trs.map((tr) => Number(tr.dataset.experimentId)));
+  assert.deepEqual(byDesigned, an.experiments.slice().sort((x, y) => x.designed_cost - y.designed_cost).map((e) => e.experiment_id));
+
+  // Shares by subset of terms: one bar per subset.
+  const sub = await chartData(p, '#an-subsets');
+  assert.deepEqual(sub[0].data, an.designed.by_terms.map((x) => x.share));
+  // The disagreements table, one row per disagreement.
+  assert.equal(await p.locator('#an-dis-table tbody tr').count(), an.designed.disagreements.length);
+  u.check();
+  await u.context.close();
+});
+
+test('new weights recompute, and bad ones are refused at the field', async () => {
+  const u = await openPage(browser, server, { token: server.admin });
+  const p = u.page;
+  await p.goto(`${server.url}/#/analysis/${cid}`);
+  await p.waitForSelector('#an-exp-table');
+  const want = await api(server, server.admin, 'GET', `/campaigns/${cid}/analysis?weights=0,1,0`);
+  assert.equal(want.status, 200, JSON.stringify(want.body));
+  await p.fill('#w-a1', '0');
+  await p.fill('#w-a2', '1');
+  await p.fill('#w-a3', '0');
+  await p.click('#w-apply');
+  await p.waitForFunction((s) => document.querySelector('#an-overall').textContent.includes(s), `share agreeing ${Number(want.body.designed.share.toPrecision(3))}`);
+  const agree = Object.fromEntries((await chartData(p, '#an-agreement')).map((x) => [x.name, x]));
+  assert.equal(agree.disagree.data.length, want.body.designed.disagree);
+  await p.fill('#w-a2', '-1');
+  await p.click('#w-apply');
+  await p.waitForSelector('#w-error:not(:empty)');
+  u.check();
+  await u.context.close();
+});
+
+test('BO on the learned cost runs on request with progress shown', async () => {
+  const u = await openPage(browser, server, { token: server.admin, viewport: PHONE, hasTouch: true, isMobile: true });
+  const p = u.page;
+  await p.goto(`${server.url}/#/analysis/${cid}`);
+  await p.waitForSelector('#an-exp-table');
+  await p.fill('#bo-budget', '6');
+  await p.fill('#bo-seeds', '2');
+  let release;
+  const held = new Promise((r) => (release = r));
+  // Hold the answer until the page has shown that the server is working.
+  await p.route('**/analysis:bo', async (route) => {
+    const res = await route.fetch();
+    await held;
+    await route.fulfill({ response: res });
+  });
+  await p.click('#bo-run');
+  await p.waitForFunction(() => document.querySelector('#view').dataset.boState === 'running');
+  assert.match(await p.textContent('#bo-status'), /BO running on the server/);
+  assert.ok(await p.isDisabled('#bo-run'));
+  release();
+  await p.waitForFunction(() => document.querySelector('#view').dataset.boState === 'done', null, { timeout: 120000 });
+  const s = Object.fromEntries((await chartData(p, '#an-bo')).map((x) => [x.name, x]));
+  const line = Object.values(s).find((x) => /bo-ei/.test(x.name));
+  assert.equal(line.data.length, 6);
+  assert.ok(s['campaign pushes'].data.length >= 1);
+  // Best so far never rises.
+  for (let k = 1; k < line.data.length; k++) assert.ok(line.data[k][1] <= line.data[k - 1][1] + 1e-12);
+  assert.match(await p.textContent('#bo-optimum-table'), /learned cost/);
+  // Bad settings are refused in the page, nothing is sent.
+  await p.fill('#bo-budget', '1');
+  await p.click('#bo-run');
+  assert.match(await p.textContent('#bo-status'), /Budget/);
+  u.check();
+  await u.context.close();
+});
