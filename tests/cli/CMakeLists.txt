@@ -17,3 +17,6 @@ prefpush_test(test_cli_report LABEL unit SOURCES test_report_cli.cpp
 target_include_directories(test_cli_report PRIVATE ${PROJECT_SOURCE_DIR}/tests/report)
 target_compile_definitions(test_cli_report PRIVATE PREFPUSH_BINARY="$<TARGET_FILE:prefpush>")
 add_dependencies(test_cli_report prefpush)
+prefpush_test(test_cli_analyse LABEL unit SOURCES test_analyse_cli.cpp LIBS prefpush_server)
+target_compile_definitions(test_cli_analyse PRIVATE PREFPUSH_BINARY="$<TARGET_FILE:prefpush>")
+add_dependencies(test_cli_analyse prefpush)
