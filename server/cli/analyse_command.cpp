@@ -9,7 +9,9 @@
 #include "campaign/errors.hpp"
 #include "cli/commands.hpp"
 #include "cli/numbers.hpp"
+#include "cli/output_files.hpp"
 #include "http/analysis_view.hpp"
+#include "report/analysis_report.hpp"
 #include "serialise/learned_cost_json.hpp"
 #include "store/store.hpp"
 
@@ -17,8 +19,8 @@ namespace prefpush::cli {
 namespace {
 
 struct AnalyseOptions {
-  std::string db, campaign, weights, folds = "5", experts, json_file, bo_budget, bo_seeds = "5",
-                                     bo_method = "bo-ei";
+  std::string db, campaign, weights, folds = "5", experts, json_file, report_file, bo_budget,
+                                     bo_seeds = "5", bo_method = "bo-ei";
 };
 struct LearnOptions {
   std::string db, experts, out;
@@ -69,6 +71,7 @@ int run_analyse(const AnalyseOptions& o, const CLI::App& app) {
     } else if (app.count("--bo-seeds") || app.count("--bo-method")) {
       throw std::invalid_argument("--bo-seeds/--bo-method: need --bo-budget N");
     }
+    check_outputs(app, {{"--json", o.json_file}, {"--report", o.report_file}});
   } catch (const std::invalid_argument& e) {
     return usage_error("analyse", e.what());
   }
@@ -91,6 +94,10 @@ int run_analyse(const AnalyseOptions& o, const CLI::App& app) {
   if (o.json_file.empty())
     std::cout << text << "\n";
   else if (!write_text(o.json_file, text, "analyse"))
+    return 1;
+  // report = f(the JSON above), the same function as for GET .../analysis.
+  if (!o.report_file.empty() &&
+      !write_text(o.report_file, report::analysis_report_html(j), "analyse"))
     return 1;
   std::cerr << "campaign " << id << ": " << j["duels"] << " voted duels\n";
   auto line = [](const char* what, const nlohmann::json& x, const char* key) {
@@ -168,7 +175,8 @@ Run add_analyse(CLI::App& parent) {
   CLI::App* app = add_command(
       parent, "analyse",
       "Consistency of a campaign's votes with a designed, a fitted linear and a learned cost.",
-      "--db FILE --campaign ID [--weights A1,A2,A3] [--json OUT] [--bo-budget N --bo-seeds N]");
+      "--db FILE --campaign ID [--weights A1,A2,A3] [--json OUT] [--report FILE.html] "
+      "[--bo-budget N --bo-seeds N]");
   auto opt = std::make_shared<AnalyseOptions>();
   app->add_option("--db", opt->db, "SQLite file of the server")->required()->type_name("FILE");
   app->add_option("--campaign", opt->campaign, "campaign id")->required()->type_name("ID");
@@ -181,6 +189,9 @@ Run add_analyse(CLI::App& parent) {
       ->type_name("ID1,ID2");
   app->add_option("--json", opt->json_file, "write the JSON to OUT instead of stdout")
       ->type_name("OUT");
+  app->add_option("--report", opt->report_file,
+                  "also write a self-contained HTML report of the analysis (charts, tables)")
+      ->type_name("FILE.html");
   app->add_option("--bo-budget", opt->bo_budget, "run BO on the learned cost: N evaluations")
       ->type_name("N");
   app->add_option("--bo-seeds", opt->bo_seeds, "BO seeds (default 5)")->type_name("N");

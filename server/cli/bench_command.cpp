@@ -2,7 +2,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <limits>
@@ -13,6 +12,7 @@
 #include "cli/bench/bench_runner.hpp"
 #include "cli/commands.hpp"
 #include "cli/numbers.hpp"
+#include "cli/output_files.hpp"
 #include "report/bench_report.hpp"
 #include "serialise/optimizer_json.hpp"
 
@@ -25,15 +25,6 @@ std::vector<std::string> split(const std::string& s) {
   std::string item;
   while (std::getline(ss, item, ',')) out.push_back(item);
   return out;
-}
-
-// Can FILE be written? Checked without truncating it, and leaving no file behind.
-bool writable(const std::string& file) {
-  std::error_code ec;
-  const bool existed = std::filesystem::exists(file, ec);
-  const bool ok = static_cast<bool>(std::ofstream(file, std::ios::app));
-  if (ok && !existed) std::filesystem::remove(file, ec);
-  return ok;
 }
 
 // The command line as given; converted after the parse by the parsers of cli/numbers.hpp.
@@ -214,16 +205,7 @@ int run_bench(const BenchOptions& opt, const CLI::App& app) {
       cfg.options = engine::options_from_json(j, bench::contract_options());
     }
     cfg.check();
-    const std::pair<std::string, const std::string*> outputs[] = {{"--json", &json_file},
-                                                                  {"--report", &opt.report_file}};
-    if (!opt.report_file.empty() && opt.report_file == json_file)
-      throw std::invalid_argument("--report and --json name the same file");
-    // Before the run, not after minutes of it: the output files must be writable.
-    for (const auto& [flag, file] : outputs) {
-      if (app.count(flag) && file->empty()) throw std::invalid_argument(flag + ": empty file name");
-      if (!file->empty() && !writable(*file))
-        throw std::invalid_argument(flag + ": cannot write " + *file);
-    }
+    check_outputs(app, {{"--json", json_file}, {"--report", opt.report_file}});
   } catch (const std::invalid_argument& e) {
     return usage_error("bench", e.what());
   }

@@ -15,17 +15,22 @@ std::string share(double v) {
   return std::isfinite(v) ? label(v, 3) : "-";
 }
 
+// "0.1, 1, 1"; "-" when there are none (a campaign without cost weights, a fit that failed).
 std::string weights_text(const Fields& f, const nlohmann::json& w, const std::string& where) {
+  if (w.is_null()) return "-";
   return label(f.number(w, "a1", where)) + ", " + label(f.number(w, "a2", where)) + ", " +
          label(f.number(w, "a3", where));
 }
 
+// The terms of a push ("terms", or "cost_terms" as a backend's push result names them).
 std::string terms_text(const nlohmann::json& side) {
   std::string s;
-  if (!side.is_object() || !side.contains("terms") || !side["terms"].is_object()) return "-";
+  if (!side.is_object()) return "-";
+  const char* key = side.contains("terms") ? "terms" : "cost_terms";
+  if (!side.contains(key) || !side[key].is_object()) return "-";
   for (const std::string& t : term_names()) {
     if (!s.empty()) s += ", ";
-    const auto& v = side["terms"].value(t, nlohmann::json());
+    const auto& v = side[key].value(t, nlohmann::json());
     s += t + " " + (v.is_number() ? label(v.get<double>()) : "-");
   }
   return s;
@@ -41,7 +46,8 @@ void consistency_table(HtmlPage& page, const Fields& f, const nlohmann::json& j)
   const auto& learned = f.get(j, "learned", "");
   std::vector<std::vector<std::string>> rows = {
       {"designed J = a·(J1, J2, J3)", weights_text(f, f.get(j, "weights", ""), "weights"),
-       share(f.number(designed, "share", "designed")), "- (nothing fitted)"},
+       designed.is_null() ? "-" : share(f.number(designed, "share", "designed")),
+       "- (nothing fitted)"},
       {"fitted linear (" + fitted.value("link", std::string("?")) + ")",
        weights_text(f, f.get(fitted, "weights", "fitted_linear"), "fitted_linear.weights"),
        share(f.number(fitted, "share", "fitted_linear")),
@@ -143,31 +149,42 @@ std::string analysis_report_html(const nlohmann::json& j) {
   const auto& designed = f.get(j, "designed", "");
   const double campaign = f.number(j, "campaign_id", "");
   HtmlPage page("prefpush analysis: campaign " + label(campaign, 12));
-  page.raw("<p class=\"meta\">" +
-           escape(label(f.number(j, "duels", "")) +
-                  " voted duels: " + label(f.number(designed, "agree", "designed")) +
-                  " agree with the designed cost, " +
-                  label(f.number(designed, "disagree", "designed")) + " disagree, " +
-                  label(f.number(designed, "tie", "designed")) + " ties. Designed weights a = (" +
-                  weights_text(f, f.get(j, "weights", ""), "weights") +
-                  "). Lower cost is better throughout.") +
-           "</p>\n");
+  if (designed.is_null()) {  // no cost weights: only the learned cost and BO
+    page.raw("<p class=\"meta\">" +
+             escape(label(f.number(j, "duels", "")) +
+                    " voted duels. No designed cost: the campaign has no cost weights (give "
+                    "them with --weights). Lower cost is better throughout.") +
+             "</p>\n");
+    page.heading("Consistency");
+    consistency_table(page, f, j);
+  } else {
+    page.raw("<p class=\"meta\">" +
+             escape(label(f.number(j, "duels", "")) +
+                    " voted duels: " + label(f.number(designed, "agree", "designed")) +
+                    " agree with the designed cost, " +
+                    label(f.number(designed, "disagree", "designed")) + " disagree, " +
+                    label(f.number(designed, "tie", "designed")) + " ties. Designed weights a = (" +
+                    weights_text(f, f.get(j, "weights", ""), "weights") +
+                    "). Lower cost is better throughout.") +
+             "</p>\n");
 
-  page.heading("Consistency");
-  consistency_table(page, f, j);
-  page.figure(render_svg(analysis::agreement_by_iteration(f, designed)),
-              "Each vote against the designed cost (agree at 1, disagree at 0, tie at 0.5) and the "
-              "running share of agreement; shaded: the disagreements.");
-  page.figure(render_svg(analysis::designed_cost_by_iteration(f, designed)),
-              "Designed cost of the chosen push (filled) and of the other (ring) per duel.");
+    page.heading("Consistency");
+    consistency_table(page, f, j);
+    page.figure(
+        render_svg(analysis::agreement_by_iteration(f, designed)),
+        "Each vote against the designed cost (agree at 1, disagree at 0, tie at 0.5) and the "
+        "running share of agreement; shaded: the disagreements.");
+    page.figure(render_svg(analysis::designed_cost_by_iteration(f, designed)),
+                "Designed cost of the chosen push (filled) and of the other (ring) per duel.");
 
-  page.heading("Cost terms");
-  for (const XYChart& c : analysis::terms_by_iteration(f, j)) page.figure(render_svg(c), "");
-  page.figure(render_svg(analysis::shares_by_terms(f, designed)),
-              "Agreement when only some terms count (the designed weights restricted to them).");
-  if (auto c = analysis::shares_by_gap(f, designed)) page.figure(render_svg(*c), "");
-  if (auto c = analysis::shares_by_rank(f, designed)) page.figure(render_svg(*c), "");
-  disagreement_table(page, f, designed);
+    page.heading("Cost terms");
+    for (const XYChart& c : analysis::terms_by_iteration(f, j)) page.figure(render_svg(c), "");
+    page.figure(render_svg(analysis::shares_by_terms(f, designed)),
+                "Agreement when only some terms count (the designed weights restricted to them).");
+    if (auto c = analysis::shares_by_gap(f, designed)) page.figure(render_svg(*c), "");
+    if (auto c = analysis::shares_by_rank(f, designed)) page.figure(render_svg(*c), "");
+    disagreement_table(page, f, designed);
+  }
 
   page.heading("Learned cost");
   page.figure(render_svg(analysis::learned_against_designed(f, j)),

@@ -80,6 +80,12 @@ std::string bench_report_html(const nlohmann::json& j) {
                      " duels chosen by each method, " + std::to_string(seeds) +
                      " seeds (the same for every method), oracle noise " +
                      label(f.number_or(j, "oracle_noise", 0)) + ".";
+  if (j.contains("oracle") && j["oracle"].is_string() && j["oracle"] != "cost") {
+    meta += " Oracle: " + j["oracle"].get<std::string>();
+    if (j.contains("oracle_flip") && j["oracle_flip"].is_number())
+      meta += " (answers flipped with probability " + label(j["oracle_flip"].get<double>()) + ")";
+    meta += ".";
+  }
   if (std::isfinite(minimum)) meta += " Known minimum " + label(minimum, 6) + " (dashed line).";
   page.raw("<p class=\"meta\">" + escape(meta) +
            " Lines: mean over seeds of the best cost so far; bands: ± one standard error of "

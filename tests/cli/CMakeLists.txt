@@ -20,3 +20,7 @@ add_dependencies(test_cli_report prefpush)
 prefpush_test(test_cli_analyse LABEL unit SOURCES test_analyse_cli.cpp LIBS prefpush_server)
 target_compile_definitions(test_cli_analyse PRIVATE PREFPUSH_BINARY="$<TARGET_FILE:prefpush>")
 add_dependencies(test_cli_analyse prefpush)
+prefpush_test(test_cli_analyse_report LABEL unit SOURCES test_analyse_report_cli.cpp
+  LIBS prefpush_server pugixml::pugixml)
+target_compile_definitions(test_cli_analyse_report PRIVATE PREFPUSH_BINARY="$<TARGET_FILE:prefpush>")
+add_dependencies(test_cli_analyse_report prefpush)

@@ -227,6 +227,25 @@ TEST(AnalysisReport, OptionalPartsMayBeAbsentAndEmptyCampaignsDraw) {
   EXPECT_NE(html.find("id=\"agreement\""), std::string::npos);
 }
 
+TEST(AnalysisReport, ACampaignWithoutCostWeightsDrawsTheLearnedCostOnly) {
+  // What the server answers for a campaign without cost weights (backend none): no designed
+  // cost, no fitted weights, no designed costs or shares on the pushes.
+  auto j = fixture();
+  j["weights"] = nullptr;
+  j["designed"] = nullptr;
+  j["fitted_linear"]["weights"] = nullptr;
+  j["fitted_linear"]["share"] = nullptr;
+  for (auto& e : j["experiments"]) e["designed_cost"] = nullptr, e["term_shares"] = nullptr;
+  j["bo"]["optimum"]["push"] = {
+      {"status", "success"}, {"cost_terms", {{"j1", 7}, {"j2", 0.5}, {"j3", 0.25}}}, {"cost", 1.5}};
+  std::string html;
+  ASSERT_NO_THROW(html = analysis_report_html(j));
+  EXPECT_NE(html.find("No designed cost"), std::string::npos);
+  EXPECT_EQ(html.find("id=\"agreement\""), std::string::npos);
+  EXPECT_NE(html.find("id=\"bo\""), std::string::npos);
+  EXPECT_NE(html.find("j1 7, j2 0.5, j3 0.25"), std::string::npos);  // cost_terms of the push
+}
+
 TEST(AnalysisReport, MalformedDocumentsNameTheField) {
   auto expect_refused = [](const nlohmann::json& j, const std::string& field) {
     try {

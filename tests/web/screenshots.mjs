@@ -1,4 +1,5 @@
-// Screenshots of every view at 1280x800 (tablet) and 390x844 (phone), for looking at the UI:
+// Screenshots of every view at 1280x800 (tablet) and 390x844 (phone), the analysis view also with
+// BO on the learned cost running and done, for looking at the UI:
 //   node tests/web/screenshots.mjs [OUT_DIR]   (default build/web-screenshots)
 import { mkdirSync } from 'node:fs';
 import path from 'node:path';
@@ -53,6 +54,20 @@ try {
     await p.waitForSelector('#slices .chart.slice[data-hash]', { timeout: 60000 });
     await p.waitForTimeout(500);
     await shot(p, path.join(out, `model-${size}.png`), viewport);
+    await p.click('#analysis-link');
+    await p.waitForSelector('#an-exp-table', { timeout: 60000 });
+    await p.waitForTimeout(500);
+    await shot(p, path.join(out, `analysis-${size}.png`), viewport);
+    await p.fill('#bo-budget', '8');
+    await p.fill('#bo-seeds', '2');
+    await p.click('#bo-run');
+    await p.waitForFunction(() => document.querySelector('#view').dataset.boState === 'running');
+    await p.locator('#bo-form').scrollIntoViewIfNeeded();
+    await p.screenshot({ path: path.join(out, `analysis-bo-running-${size}.png`) });
+    await p.waitForFunction(() => document.querySelector('#view').dataset.boState !== 'running', null, { timeout: 180000 });
+    await p.locator('#an-bo').scrollIntoViewIfNeeded();
+    await p.waitForTimeout(300);
+    await p.screenshot({ path: path.join(out, `analysis-bo-${size}.png`) });
     await p.goto(`${server.url}/#/campaigns`);
     await p.waitForSelector('#campaigns-table');
     await p.fill('#f-budget', '1');

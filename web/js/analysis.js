@@ -87,7 +87,7 @@ export async function mount(root, params) {
       h('p.muted.small', 'How the votes agree with a cost written down as J = a1·J1 + a2·J2 + a3·J3 (J1 time, J2 smoothness, J3 final error; lower is better), and with the cost learned from the votes.'),
       h(
         'form.inline#w-form',
-        { onsubmit: (ev) => (ev.preventDefault(), load()) },
+        { novalidate: true, onsubmit: (ev) => (ev.preventDefault(), load()) }, // our messages, not the browser's bubbles
         h('span', 'Designed weights'),
         ...wIn.map((el, i) => h('label.w', `a${i + 1}`, el)),
         recompute,
@@ -104,7 +104,7 @@ export async function mount(root, params) {
       'section.card',
       h('h2', 'BO on the learned cost'),
       h('p.muted.small', 'Runs a scalar method on the frozen learned cost for a budget and seeds, against the campaign’s own pushes remapped to the learned cost.'),
-      h('form.inline#bo-form', { onsubmit: (ev) => (ev.preventDefault(), runBo()) }, h('label.w', 'method ', boMethod), h('label.w', 'budget ', boBudget), h('label.w', 'seeds ', boSeeds), boBtn),
+      h('form.inline#bo-form', { novalidate: true, onsubmit: (ev) => (ev.preventDefault(), runBo()) }, h('label.w', 'method ', boMethod), h('label.w', 'budget ', boBudget), h('label.w', 'seeds ', boSeeds), boBtn),
       boStatus,
       boEl,
       boOpt,
@@ -148,7 +148,8 @@ export async function mount(root, params) {
   }
 
   function render() {
-    const d = an.designed;
+    // No designed cost (a campaign without cost weights, until weights are given): an empty one.
+    const d = an.designed || { agree: 0, disagree: 0, tie: 0, share: null, by_iteration: [], by_terms: [], disagreements: [] };
     const w = an.weights || {};
     wIn.forEach((el, i) => {
       if (document.activeElement !== el) el.value = w[`a${i + 1}`] ?? '';
@@ -157,7 +158,7 @@ export async function mount(root, params) {
       summary,
       h(
         'p.agree-overall#an-overall',
-        `${an.duels} duels: ${d.agree} agree, ${d.disagree} disagree, ${d.tie} ties · share agreeing ${fmt(d.share, 3)}`,
+        an.designed ? `${an.duels} duels: ${d.agree} agree, ${d.disagree} disagree, ${d.tie} ties · share agreeing ${fmt(d.share, 3)}` : `${an.duels} duels · no designed cost: this campaign has no cost weights, type some above`,
       ),
     );
     const fl = an.fitted_linear || {};
@@ -170,12 +171,13 @@ export async function mount(root, params) {
         h('thead', h('tr', h('th', 'cost'), h('th', 'weights a1, a2, a3'), h('th', 'in sample'), h('th', `held out${le.folds ? ` (${le.folds}-fold)` : ''}`))),
         h(
           'tbody',
-          h('tr', { dataset: { cost: 'designed' } }, h('td', 'designed'), h('td', wt(w)), h('td.num', fmt(d.share, 3)), h('td.num', '–')),
+          h('tr', { dataset: { cost: 'designed' } }, h('td', 'designed'), h('td', wt(an.weights)), h('td.num', fmt(d.share, 3)), h('td.num', '–')),
           h('tr', { dataset: { cost: 'fitted' } }, h('td', `fitted linear (${fl.link || '?'})`), h('td', wt(fl.weights)), h('td.num', fmt(fl.share, 3)), h('td.num', fmt(fl.heldout_share, 3))),
           h('tr', { dataset: { cost: 'learned' } }, h('td', `learned (${le.model || 'GP'})`), h('td', '–'), h('td.num', fmt(le.in_sample_share, 3)), h('td.num', fmt(le.heldout_share, 3))),
         ),
       ),
     );
+    an.designed = d;
     renderAgreement();
     renderTerms();
     renderScatter();
@@ -260,7 +262,7 @@ export async function mount(root, params) {
   function renderScatter() {
     const ringed = new Set();
     for (const d of an.designed.disagreements || []) for (const s of [d.a, d.b]) if (s) ringed.add(s.experiment_id);
-    const exps = an.experiments || [];
+    const exps = (an.experiments || []).filter((e) => Number.isFinite(e.designed_cost) && Number.isFinite(e.learned_cost));
     const all = exps.map((e) => [e.designed_cost, e.learned_cost, e.experiment_id]);
     const marked = exps.filter((e) => ringed.has(e.experiment_id)).map((e) => [e.designed_cost, e.learned_cost, e.experiment_id]);
     const scale = an.learned && an.learned.scale ? ` (${an.learned.scale})` : '';
@@ -316,7 +318,9 @@ export async function mount(root, params) {
 
   function renderExperiments() {
     const key = sortSel.value === 'designed' ? 'designed_cost' : 'learned_cost';
-    const exps = (an.experiments || []).slice().sort((x, y) => x[key] - y[key]);
+    // Missing costs (null) last.
+    const v = (e) => (Number.isFinite(e[key]) ? e[key] : Infinity);
+    const exps = (an.experiments || []).slice().sort((x, y) => v(x) - v(y));
     if (!exps.length) {
       clear(expBox, h('p.muted', 'No pushes yet.'));
       return;
@@ -391,13 +395,14 @@ export async function mount(root, params) {
     const o = bo.optimum;
     if (o) {
       const push = o.push;
+      const pushTerms = push && (push.terms || push.cost_terms);
       clear(
         boOpt,
         h(
           'table.kv#bo-optimum-table',
           h('tr', h('th', 'BO optimum'), h('td', (o.params || []).map((v) => fmt(v, 4)).join(', '))),
           h('tr', h('th', 'learned cost'), h('td', fmt(o.learned_cost, 4))),
-          push ? h('tr', h('th', 'its push'), h('td', `${push.status} · designed cost ${fmt(push.cost, 4)}` + (push.terms ? ' · ' + TERMS.map((t) => `J${t[1]} ${fmt(push.terms[t], 3)}`).join(' · ') : ''))) : null,
+          push ? h('tr', h('th', 'its push'), h('td#bo-optimum-push', `${push.status} · designed cost ${fmt(push.cost, 4)}` + (pushTerms ? ' · ' + TERMS.map((t) => `J${t[1]} ${fmt(pushTerms[t], 3)}`).join(' · ') : ''))) : null,
         ),
       );
     } else boOpt.replaceChildren();
