@@ -60,10 +60,20 @@ try {
     await shot(p, path.join(out, `analysis-${size}.png`), viewport);
     await p.fill('#bo-budget', '8');
     await p.fill('#bo-seeds', '2');
+    // The answer is held until the page has been shot showing that the server is working.
+    let release;
+    const held = new Promise((r) => (release = r));
+    await p.route('**/analysis:bo', async (route) => {
+      const res = await route.fetch();
+      await held;
+      await route.fulfill({ response: res });
+    });
     await p.click('#bo-run');
     await p.waitForFunction(() => document.querySelector('#view').dataset.boState === 'running');
     await p.locator('#bo-form').scrollIntoViewIfNeeded();
+    await p.waitForTimeout(1200); // the elapsed seconds tick
     await p.screenshot({ path: path.join(out, `analysis-bo-running-${size}.png`) });
+    release();
     await p.waitForFunction(() => document.querySelector('#view').dataset.boState !== 'running', null, { timeout: 180000 });
     await p.locator('#an-bo').scrollIntoViewIfNeeded();
     await p.waitForTimeout(300);
