@@ -16,8 +16,10 @@ std::string at(const std::string& path, std::size_t i) {
 
 std::string share_note(const Fields& f, const nlohmann::json& row, const std::string& where) {
   const double share = f.number(row, "share", where);
+  const double even = f.number_or(row, "even", 0);
   return label(share, 3) + " (" + label(f.number(row, "agree", where)) + " of " +
-         label(f.number(row, "agree", where) + f.number(row, "disagree", where)) + ", " +
+         label(f.number(row, "agree", where) + f.number(row, "disagree", where) + even) +
+         (even > 0 ? ", " + label(even) + " even" : std::string()) + ", " +
          label(f.number(row, "tie", where)) + " ties)";
 }
 
@@ -55,10 +57,12 @@ XYChart agreement_by_iteration(const Fields& f, const nlohmann::json& designed) 
   PointSet agree{"agree", {}, {}, {}, kAgree, PointSet::Shape::dot, 4.5};
   PointSet disagree{"disagree", {}, {}, {}, kDisagree, PointSet::Shape::cross, 4.5};
   PointSet tie{"tie", {}, {}, {}, kTie, PointSet::Shape::ring, 3.5};
+  // Equal designed costs under a strict vote: the cost predicts nothing, half in the share.
+  PointSet even{"equal costs", {}, {}, {}, "#555555", PointSet::Shape::cross, 3};
   LineSeries running;
   running.name = "running share";
   running.colour = 0;
-  int n_agree = 0, n_disagree = 0;
+  int n_agree = 0, n_disagree = 0, n_even = 0;
   for (std::size_t i = 0; i < rows.size(); ++i) {
     const std::string where = at("designed.by_iteration", i);
     const double it = f.number(rows[i], "iteration", where);
@@ -74,15 +78,21 @@ XYChart agreement_by_iteration(const Fields& f, const nlohmann::json& designed) 
       c.x_marks.push_back(it);
     } else if (outcome == "tie") {
       tie.x.push_back(it), tie.y.push_back(0.5), tie.notes.push_back(note);
-    } else {
-      f.fail(where + ".outcome", "is not agree, disagree or tie");
+    } else if (outcome == "even") {
+      ++n_even;
+      even.x.push_back(it), even.y.push_back(0.5), even.notes.push_back(note);
+    } else if (outcome != "unscored") {  // unscored: a cost is missing, nothing to draw
+      f.fail(where + ".outcome", "is not agree, disagree, even, tie or unscored");
     }
+    // The server's share: (agree + even / 2) / (agree + disagree + even).
+    const int scored = n_agree + n_disagree + n_even;
     running.x.push_back(it);
-    running.y.push_back(n_agree + n_disagree ? double(n_agree) / (n_agree + n_disagree) : NAN);
+    running.y.push_back(scored ? (n_agree + 0.5 * n_even) / scored : NAN);
   }
   c.x_marks_name = "disagreement";
   c.lines.push_back(running);
   c.points = {agree, disagree, tie};
+  if (!even.x.empty()) c.points.push_back(even);
   return c;
 }
 

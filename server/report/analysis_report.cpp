@@ -158,15 +158,23 @@ std::string analysis_report_html(const nlohmann::json& j) {
     page.heading("Consistency");
     consistency_table(page, f, j);
   } else {
-    page.raw("<p class=\"meta\">" +
-             escape(label(f.number(j, "duels", "")) +
-                    " voted duels: " + label(f.number(designed, "agree", "designed")) +
-                    " agree with the designed cost, " +
-                    label(f.number(designed, "disagree", "designed")) + " disagree, " +
-                    label(f.number(designed, "tie", "designed")) + " ties. Designed weights a = (" +
-                    weights_text(f, f.get(j, "weights", ""), "weights") +
-                    "). Lower cost is better throughout.") +
-             "</p>\n");
+    page.raw(
+        "<p class=\"meta\">" +
+        escape(
+            label(f.number(j, "duels", "")) +
+            " voted duels: " + label(f.number(designed, "agree", "designed")) +
+            " agree with the designed cost, " + label(f.number(designed, "disagree", "designed")) +
+            " disagree, " + label(f.number(designed, "tie", "designed")) + " ties" +
+            (f.number_or(designed, "even", 0) > 0 ? ", " + label(f.number_or(designed, "even", 0)) +
+                                                        " between equal costs (half in the share)"
+                                                  : std::string()) +
+            (f.number_or(designed, "unscored", 0) > 0
+                 ? ", " + label(f.number_or(designed, "unscored", 0)) +
+                       " unscored (a cost is missing)"
+                 : std::string()) +
+            ". Designed weights a = (" + weights_text(f, f.get(j, "weights", ""), "weights") +
+            "). Lower cost is better throughout.") +
+        "</p>\n");
 
     page.heading("Consistency");
     consistency_table(page, f, j);

@@ -52,14 +52,19 @@ TEST(AnalysisReport, AgreementPerIterationReadsBackAndMarksTheDisagreements) {
   const auto ax = svg_test::axis(svg, true), ay = svg_test::axis(svg, false);
   const auto& rows = j["designed"]["by_iteration"];
   std::set<double> disagree_it;
-  int agree = 0, disagree = 0, tie = 0;
+  int agree = 0, disagree = 0, tie = 0, even = 0;
   std::vector<double> running;
   for (const auto& r : rows) {
     const std::string o = r["outcome"];
-    agree += o == "agree", disagree += o == "disagree", tie += o == "tie";
+    agree += o == "agree", disagree += o == "disagree", tie += o == "tie", even += o == "even";
     if (o == "disagree") disagree_it.insert(r["iteration"].get<double>());
-    running.push_back(agree + disagree ? double(agree) / (agree + disagree) : NAN);
+    // The server's share: equal costs count half.
+    const int scored = agree + disagree + even;
+    running.push_back(scored ? (agree + 0.5 * even) / scored : NAN);
   }
+  ASSERT_EQ(even, 1);  // the fixture has one duel between equal costs and one unscored
+  EXPECT_NEAR(running.back(), j["designed"]["share"].get<double>(), 1e-4);
+  EXPECT_EQ(marks(svg, "equal costs").size(), 1u);
   ASSERT_GT(disagree, 0);
   EXPECT_EQ(marks(svg, "agree").size(), static_cast<std::size_t>(agree));
   EXPECT_EQ(marks(svg, "tie").size(), static_cast<std::size_t>(tie));
@@ -96,7 +101,7 @@ TEST(AnalysisReport, CostTermsOfBothPushesPerDuelWithDisagreementsMarked) {
     const auto chosen = marks(svg, "chosen push");
     std::vector<std::pair<double, double>> want;  // (iteration, chosen push's term)
     for (const auto& r : j["designed"]["by_iteration"])
-      if (r["choice"] != "tie")
+      if (r["choice"] != "tie" && r["a"].contains("terms") && r["b"].contains("terms"))
         want.emplace_back(r["iteration"].get<double>(),
                           r[r["choice"].get<std::string>()]["terms"][t].get<double>());
     ASSERT_EQ(chosen.size(), want.size()) << t;
@@ -115,8 +120,9 @@ TEST(AnalysisReport, TermsComeFromTheExperimentsWhenDuelsOnlyNameThem) {
     for (const char* s : {"a", "b"}) r[s].erase("terms");
   const std::string html = analysis_report_html(j);
   const auto svg = svg_test::chart(html, "term-j2");
-  std::size_t voted = 0;
-  for (const auto& r : j["designed"]["by_iteration"]) voted += r["choice"] != "tie";
+  std::size_t voted = 0;  // both pushes known among the experiments, not a tie
+  for (const auto& r : j["designed"]["by_iteration"])
+    voted += r["choice"] != "tie" && r["outcome"] != "unscored";
   EXPECT_EQ(marks(svg, "chosen push").size(), voted);
   // Neither: only the disagreements carry terms, and the title says so.
   for (auto& r : j["designed"]["by_iteration"]) r.erase("a"), r.erase("b");

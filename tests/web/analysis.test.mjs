@@ -75,12 +75,13 @@ test('the analysis page shows what the API computes', async () => {
   assert.deepEqual(byName.disagree.data.map((d) => d[0]), dis);
   assert.deepEqual(byName.disagree.marks, dis);
   assert.ok(byName.disagree.data.every((d) => d[1] === 0));
-  assert.equal(byName['share so far'].data.length, an.designed.by_iteration.length);
+  const running = byName['share so far'].data;
+  assert.ok(Math.abs(running[running.length - 1][1] - an.designed.share) < 1e-9, 'the running share ends at the API share');
 
   // Cost terms: per term, the chosen push of every voted duel, disagreements shaded.
   for (const t of ['j1', 'j2', 'j3']) {
     const s = Object.fromEntries((await chartData(p, `#an-term-${t}`)).map((x) => [x.name, x]));
-    const voted = an.designed.by_iteration.filter((x) => x.choice !== 'tie');
+    const voted = an.designed.by_iteration.filter((x) => x.choice !== 'tie' && x.outcome !== 'unscored');
     if (an.designed.by_iteration.every((x) => x.a && (x.a.terms || x.a.experiment_id))) {
       assert.equal(s['chosen push'].data.length, voted.length, t);
       assert.equal(s['other push'].data.length, voted.length + 2 * an.designed.tie, t);

@@ -158,7 +158,7 @@ export async function mount(root, params) {
       summary,
       h(
         'p.agree-overall#an-overall',
-        an.designed ? `${an.duels} duels: ${d.agree} agree, ${d.disagree} disagree, ${d.tie} ties · share agreeing ${fmt(d.share, 3)}` : `${an.duels} duels · no designed cost: this campaign has no cost weights, type some above`,
+        an.designed ? `${an.duels} duels: ${d.agree} agree, ${d.disagree} disagree, ${d.tie} ties` + (d.even ? `, ${d.even} between equal costs` : '') + (d.unscored ? `, ${d.unscored} unscored` : '') + ` · share agreeing ${fmt(d.share, 3)}` : `${an.duels} duels · no designed cost: this campaign has no cost weights, type some above`,
       ),
     );
     const fl = an.fitted_linear || {};
@@ -190,14 +190,17 @@ export async function mount(root, params) {
 
   function renderAgreement() {
     const rows = an.designed.by_iteration || [];
-    const pts = { agree: [], disagree: [], tie: [] };
+    const pts = { agree: [], disagree: [], tie: [], even: [] };
     const running = [];
+    // The server's share: (agree + even / 2) / (agree + disagree + even); unscored duels (a cost
+    // missing) are not drawn.
     let a = 0;
     let n = 0;
     for (const r of rows) {
       if (r.outcome === 'agree') (a++, n++, pts.agree.push([r.iteration, 1, r.duel_id]));
       else if (r.outcome === 'disagree') (n++, pts.disagree.push([r.iteration, 0, r.duel_id]));
-      else pts.tie.push([r.iteration, 0.5, r.duel_id]);
+      else if (r.outcome === 'even') (a += 0.5, n++, pts.even.push([r.iteration, 0.5, r.duel_id]));
+      else if (r.outcome === 'tie') pts.tie.push([r.iteration, 0.5, r.duel_id]);
       if (n) running.push([r.iteration, a / n]);
     }
     const dis = pts.disagree.map((p) => p[0]);
@@ -214,6 +217,7 @@ export async function mount(root, params) {
           { name: 'agree', type: 'scatter', data: pts.agree, symbolSize: 10, itemStyle: { color: AGREE } },
           { name: 'disagree', type: 'scatter', data: pts.disagree, symbol: CROSS, symbolSize: 12, itemStyle: { color: DISAGREE }, markArea: disagreementBands(dis) },
           { name: 'tie', type: 'scatter', data: pts.tie, symbol: 'emptyCircle', symbolSize: 10, itemStyle: { color: TIE } },
+          ...(pts.even.length ? [{ name: 'equal costs', type: 'scatter', data: pts.even, symbol: 'diamond', symbolSize: 10, itemStyle: { color: '#4a4f57' } }] : []),
         ],
       },
       true,
