@@ -65,7 +65,7 @@ test('the analysis page shows what the API computes', async () => {
   await p.click('#analysis-link');
   await p.waitForSelector('#an-exp-table');
   await p.waitForFunction(() => document.querySelector('#view').dataset.analysisDuels);
-  assert.match(await p.textContent('#an-overall'), new RegExp(`${an.designed.agree} agree, ${an.designed.disagree} disagree, 1 ties`));
+  assert.match(await p.textContent('#an-overall'), new RegExp(`${an.designed.agree} agree, ${an.designed.disagree} disagree, 1 tie\\b`));
 
   // Agreement per iteration: one mark per vote, the disagreements as crosses and shaded bands.
   const agree = await chartData(p, '#an-agreement');

@@ -158,7 +158,7 @@ export async function mount(root, params) {
       summary,
       h(
         'p.agree-overall#an-overall',
-        an.designed ? `${an.duels} duels: ${d.agree} agree, ${d.disagree} disagree, ${d.tie} ties` + (d.even ? `, ${d.even} between equal costs` : '') + (d.unscored ? `, ${d.unscored} unscored` : '') + ` · share agreeing ${fmt(d.share, 3)}` : `${an.duels} duels · no designed cost: this campaign has no cost weights, type some above`,
+        an.designed ? `${an.duels} duels: ${d.agree} agree, ${d.disagree} disagree, ${d.tie} ${d.tie === 1 ? 'tie' : 'ties'}` + (d.even ? `, ${d.even} between equal costs` : '') + (d.unscored ? `, ${d.unscored} unscored` : '') + ` · share agreeing ${fmt(d.share, 3)}` : `${an.duels} duels · no designed cost: this campaign has no cost weights, type some above`,
       ),
     );
     const fl = an.fitted_linear || {};
@@ -404,7 +404,7 @@ export async function mount(root, params) {
         boOpt,
         h(
           'table.kv#bo-optimum-table',
-          h('tr', h('th', 'BO optimum'), h('td', (o.params || []).map((v) => fmt(v, 4)).join(', '))),
+          h('tr', h('th', 'BO optimum'), h('td', (o.params || []).map((v, i) => `${(an.parameters || [])[i] ?? `x${i + 1}`} ${fmt(v, 4)}`).join(' · '))),
           h('tr', h('th', 'learned cost'), h('td', fmt(o.learned_cost, 4))),
           push ? h('tr', h('th', 'its push'), h('td#bo-optimum-push', `${push.status} · designed cost ${fmt(push.cost, 4)}` + (pushTerms ? ' · ' + TERMS.map((t) => `J${t[1]} ${fmt(pushTerms[t], 3)}`).join(' · ') : ''))) : null,
         ),
