@@ -89,6 +89,21 @@ void disagreement_table(HtmlPage& page, const Fields& f, const nlohmann::json& d
       {true, true, false, true, true, false, true, true, false});
 }
 
+// Shares by subset of terms, as numbers (the bar chart shows them as lengths).
+void terms_table(HtmlPage& page, const Fields& f, const nlohmann::json& designed) {
+  std::vector<std::vector<std::string>> out;
+  const auto& rows = f.array(designed, "by_terms", "designed");
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    const auto& r = rows[i];
+    out.push_back({analysis::term_set(r.value("terms", nlohmann::json())), number_text(r, "agree"),
+                   number_text(r, "disagree"), number_text(r, "even"), number_text(r, "tie"),
+                   share(f.number(r, "share", "designed.by_terms[" + std::to_string(i) + "]"))});
+  }
+  page.table({"terms", "agree", "disagree", "equal costs", "ties", "share agreeing"}, out,
+             "Votes against the designed cost restricted to each subset of terms",
+             {false, true, true, true, true, true});
+}
+
 void experiments_table(HtmlPage& page, const Fields& f, const nlohmann::json& exps) {
   std::vector<std::vector<std::string>> out;
   const std::size_t shown = std::min<std::size_t>(exps.size(), 25);
@@ -189,6 +204,7 @@ std::string analysis_report_html(const nlohmann::json& j) {
     for (const XYChart& c : analysis::terms_by_iteration(f, j)) page.figure(render_svg(c), "");
     page.figure(render_svg(analysis::shares_by_terms(f, designed)),
                 "Agreement when only some terms count (the designed weights restricted to them).");
+    terms_table(page, f, designed);
     if (auto c = analysis::shares_by_gap(f, designed)) page.figure(render_svg(*c), "");
     if (auto c = analysis::shares_by_rank(f, designed)) page.figure(render_svg(*c), "");
     disagreement_table(page, f, designed);

@@ -195,6 +195,9 @@ TEST(AnalysisReport, TablesHoldTheContractsNumbers) {
   // Side by side: designed, fitted linear and learned shares.
   EXPECT_NE(html.find("<td class=\"num\">0.8</td><td class=\"num\">0.7</td>"), std::string::npos);
   EXPECT_NE(html.find("0.02, 1.6, 0.4"), std::string::npos);  // fitted weights
+  // The subsets of terms as a table too: j2+j3 agreed 7 times, disagreed 3.
+  EXPECT_NE(html.find("<td>j2+j3</td><td class=\"num\">7</td><td class=\"num\">3</td>"),
+            std::string::npos);
   // One row per disagreement and per push, pushes in the JSON's (learned cost) order.
   const std::size_t d = j["designed"]["disagreements"].size();
   EXPECT_NE(html.find(std::to_string(d) + " duels in which the vote went"), std::string::npos);
