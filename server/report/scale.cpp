@@ -23,6 +23,7 @@ std::vector<double> nice_ticks(double lo, double hi, int target) {
     lo -= half;
     hi += half;
   }
+  if (!std::isfinite(hi - lo)) return {lo, hi};  // no representable width: just the ends
   const double raw = (hi - lo) / std::max(1, target);
   const double mag = std::pow(10.0, std::floor(std::log10(raw)));
   double step = mag;

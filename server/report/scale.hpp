@@ -7,8 +7,10 @@ namespace prefpush::report {
 struct LinearScale {
   double d0 = 0, d1 = 1;  // data domain
   double r0 = 0, r1 = 1;  // pixel range (r1 < r0 for a y axis: up is smaller)
+  // Halves first: a domain of -1e308..1e308 has no representable width.
   double operator()(double v) const {
-    return d1 == d0 ? (r0 + r1) / 2 : r0 + (v - d0) * (r1 - r0) / (d1 - d0);
+    const double span = d1 / 2 - d0 / 2;
+    return span == 0 ? (r0 + r1) / 2 : r0 + (v / 2 - d0 / 2) / span * (r1 - r0);
   }
 };
 

@@ -49,6 +49,8 @@ std::string label(double value, int significant) {
 }
 
 std::string tick_label(double value, double step) {
+  if (!std::isfinite(value)) return "-";
+  if (std::fabs(value) >= 1e15 || !std::isfinite(step)) return label(value, 6);
   int decimals = 0;
   if (step > 0 && std::isfinite(step)) {
     decimals = static_cast<int>(std::ceil(-std::log10(step) - 1e-9));

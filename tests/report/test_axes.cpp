@@ -43,6 +43,17 @@ TEST(ReportAxes, NonFiniteInputGivesAUsableAxis) {
   EXPECT_EQ(e.hi, 2);
 }
 
+TEST(ReportAxes, HugeRangesStayFinite) {
+  const auto t = nice_ticks(-1e308, 1e308);
+  ASSERT_GE(t.size(), 2u);
+  for (double v : t) EXPECT_TRUE(std::isfinite(v));
+  const LinearScale s{t.front(), t.back(), 0, 600};
+  EXPECT_DOUBLE_EQ(s(0), 300);
+  EXPECT_DOUBLE_EQ(s(1e308), 600);
+  EXPECT_EQ(tick_label(1e308, 1e307), "1e+308");
+  EXPECT_EQ(tick_label(std::nan(""), 1), "-");
+}
+
 TEST(ReportAxes, TickLabelsPrintTheTickExactly) {
   EXPECT_EQ(tick_label(0.30000000000000004, 0.1), "0.3");
   EXPECT_EQ(tick_label(0.25, 0.25), "0.25");

@@ -2,6 +2,7 @@
 // breaks the line instead of drawing a wrong point, and a malformed document names the field.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
@@ -39,6 +40,19 @@ TEST(BenchReportJson, ANullValueBreaksTheLine) {
   const auto pts = svg_test::series_points(svg, "polyline", "eubo");
   ASSERT_EQ(pts.size(), 3u);
   EXPECT_NEAR(dy.value(pts[2].second), 1.0, 0.3 * std::fabs(dy.slope));
+}
+
+TEST(BenchReportJson, HugeCostsDrawFinitePixels) {
+  auto j = bench_json();
+  j["methods"][0]["mean_best_cost"] = {1e308, -1e308, 0, 1};
+  j["methods"][0]["stderr_best_cost"] = {1e308, 0, 0, 0};
+  const std::string html = bench_report_html(j);
+  const auto svg = svg_test::chart(html, "by-duel");
+  const auto pts = svg_test::series_points(svg, "polyline", "eubo");
+  ASSERT_EQ(pts.size(), 4u);
+  for (const auto& [x, y] : pts) EXPECT_TRUE(std::isfinite(x) && std::isfinite(y));
+  EXPECT_EQ(html.find("nan"), std::string::npos);
+  EXPECT_EQ(html.find("inf"), std::string::npos);
 }
 
 TEST(BenchReportJson, MalformedDocumentsNameTheField) {
