@@ -21,6 +21,14 @@ inline bool writable(const std::string& file) {
   return ok;
 }
 
+// The same file however it is spelt ("a.html", "./a.html", "dir/../a.html").
+inline bool same_file(const std::string& a, const std::string& b) {
+  std::error_code ea, eb;
+  const auto ca = std::filesystem::weakly_canonical(a, ea),
+             cb = std::filesystem::weakly_canonical(b, eb);
+  return ea || eb ? a == b : ca == cb;
+}
+
 // outputs: (flag, file as given; empty when the flag was not given).
 inline void check_outputs(const CLI::App& app,
                           const std::vector<std::pair<std::string, std::string>>& outputs) {
@@ -29,7 +37,7 @@ inline void check_outputs(const CLI::App& app,
     if (app.count(flag) && file.empty()) throw std::invalid_argument(flag + ": empty file name");
     if (file.empty()) continue;
     for (std::size_t k = 0; k < i; ++k)
-      if (outputs[k].second == file)
+      if (!outputs[k].second.empty() && same_file(outputs[k].second, file))
         throw std::invalid_argument(outputs[k].first + " and " + flag + " name the same file");
     if (!writable(file)) throw std::invalid_argument(flag + ": cannot write " + file);
   }

@@ -114,6 +114,7 @@ TEST(BenchReport, UnwritablePathsAreRefusedBeforeTheRun) {
       {"--report", "/tmp"},  // a directory
       {"--report", ""},
       {"--json", same, "--report", same},
+      {"--json", same, "--report", "/tmp/./" + same.substr(5)},  // the same file spelt otherwise
       {"--json", "/nonexistent-dir/x.json", "--report", temp_path("unused.html")},
   };
   for (const auto& extra : bad) {
