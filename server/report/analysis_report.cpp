@@ -179,7 +179,8 @@ std::string analysis_report_html(const nlohmann::json& j) {
             label(f.number(j, "duels", "")) +
             " voted duels: " + label(f.number(designed, "agree", "designed")) +
             " agree with the designed cost, " + label(f.number(designed, "disagree", "designed")) +
-            " disagree, " + label(f.number(designed, "tie", "designed")) + " ties" +
+            " disagree, " + label(f.number(designed, "tie", "designed")) +
+            (f.number(designed, "tie", "designed") == 1 ? " tie" : " ties") +
             (f.number_or(designed, "even", 0) > 0 ? ", " + label(f.number_or(designed, "even", 0)) +
                                                         " between equal costs (half in the share)"
                                                   : std::string()) +
