@@ -12,6 +12,8 @@
 #include "cli/bench/bench_runner.hpp"
 #include "cli/commands.hpp"
 #include "cli/numbers.hpp"
+#include "cli/output_files.hpp"
+#include "report/bench_report.hpp"
 #include "serialise/optimizer_json.hpp"
 
 namespace prefpush::cli {
@@ -28,7 +30,8 @@ std::vector<std::string> split(const std::string& s) {
 // The command line as given; converted after the parse by the parsers of cli/numbers.hpp.
 struct BenchOptions {
   std::string problem, methods, seeds = "0", init = "-1", iters = "-1", jobs = "1";
-  std::string oracle_noise = "0", options, json_file, oracle = "cost", oracle_flip = "0.1";
+  std::string oracle_noise = "0", options, json_file, report_file, oracle = "cost",
+              oracle_flip = "0.1";
 };
 
 nlohmann::json to_json(const bench::BenchResult& r) {
@@ -154,6 +157,9 @@ Run add_bench(CLI::App& parent) {
   app->add_option("--iters", opt->iters, "T duels chosen by the method")->type_name("T");
   app->add_option("--json", opt->json_file, "write the JSON result to FILE instead of stdout")
       ->type_name("FILE");
+  app->add_option("--report", opt->report_file,
+                  "also write an HTML report (best so far by duel and by push, mean +- s.e.)")
+      ->type_name("FILE.html");
   app->add_option("--jobs", opt->jobs,
                   "run (method, seed) pairs on N threads; results do not depend on N")
       ->type_name("N");
@@ -199,12 +205,14 @@ int run_bench(const BenchOptions& opt, const CLI::App& app) {
       cfg.options = engine::options_from_json(j, bench::contract_options());
     }
     cfg.check();
+    check_outputs(app, {{"--json", json_file}, {"--report", opt.report_file}});
   } catch (const std::invalid_argument& e) {
     return usage_error("bench", e.what());
   }
   const bench::BenchResult result =
       bench::run_bench(cfg, [](const std::string& s) { std::cerr << s << "\n"; });
-  const std::string text = to_json(result).dump(1);
+  const nlohmann::json json = to_json(result);
+  const std::string text = json.dump(1);
   if (json_file.empty()) {
     std::cout << text << "\n";
   } else {
@@ -212,6 +220,14 @@ int run_bench(const BenchOptions& opt, const CLI::App& app) {
     out << text << "\n";
     if (!out) {
       std::cerr << "prefpush bench: cannot write " << json_file << "\n";
+      return 1;
+    }
+  }
+  if (!opt.report_file.empty()) {
+    std::ofstream out(opt.report_file);
+    out << report::bench_report_html(json);
+    if (!out) {
+      std::cerr << "prefpush bench: cannot write " << opt.report_file << "\n";
       return 1;
     }
   }

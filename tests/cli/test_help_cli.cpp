@@ -22,11 +22,11 @@ TEST(HelpCli, EveryCommandHasHelpListingItsFlags) {
       {"simulate",
        {"--tau", "--seed", "--noiseless", "--mu-p", "--weights", "--exact-pd", "--allow-outside"}},
       {"bench",
-       {"--problem", "--methods", "--seeds", "--init", "--iters", "--json", "--jobs",
+       {"--problem", "--methods", "--seeds", "--init", "--iters", "--json", "--report", "--jobs",
         "--oracle-noise", "--options", "--oracle", "--oracle-flip"}},
       {"analyse",
-       {"--db", "--campaign", "--weights", "--folds", "--experts", "--json", "--bo-budget",
-        "--bo-seeds", "--bo-method"}},
+       {"--db", "--campaign", "--weights", "--folds", "--experts", "--json", "--report",
+        "--bo-budget", "--bo-seeds", "--bo-method"}},
       {"learn-cost", {"--db", "--campaign", "--experts", "--out"}},
   };
   for (const auto& [command, flags] : commands) {
