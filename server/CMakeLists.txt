@@ -4,6 +4,8 @@ add_library(prefpush_cli STATIC
   cli/bench_command.cpp
   cli/bench/bench_runner.cpp
   cli/serve_command.cpp
+  cli/runner_command.cpp
+  cli/rig_option.cpp
 )
 target_include_directories(prefpush_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(prefpush_cli PUBLIC prefpush_engine prefpush_engine_json prefpush_hw
@@ -36,6 +38,7 @@ add_library(prefpush_server STATIC
   backends/registry.cpp
   backends/none_backend.cpp
   backends/sim_backend_entry.cpp
+  backends/robot_backend_entry.cpp
   campaign/events.cpp
   campaign/worker.cpp
   campaign/tokens.cpp
@@ -48,6 +51,7 @@ add_library(prefpush_server STATIC
   campaign/votes.cpp
   campaign/experiments.cpp
   campaign/insight.cpp
+  campaign/cell.cpp
   campaign/proposer.cpp
   campaign/services.cpp
   http/openapi.cpp
@@ -66,7 +70,7 @@ add_library(prefpush_server STATIC
   http/static_files.cpp
 )
 target_include_directories(prefpush_server PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${prefpush_generated})
-target_link_libraries(prefpush_server PUBLIC prefpush_engine prefpush_engine_json prefpush_hw
+target_link_libraries(prefpush_server PUBLIC prefpush_engine prefpush_engine_json prefpush_hw prefpush_robot
                                       nlohmann_json::nlohmann_json SQLite::SQLite3
                                       PkgConfig::HTTPLIB OpenSSL::SSL OpenSSL::Crypto
                                       Threads::Threads

@@ -19,6 +19,7 @@ void App::stop() {
   if (stopped_) return;
   stopped_ = true;
   events_.shutdown();
+  backends_.shutdown();  // a robot push waiting for its reset lets the worker go
   http_.stop();
   services_.stop();
 }

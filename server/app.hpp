@@ -33,6 +33,7 @@ class App {
   store::Store& store() { return store_; }
   campaign::Services& services() { return services_; }
   http::HttpServer& http() { return http_; }
+  const backends::Registry& backends() const { return backends_; }
 
  private:
   AppConfig config_;

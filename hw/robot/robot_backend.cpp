@@ -272,10 +272,21 @@ RobotRun RobotBackend::run_detailed(const Tau& tau) {
   };
   while (Clock::now() < connect_until && !ready())
     std::this_thread::sleep_for(std::chrono::milliseconds(2));
-  if (!rsi_->status().streaming)
-    throw std::runtime_error("push not started: no RSI packets from the robot");
   Snapshot s = measure();
-  check_start(s);
+  try {
+    if (!rsi_->status().streaming)
+      throw std::runtime_error("push not started: no RSI packets from the robot");
+    check_start(s);
+  } catch (...) {
+    // End the robot's RSI session (Stop at rest) and re-arm, so the next push starts a new one
+    // from wherever the reset leaves the pusher; an abort that stopped this start is spent.
+    if (rsi_->status().streaming) finish_session(false);
+    rsi_->rearm();
+    std::lock_guard lock(mutex_);
+    abort_reason_.reset();
+    live_.phase = RobotPhase::idle;
+    throw;
+  }
 
   CascadedController controller(tau, params_);
   RobotRun out;
@@ -314,6 +325,7 @@ RobotRun RobotBackend::run_detailed(const Tau& tau) {
     }
     rsi_->set_target(cmd);
     prev_cmd = cmd;
+    const double theta_k = x.theta;
     // Monitor every 10 ms until the next control tick.
     const auto tick = t0 + std::chrono::duration_cast<Clock::duration>(
                                std::chrono::duration<double>(k * params_.dt_s));
@@ -322,6 +334,11 @@ RobotRun RobotBackend::run_detailed(const Tau& tau) {
       s.m.robot_delay_rise = s.rsi.robot_delay - delay0;
       const auto v = check_measurements(s.m, rig_);
       if (v.stop) stop = v.reason;
+      // u is held in the contact frame over the period, as in the simulator: the velocity turns
+      // with the block (same speed, so the checks above still hold). Held fixed in the task
+      // frame, a good tau took about twice the simulator's steps (tests/hw/test_robot_hold.cpp).
+      if (!stop && s.slider)
+        rsi_->set_target(Planar{s.slider->x.theta - theta_k, 0, 0}.rotate(cmd));
       const auto now = Clock::now();
       if (now >= tick) break;
       std::this_thread::sleep_until(std::min(tick, now + std::chrono::milliseconds(10)));

@@ -12,6 +12,7 @@
 
 #include "core/types.hpp"
 #include "pusher/episode.hpp"
+#include "pusher/model.hpp"
 
 namespace prefpush::backends {
 
@@ -31,6 +32,25 @@ struct PushResult {
   std::optional<double> cost;
   std::optional<std::string> trajectory_json;
   std::optional<std::string> error;
+  // The push did not complete (a safety stop): stored with its reason, never put to a vote.
+  bool failed = false;
+};
+
+// What a backend with a physical cell shows while it works (robot): the phase of its push, why
+// the last one stopped, and the latest tracked state. Other backends have none.
+struct LiveState {
+  std::string phase;  // idle | waiting_for_reset | running | holding | stopped
+  std::optional<std::int64_t> campaign_id;  // whose push the cell is on (running or waiting)
+  bool busy = false;                        // inside a push (waiting for its reset included)
+  bool reset_confirmed = false;
+  std::string stop_reason;                // the last push's safety stop, empty if none
+  std::optional<std::string> last_error;  // the last push that could not start, and why
+  int control_step = 0;
+  std::optional<hw::PusherState> state;  // latest slider state (cm, rad)
+  std::optional<bool> tracked;
+  std::optional<double> pose_age_s;
+  hw::PusherState expected_start;  // where the block must be before a push
+  bool fake = false;               // the cell is the loopback fakes
 };
 
 class BackendEntry {
@@ -49,6 +69,22 @@ class BackendEntry {
   // Runs one push of x (the campaign's units) with the noise `seed`; only when runs_pushes().
   virtual PushResult run(const Eigen::VectorXd& x, std::uint64_t seed,
                          const hw::CostWeights& weights) = 0;
+  // run() on behalf of a campaign (a cell shows whose push it is on).
+  virtual PushResult run_for(std::int64_t campaign_id, const Eigen::VectorXd& x, std::uint64_t seed,
+                             const hw::CostWeights& weights) {
+    (void)campaign_id;
+    return run(x, seed, weights);
+  }
+
+  // A physical cell: nullopt for backends without one, and abort / confirm_reset are then
+  // never called.
+  virtual std::optional<LiveState> live_state() const { return std::nullopt; }
+  // Stops the running push (a safety stop, recorded) or the wait for its reset.
+  virtual void abort(const std::string& reason) { (void)reason; }
+  // The operator has put the block back at its start pose (the next push may start).
+  virtual void confirm_reset() {}
+  // The server is stopping: release every wait, refuse new pushes.
+  virtual void shutdown() {}
 };
 
 }  // namespace prefpush::backends

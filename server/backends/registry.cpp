@@ -25,10 +25,15 @@ std::vector<std::string> Registry::names() const {
   return out;
 }
 
-Registry default_registry() {
+void Registry::shutdown() const {
+  for (const auto& e : entries_) e->shutdown();
+}
+
+Registry default_registry(std::unique_ptr<BackendEntry> robot) {
   Registry r;
   r.add(std::make_unique<SimBackendEntry>(std::make_unique<hw::SimBackend>()));
   r.add(std::make_unique<NoneBackend>());
+  if (robot) r.add(std::move(robot));
   return r;
 }
 

@@ -14,12 +14,15 @@ class Registry {
   // nullptr for a name the registry does not hold.
   BackendEntry* find(const std::string& name) const;
   std::vector<std::string> names() const;
+  // BackendEntry::shutdown() of every entry (the server is stopping).
+  void shutdown() const;
 
  private:
   std::vector<std::unique_ptr<BackendEntry>> entries_;
 };
 
-// The registry of a normal server: "sim" (the simulator) and "none" (the client evaluates).
-Registry default_registry();
+// The registry of a normal server: "sim" (the simulator), "none" (the client evaluates), and
+// `robot` when the server was given a rig ("robot": robot_backend_entry.hpp).
+Registry default_registry(std::unique_ptr<BackendEntry> robot = nullptr);
 
 }  // namespace prefpush::backends

@@ -17,22 +17,30 @@ SimBackendEntry::SimBackendEntry(std::unique_ptr<hw::Backend> backend, hw::Pushe
     : backend_(std::move(backend)), box_(box) {}
 
 void SimBackendEntry::check_space(const engine::Space& space) const {
+  check_tau_space(space, box_, name());
+}
+
+void SimBackendEntry::check_tau_space(const engine::Space& space, const hw::PusherParams& box,
+                                      const std::string& name) {
   if (space.dim() != 4)
     throw std::invalid_argument(
-        "space: the " + name() +
+        "space: the " + name +
         " backend takes 4 parameters (tau_x, tau_y, tau_theta, tau_d), got " +
         std::to_string(space.dim()));
   // A push outside the simulator's box would be refused at run time: refuse the campaign now.
   for (std::size_t i = 0; i < 4; ++i)
-    if (space.params[i].low < box_.tau_min[i] || space.params[i].high > box_.tau_max[i])
+    if (space.params[i].low < box.tau_min[i] || space.params[i].high > box.tau_max[i])
       throw std::invalid_argument("space[" + std::to_string(i) + "] (" + space.params[i].name +
-                                  "): the " + name() + " backend accepts [" +
-                                  std::to_string(box_.tau_min[i]) + ", " +
-                                  std::to_string(box_.tau_max[i]) + "]");
+                                  "): the " + name + " backend accepts [" +
+                                  std::to_string(box.tau_min[i]) + ", " +
+                                  std::to_string(box.tau_max[i]) + "]");
 }
 
 std::optional<Scene> SimBackendEntry::scene() const {
-  const hw::PusherParams& p = box_;
+  return sim_scene(box_);
+}
+
+Scene sim_scene(const hw::PusherParams& p) {
   return Scene{p.side_cm,         p.pusher_radius_cm, p.start_x_cm, p.start_y_cm,
                p.start_theta_rad, p.goal_x_cm,        p.goal_y_cm,  p.success_radius_cm,
                p.x_min_cm,        p.x_max_cm,         p.y_min_cm,   p.y_max_cm};

@@ -11,6 +11,8 @@ namespace prefpush::backends {
 
 // The four time constants over the box that hw::PusherParams admits, in seconds.
 engine::Space tau_space(const hw::PusherParams& box = {});
+// The simulator's top view (block, goal, workspace) for the parameters `p`.
+Scene sim_scene(const hw::PusherParams& p);
 
 class SimBackendEntry : public BackendEntry {
  public:
@@ -19,6 +21,9 @@ class SimBackendEntry : public BackendEntry {
   bool runs_pushes() const override { return true; }
   std::optional<engine::Space> default_space() const override { return tau_space(box_); }
   void check_space(const engine::Space& space) const override;
+  // Throws std::invalid_argument unless `space` is the four time constants inside `box`.
+  static void check_tau_space(const engine::Space& space, const hw::PusherParams& box,
+                              const std::string& backend);
   std::optional<hw::CostWeights> default_weights() const override {
     return hw::CostWeights::initial();
   }

@@ -25,4 +25,12 @@ inline void check_visible(const store::ExpertRow& caller, const store::CampaignR
     throw forbidden("campaign " + std::to_string(c.id) + " is not open to remote voting");
 }
 
+// Pausing, closing or opening a campaign to remote voting, and aborting its robot push, are for
+// its creator or an admin.
+inline void require_owner(const store::ExpertRow& caller, const store::CampaignRow& row) {
+  if (caller.role != "admin" && caller.id != row.created_by)
+    throw forbidden("campaign " + std::to_string(row.id) +
+                    " belongs to another expert; its creator or an admin may change it");
+}
+
 }  // namespace prefpush::campaign

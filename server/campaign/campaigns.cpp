@@ -10,13 +10,6 @@
 namespace prefpush::campaign {
 namespace {
 
-// Pausing, closing or opening a campaign to remote voting is for its creator or an admin.
-void require_owner(const store::ExpertRow& caller, const store::CampaignRow& row) {
-  if (caller.role != "admin" && caller.id != row.created_by)
-    throw forbidden("campaign " + std::to_string(row.id) +
-                    " belongs to another expert; its creator or an admin may change it");
-}
-
 std::string joined(const std::vector<std::string>& names) {
   std::string out;
   for (const auto& n : names) out += (out.empty() ? "" : ", ") + n;

@@ -25,6 +25,16 @@ std::uint64_t pool_seed(std::int64_t campaign_seed, std::int64_t expert_id) {
                      0x9e3779b9ULL + static_cast<std::uint64_t>(expert_id));
 }
 
+// A push that did not complete (a safety stop): stored with its reason, never reused, never in a
+// duel or a pool, so nobody votes on it.
+bool failed_push(const store::ExperimentRow& e) {
+  return e.status == "safety_stop";
+}
+
+// Failed pushes in a row that one step re-runs before it waits for the operator (each re-run
+// waits for a confirmed reset first on a real cell).
+constexpr int kMaxFailedPushes = 3;
+
 // A new experiment of a live duel, run before the duel is stored (outside the store lock).
 struct NewExperiment {
   store::ExperimentRow row;
@@ -83,10 +93,14 @@ void Proposer::step(std::int64_t campaign_id) {
   ctx_.demand.set_busy(campaign_id, true);
   try {
     // Bounded: a campaign asks for at most a few duels at a time.
+    int failed = 0;
     for (int i = 0; i < 64; ++i) {
       Plan p;
       if (!plan(campaign_id, p)) break;
-      if (p.kind == Plan::Kind::live) propose_live(p);
+      if (p.kind == Plan::Kind::live && !propose_live(p) && ++failed >= kMaxFailedPushes)
+        throw std::runtime_error(std::to_string(failed) +
+                                 " pushes in a row stopped for safety; the duel waits (check "
+                                 "the cell, then confirm a reset to run it again)");
       if (p.kind == Plan::Kind::pool) propose_pool(p);
       if (p.kind == Plan::Kind::final_recommendation) {
         recommend_final(p.campaign);
@@ -125,7 +139,7 @@ void Proposer::recommend_final(const CampaignData& row_only) {
   ctx_.events.publish(id, "recommendation", json{{"recommended", named(c.space, rec)}});
 }
 
-void Proposer::propose_live(const Plan& plan) {
+bool Proposer::propose_live(const Plan& plan) {
   const std::int64_t id = plan.campaign.row.id;
   const CampaignData c =
       ctx_.store.read([&](store::Repo& r) { return load_campaign(r, id, Load::model); });
@@ -144,9 +158,20 @@ void Proposer::propose_live(const Plan& plan) {
   // step after a restart runs the same deterministic pushes again.
   std::vector<NewExperiment> fresh;
   const auto& known = c.experiments;
+  std::optional<std::string> failure;  // why a new push failed; the duel is then run again
+  // The new experiments alone, without their duel: a failed or interrupted attempt keeps every
+  // push it ran (a completed one is reused by the next attempt, a failed one never).
+  auto store_alone = [&] {
+    std::vector<std::int64_t> ids;
+    ctx_.store.write([&](store::Repo& r) {
+      for (const auto& n : fresh)
+        if (n.row.status != "pending") ids.push_back(r.insert_experiment(n.row, n.trajectory));
+    });
+    return ids;
+  };
   auto resolve = [&](const Eigen::VectorXd& x, bool& reused) -> std::int64_t {
     for (const auto& e : known)
-      if (same_point(c.space, c.point(e), x)) {
+      if (!failed_push(e) && same_point(c.space, c.point(e), x)) {
         reused = true;
         return e.id;
       }
@@ -173,8 +198,15 @@ void Proposer::propose_live(const Plan& plan) {
                                {"message", "running push " + std::to_string(fresh.size() + 1) +
                                                " on " + c.row.backend},
                                {"params", named(c.space, x)}});
-      const backends::PushResult res = backend->run(x, static_cast<std::uint64_t>(n.row.seed),
-                                                    c.weights.value_or(hw::CostWeights{}));
+      backends::PushResult res;
+      try {
+        res = backend->run_for(id, x, static_cast<std::uint64_t>(n.row.seed),
+                               c.weights.value_or(hw::CostWeights{}));
+      } catch (...) {
+        store_alone();
+        throw;
+      }
+      if (res.failed) failure = res.error.value_or(res.status);
       n.row.status = res.status;
       n.row.steps = res.steps;
       if (res.terms) {
@@ -192,7 +224,16 @@ void Proposer::propose_live(const Plan& plan) {
   };
   bool a_reused = false, b_reused = false;
   const std::int64_t pa = resolve(duel.a, a_reused);
-  const std::int64_t pb = resolve(duel.b, b_reused);
+  const std::int64_t pb = failure ? 0 : resolve(duel.b, b_reused);
+  if (failure) {
+    const auto ids = store_alone();
+    ctx_.events.publish(id, "experiment-failed",
+                        json{{"experiment_id", ids.empty() ? 0 : ids.back()},
+                             {"reason", *failure},
+                             {"message", "push stopped for safety (" + *failure +
+                                             "); the duel runs again after a reset"}});
+    return false;
+  }
   std::int64_t duel_id = 0;
   int seq = 0;
   ctx_.store.write([&](store::Repo& r) {
@@ -225,6 +266,7 @@ void Proposer::propose_live(const Plan& plan) {
                            {"source", "method"},
                            {"experiments_executed", static_cast<int>(known.size())},
                            {"experiments_new", static_cast<int>(fresh.size())}});
+  return true;
 }
 
 // Pool duels for every waiting remote expert, committed together: one fsync serves them all
@@ -251,7 +293,8 @@ void Proposer::propose_pool(const Plan& plan) {
   std::vector<Eigen::VectorXd> pool;
   std::vector<std::int64_t> pool_ids;
   for (const auto& e : exps) {
-    if (e.status == "error" || e.status == "pending" || e.status == "running") continue;
+    if (e.status == "error" || e.status == "pending" || e.status == "running" || failed_push(e))
+      continue;
     const Eigen::VectorXd x = c.point(e);
     if (find_stored(c.space, pool, x)) continue;
     pool.push_back(x);

@@ -19,7 +19,8 @@ class Proposer {
  private:
   struct Plan;
   bool plan(std::int64_t campaign_id, Plan& plan);
-  void propose_live(const Plan& plan);
+  // False when a new push failed (stored alone, no duel made).
+  bool propose_live(const Plan& plan);
   void propose_pool(const Plan& plan);
   void recommend_final(const CampaignData& c);
 

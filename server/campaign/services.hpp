@@ -4,6 +4,7 @@
 #include <cstdint>
 
 #include "campaign/campaigns.hpp"
+#include "campaign/cell.hpp"
 #include "campaign/context.hpp"
 #include "campaign/duels.hpp"
 #include "campaign/experiments.hpp"
@@ -35,6 +36,7 @@ class Services {
   Votes votes{ctx};
   Experiments experiments{ctx};
   Insight insight{ctx};
+  Cell cell{ctx};
   Proposer proposer{ctx};
 
  private:

@@ -16,6 +16,7 @@ using Run = std::function<int()>;
 Run add_simulate(CLI::App& parent);
 Run add_bench(CLI::App& parent);
 Run add_serve(CLI::App& parent);
+Run add_runner(CLI::App& parent);
 
 // One line "prefpush CMD: MESSAGE (see prefpush CMD --help)" on stderr; returns 2.
 int usage_error(const std::string& command, const std::string& message);

@@ -29,6 +29,7 @@ int main(int argc, char** argv) {
   const Run serve = add_serve(app);
   const Run simulate = add_simulate(app);
   const Run bench = add_bench(app);
+  const Run runner = add_runner(app);
   if (argc == 2 && std::string(argv[1]) == "help") {
     std::cout << app.help();
     return 0;
@@ -54,6 +55,7 @@ int main(int argc, char** argv) {
   try {
     if (command == "serve") return serve();
     if (command == "simulate") return simulate();
+    if (command == "runner") return runner();
     return bench();
   } catch (const std::exception& e) {
     std::cerr << "prefpush " << command << ": " << e.what() << "\n";

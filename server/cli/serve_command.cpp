@@ -17,6 +17,7 @@
 #include "campaign/tokens.hpp"
 #include "cli/commands.hpp"
 #include "cli/numbers.hpp"
+#include "cli/rig_option.hpp"
 
 namespace prefpush::cli {
 namespace {
@@ -56,6 +57,8 @@ struct ServeOptions {
   std::string port = "8080", http_threads = "64", workers = "2", max_connections = "512";
   std::optional<std::string> admin_token_file;
   bool insecure = false;
+  std::optional<std::string> rig_file;
+  bool fake_rig = false;
 };
 
 int run_serve(ServeOptions& opt);
@@ -94,6 +97,15 @@ Run add_serve(CLI::App& parent) {
   app->add_option("--max-connections", opt->max_connections,
                   "open connections at once (512); beyond it 503 at once")
       ->type_name("N");
+  app->add_option("--rig", opt->rig_file,
+                  "offer backend robot on the cell described by this rig file (JSON: addresses, "
+                  "ports, NatNet version, rigid body, transforms, limits; checked at start)")
+      ->type_name("FILE");
+  app->add_flag("--fake-rig", opt->fake_rig,
+                "offer backend robot on loopback fakes started in this process (a fake "
+                "OptiTrack server and KUKA RSI robot around a simulated block); with --rig, the "
+                "fakes take that file's transforms and limits")
+      ->disable_flag_override();
   app->add_option("--workers", opt->workers, "background model threads (2)")->type_name("N");
   app->add_option("--log", cfg.http.access_log,
                   "access log: one line per request and every error cause, appended to FILE "
@@ -130,6 +142,21 @@ int run_serve(ServeOptions& opt) {
   if (cfg.http.web_dir && !std::filesystem::is_directory(*cfg.http.web_dir))
     return usage_error("--web: not a directory: " + *cfg.http.web_dir);
   if (!cfg.http.web_dir) cfg.http.web_dir = find_web_dir();
+  // SIGINT/SIGTERM end the server in order; block them before any thread starts (the robot's too).
+  sigset_t signals;
+  sigemptyset(&signals);
+  sigaddset(&signals, SIGINT);
+  sigaddset(&signals, SIGTERM);
+  pthread_sigmask(SIG_BLOCK, &signals, nullptr);
+
+  // The rig file is checked before anything starts: a bad file names its key and exits 2.
+  std::unique_ptr<backends::RobotBackendEntry> robot;
+  try {
+    robot = make_robot(opt.rig_file, opt.fake_rig);
+  } catch (const std::invalid_argument& e) {
+    return usage_error(e.what());
+  }
+  const std::string rig_line = robot ? describe_robot(*robot, opt.rig_file, opt.fake_rig) : "";
   std::optional<std::string> admin_token;
   if (admin_token_file) {
     if (!std::filesystem::exists(*admin_token_file)) {
@@ -148,14 +175,7 @@ int run_serve(ServeOptions& opt) {
     admin_token = line;
   }
 
-  // SIGINT/SIGTERM end the server in order; block them before any thread starts.
-  sigset_t signals;
-  sigemptyset(&signals);
-  sigaddset(&signals, SIGINT);
-  sigaddset(&signals, SIGTERM);
-  pthread_sigmask(SIG_BLOCK, &signals, nullptr);
-
-  App app(cfg, backends::default_registry());
+  App app(cfg, backends::default_registry(std::move(robot)));
   http::HttpServer& server = app.http();
   const auto created = app.services().experts.ensure_admin(admin_token);
   const int port = server.bind();
@@ -163,12 +183,11 @@ int run_serve(ServeOptions& opt) {
   const std::string host =
       cfg.http.host.find(':') != std::string::npos ? "[" + cfg.http.host + "]" : cfg.http.host;
   std::string backends;
-  for (const auto& b : backends::default_registry().names())
-    backends += (backends.empty() ? "" : ", ") + b;
+  for (const auto& b : app.backends().names()) backends += (backends.empty() ? "" : ", ") + b;
   std::cout << "prefpush serve: listening on " << scheme << "://" << host << ":" << port << "/\n"
             << "  database: " << cfg.db_path << "\n"
             << "  backends: " << backends << "\n"
-            << "  web:      "
+            << (rig_line.empty() ? "" : "  robot:    " + rig_line + "\n") << "  web:      "
             << (cfg.http.web_dir ? *cfg.http.web_dir : std::string("(none found; API only)"))
             << "\n"
             << "  API:      " << scheme << "://" << host << ":" << port << "/api/v1/openapi.json\n";

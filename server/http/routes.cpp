@@ -151,6 +151,18 @@ struct Api {
     stream_events(c, s.ctx.events, c.id(), std::move(lease));
   }
 
+  void robot_state(Call& c) {
+    send_json(c.res, 200, cell_state_view(s.cell.state(c.caller, c.id())));
+  }
+  void robot_abort(Call& c) {
+    require_no_fields(c.req, "robot:abort");
+    send_json(c.res, 200, cell_state_view(s.cell.abort(c.caller, c.id())));
+  }
+  void robot_confirm_reset(Call& c) {
+    require_no_fields(c.req, "robot:confirm-reset");
+    send_json(c.res, 200, cell_state_view(s.cell.confirm_reset(c.caller, c.id())));
+  }
+
   void get_duel(Call& c) {
     const bool traj = bool_param(c.req, "trajectories", true);
     c.res.status = 200;
@@ -226,6 +238,9 @@ void install_routes(Router& r, campaign::Services& services, const backends::Reg
   r.add("GET", v1 + "/campaigns/{id}/agreement", A::staff, h(&Api::agreement));
   r.add("GET", v1 + "/campaigns/{id}/export", A::any_expert, h(&Api::export_campaign));
   r.add("GET", v1 + "/campaigns/{id}/events", A::any_expert, h(&Api::events));
+  r.add("GET", v1 + "/campaigns/{id}/robot", A::any_expert, h(&Api::robot_state));
+  r.add("POST", v1 + "/campaigns/{id}/robot:abort", A::staff, h(&Api::robot_abort));
+  r.add("POST", v1 + "/campaigns/{id}/robot:confirm-reset", A::staff, h(&Api::robot_confirm_reset));
 
   r.add("GET", v1 + "/duels/{id}", A::any_expert, h(&Api::get_duel));
   r.add("POST", v1 + "/duels/{id}/vote", A::any_expert, h(&Api::vote));

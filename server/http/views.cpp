@@ -370,4 +370,30 @@ json backends_view(const backends::Registry& r) {
   return json{{"backends", a}};
 }
 
+json cell_state_view(const campaign::CellState& s) {
+  const backends::LiveState& l = s.live;
+  json state = nullptr;
+  if (l.state)
+    state =
+        json{{"x", l.state->x}, {"y", l.state->y}, {"theta", l.state->theta}, {"d", l.state->d}};
+  const auto& e = l.expected_start;
+  return json{{"campaign_id", s.campaign_id},
+              {"backend", s.backend},
+              {"phase", l.phase},
+              {"active", s.active},
+              {"busy", l.busy},
+              {"busy_campaign_id", l.busy && l.campaign_id ? json(*l.campaign_id) : json(nullptr)},
+              {"waiting_for_reset", s.active && l.phase == "waiting_for_reset"},
+              {"reset_confirmed", l.reset_confirmed},
+              {"stop_reason", l.stop_reason.empty() ? json(nullptr) : json(l.stop_reason)},
+              {"last_error", l.last_error ? json(*l.last_error) : json(nullptr)},
+              {"worker_error", s.worker_error ? json(*s.worker_error) : json(nullptr)},
+              {"control_step", l.control_step},
+              {"state", state},
+              {"tracked", l.tracked ? json(*l.tracked) : json(nullptr)},
+              {"pose_age_s", l.pose_age_s ? json(*l.pose_age_s) : json(nullptr)},
+              {"expected_start", {{"x", e.x}, {"y", e.y}, {"theta", e.theta}, {"d", e.d}}},
+              {"fake", l.fake}};
+}
+
 }  // namespace prefpush::http

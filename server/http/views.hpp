@@ -30,5 +30,6 @@ json export_view(const campaign::ExportData& e);
 std::string export_csv(const campaign::ExportData& e);
 json agreement_view(const campaign::Agreement& a);
 json backends_view(const backends::Registry& r);
+json cell_state_view(const campaign::CellState& s);
 
 }  // namespace prefpush::http

@@ -8,6 +8,8 @@ function (lower is better). Python 3 standard library only.
 With --backend none (the default for the analytic functions) the script evaluates the function
 itself and reports each cost to the server (POST /experiments/{id}:report); with --backend sim the
 server runs the pushes and the script votes by the stored cost of each push (a simulated expert).
+--backend robot does the same on a server started with --rig or --fake-rig; --confirm-resets then
+plays the operator, confirming each reset the campaign waits for (POST .../robot:confirm-reset).
 --module FILE.py:FUNC uses your own function f(params: dict) -> float with --space.
 Progress goes to stderr; a JSON summary to stdout. Exit code 0 when the campaign completed.
 """
@@ -91,7 +93,9 @@ def main(argv=None):
                     help="cost function; 'sim' votes by the server's simulated push costs")
     ap.add_argument("--module", help="FILE.py:FUNC, a function f(params dict) -> cost; needs --space")
     ap.add_argument("--space", help='JSON list of {"name","low","high"} for --module')
-    ap.add_argument("--backend", choices=["none", "sim"], help="default: sim for --function sim, else none")
+    ap.add_argument("--backend", choices=["none", "sim", "robot"], help="default: sim for --function sim, else none")
+    ap.add_argument("--confirm-resets", action="store_true",
+                    help="backend robot: confirm every reset the campaign waits for (the operator's button)")
     ap.add_argument("--method", default="random")
     ap.add_argument("--options", default="{}", help="method options as JSON")
     ap.add_argument("--budget", type=int, default=20)
@@ -121,6 +125,7 @@ def main(argv=None):
         space, f = None, None
     else:
         space, f = FUNCTIONS[a.function]
+    runs_pushes = backend in ("sim", "robot")
     if backend == "none" and f is None:
         ap.error("backend none needs a cost function (--function or --module)")
 
@@ -143,7 +148,7 @@ def main(argv=None):
     def cost_of(exp):
         if exp["id"] in costs:
             return costs[exp["id"]]
-        if backend == "sim" or f is None:
+        if runs_pushes or f is None:
             c = exp.get("cost")
             if c is None:
                 raise RuntimeError(f"experiment {exp['id']} has no cost ({exp.get('status')})")
@@ -156,10 +161,19 @@ def main(argv=None):
         costs[exp["id"]] = c
         return c
 
+    def confirm_reset():
+        st, s = api.call("GET", f"/api/v1/campaigns/{cid}/robot")
+        if st == 200 and s["waiting_for_reset"] and not s["reset_confirmed"]:
+            st, s = api.call("POST", f"/api/v1/campaigns/{cid}/robot:confirm-reset")
+            print(f"oracle: reset confirmed ({st})", file=sys.stderr)
+
     votes = 0
     best = math.inf
+    wait = 1 if a.confirm_resets else 30
     while True:
-        st, r = api.call("POST", f"/api/v1/campaigns/{cid}/duels:next?wait=30&trajectories=false")
+        if a.confirm_resets:
+            confirm_reset()
+        st, r = api.call("POST", f"/api/v1/campaigns/{cid}/duels:next?wait={wait}&trajectories=false")
         if st not in (200, 202):
             print(f"oracle: duels:next: {st} {r}", file=sys.stderr)
             return 1

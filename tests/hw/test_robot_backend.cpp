@@ -206,8 +206,38 @@ TEST(RobotBackend, StartPoseOutsideToleranceIsRefused) {
   cell.backend->confirm_reset();
   const std::string msg = error_of([&] { cell.backend->run(kGoodTau, 0); });
   EXPECT_NE(msg.find("push not started: block at"), std::string::npos) << msg;
-  // The robot was never moved.
-  EXPECT_FALSE(cell.fake.robot().state().stop_reason == "Stop");
+  // The robot was never moved; its RSI session was ended at rest, so the next reset starts anew.
+  const auto st = cell.fake.robot().state();
+  EXPECT_EQ(st.correction.x, 0.0);
+  EXPECT_EQ(st.correction.y, 0.0);
+  EXPECT_EQ(st.stop_reason, "Stop");
+  // Reset right, the next push starts from the new session (it used to inherit the old start
+  // and stop at once for RIst diverging by the 2.5 cm of the first reset).
+  cell.backend->set_command_hook([](int k, Vec2& cmd) {
+    if (k >= 3) cmd = {1000, 0};  // ends the push early, for a reason of its own
+  });
+  cell.reset_and_confirm();
+  const Episode ep = cell.backend->run(kGoodTau, 0);
+  EXPECT_EQ(ep.status, EpisodeStatus::safety_stop);
+  EXPECT_NE(ep.stop_reason.find("commanded speed"), std::string::npos) << ep.stop_reason;
+}
+
+// Found by the server's abort route: an abort that stopped a push at its start check used to stay
+// set, so the next push was refused too.
+TEST(RobotBackend, AnAbortThatStoppedAStartIsSpent) {
+  RigConfig rig = cell_rig();
+  rig.require_reset_confirmation = false;
+  Cell cell(rig);
+  cell.fake.reset(cell_start(cell.params));
+  cell.backend->abort("operator");
+  const std::string msg = error_of([&] { cell.backend->run(kGoodTau, 0); });
+  EXPECT_NE(msg.find("push not started"), std::string::npos) << msg;
+  // The next push starts (and is stopped at once by a command over the speed limit).
+  cell.backend->set_command_hook([](int, Vec2& cmd) { cmd = {1000, 0}; });
+  cell.fake.reset(cell_start(cell.params));
+  const Episode ep = cell.backend->run(kGoodTau, 0);
+  EXPECT_EQ(ep.status, EpisodeStatus::safety_stop);
+  EXPECT_NE(ep.stop_reason.find("commanded speed"), std::string::npos) << ep.stop_reason;
 }
 
 TEST(RobotBackend, LiveStateShowsPoseWhileIdle) {

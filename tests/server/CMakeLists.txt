@@ -21,3 +21,12 @@ prefpush_test(test_server_http_access_log LABEL slow SOURCES test_http_access_lo
 target_compile_definitions(test_server_http_access_log PRIVATE PREFPUSH_BINARY="$<TARGET_FILE:prefpush>")
 add_dependencies(test_server_http_access_log prefpush)
 prefpush_test(test_server_services LABEL unit SOURCES test_services.cpp LIBS prefpush_server)
+# Backend robot through the API on the loopback fakes in process (each push aborted early).
+prefpush_test(test_server_robot_api LABEL unit SOURCES test_robot_api.cpp LIBS prefpush_server)
+# Backend robot with the real binary: serve --fake-rig + the oracle, the reference runner, bad
+# rig files (pushes in real time through the fakes: slow).
+prefpush_test(test_server_robot_process LABEL slow SOURCES test_robot_process.cpp LIBS prefpush_server)
+target_compile_definitions(test_server_robot_process PRIVATE
+  PREFPUSH_BINARY="$<TARGET_FILE:prefpush>"
+  PREFPUSH_ORACLE_SCRIPT="${PROJECT_SOURCE_DIR}/server/scripts/prefpush_oracle.py")
+add_dependencies(test_server_robot_process prefpush)

@@ -14,13 +14,14 @@ export const BIN = process.env.PREFPUSH_BIN || path.join(ROOT, 'build/release/se
 export const TABLET = { width: 1280, height: 800 };
 export const PHONE = { width: 390, height: 844 };
 
-export async function startServer() {
+// extra: more serve flags (e.g. ['--fake-rig'] for backend robot on the loopback fakes).
+export async function startServer(extra = []) {
   assert.ok(existsSync(BIN), `no server binary at ${BIN} (build it: bash .ci/build build/release)`);
   const tmp = mkdtempSync(path.join(tmpdir(), 'prefpush-web-'));
   const tokenFile = path.join(tmp, 'admin');
   // Our own admin token (the server reads the file's first line; newer builds create it if new).
   writeFileSync(tokenFile, randomBytes(24).toString('hex') + '\n', { mode: 0o600 });
-  const proc = spawn(BIN, ['serve', '--db', path.join(tmp, 't.db'), '--port', '0', '--web', path.join(ROOT, 'web'), '--admin-token-file', tokenFile], {
+  const proc = spawn(BIN, ['serve', '--db', path.join(tmp, 't.db'), '--port', '0', '--web', path.join(ROOT, 'web'), '--admin-token-file', tokenFile, ...extra], {
     stdio: ['ignore', 'pipe', 'pipe'],
   });
   let out = '';

@@ -14,7 +14,7 @@ import Ajv2020 from 'ajv/dist/2020.js';
 
 const root = join(dirname(fileURLToPath(import.meta.url)), '..', '..');
 const doc = JSON.parse(readFileSync(join(root, 'server/http/openapi.json'), 'utf8'));
-const suites = ['test_server_api', 'test_server_lifecycle'].map((n) =>
+const suites = ['test_server_api', 'test_server_lifecycle', 'test_server_robot_api'].map((n) =>
   join(root, 'build/release/tests/server', n));
 
 // Closes every object schema that lists its properties (additionalProperties: false).

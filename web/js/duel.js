@@ -3,6 +3,7 @@
 import { get, post, del, request, uuid, voteWithRetry, campaignEvents, showError, clearError, ApiError } from './api.js';
 import { h, clear, fmt, currentCampaign } from './dom.js';
 import { Clock, TopView, sceneFor } from './player.js';
+import { robotPanel } from './robot_panel.js';
 
 const SPEEDS = [0.5, 1, 2, 4];
 const REVEAL_KEY = 'prefpush.reveal';
@@ -40,6 +41,7 @@ export async function mount(root, params) {
   let reveal = localStorage.getItem(REVEAL_KEY) === '1';
   let pollTimer = null;
   let destroyed = false;
+  let robot = null; // the live-state panel of a robot campaign
 
   // --- layout
   const title = h('h1.duel-title', `Campaign #${cid}`);
@@ -93,6 +95,7 @@ export async function mount(root, params) {
       'section.duel',
       h('div.duel-head', title, chip, progress, streamState),
       statusLine,
+      h('div#robot-slot'),
       stage,
       transport,
       voteRow,
@@ -391,7 +394,8 @@ export async function mount(root, params) {
         if (duel) return;
         if (d.stage === 'push') pushesRun += 1;
         else pushesRun = 0;
-        const text = d.stage === 'push' ? `Running push ${pushesRun} of up to 2 on the simulator…` : `Fitting the model and choosing the next duel (${d.votes ?? 0} votes)…`;
+        const where = campaign && campaign.backend === 'robot' ? 'the robot' : 'the simulator';
+        const text = d.stage === 'push' ? `Running push ${pushesRun} of up to 2 on ${where}…` : `Fitting the model and choosing the next duel (${d.votes ?? 0} votes)…`;
         setStatus(text);
         setBusyOverlay(text);
       },
@@ -406,6 +410,13 @@ export async function mount(root, params) {
       error: (d) => {
         if (d && d.message) setStatus('Server: ' + d.message);
       },
+      'experiment-failed': (d) => {
+        pushesRun = 0;
+        if (d && d.message && !duel) {
+          setStatus(d.message);
+          setBusyOverlay(d.message);
+        }
+      },
     },
     (s) => {
       streamState.textContent = s === 'open' ? '● live' : '○ reconnecting';
@@ -417,6 +428,11 @@ export async function mount(root, params) {
   try {
     await refreshCampaign();
     scene = await sceneFor(campaign.backend);
+    if (campaign.backend === 'robot' && !destroyed) {
+      robot = robotPanel(cid);
+      root.querySelector('#robot-slot').replaceWith(robot.el);
+      robot.start();
+    }
   } catch (e) {
     showError(e, () => mount(root, params));
   }
@@ -425,6 +441,7 @@ export async function mount(root, params) {
   return () => {
     destroyed = true;
     clearTimeout(pollTimer);
+    if (robot) robot.stop();
     events.close();
     clock.stop();
     document.removeEventListener('keydown', onKey);

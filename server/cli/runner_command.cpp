@@ -1,0 +1,261 @@
+// prefpush runner: a reference runner for backend "none" (a lab whose robot is driven by its own
+// software): claims the pending pushes of the server's campaigns (experiments/{id}:claim), runs
+// each on the robot cell (--rig FILE, or the loopback fakes with --fake-rig) and reports its cost
+// terms, cost and trajectory (experiments/{id}:report). A push the safety monitor stops is run
+// again after a reset, up to --attempts times; the report counts the failed attempts
+// (metrics.failed_attempts) and stderr gives each reason, so no stop goes unrecorded.
+#include "cli/rig_option.hpp"  // Eigen (through the backend headers) before httplib.h
+
+#include <httplib.h>
+
+#include <atomic>
+#include <chrono>
+#include <cstdint>
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <optional>
+#include <string>
+#include <thread>
+
+#include <nlohmann/json.hpp>
+
+#include "cli/commands.hpp"
+#include "cli/numbers.hpp"
+
+namespace prefpush::cli {
+namespace {
+
+using nlohmann::json;
+
+struct RunnerOptions {
+  std::string url, token_file, campaign, max_pushes = "0", idle_exit = "0", attempts = "3", weights;
+  std::optional<std::string> rig_file;
+  bool fake_rig = false;
+};
+
+int run_runner(RunnerOptions& opt);
+
+}  // namespace
+
+Run add_runner(CLI::App& parent) {
+  CLI::App* app = add_command(
+      parent, "runner",
+      "Reference runner for backend none: claims pending pushes, runs them on the robot cell, "
+      "reports them.",
+      "--url URL --token-file FILE (--fake-rig | --rig FILE) [options]");
+  auto opt = std::make_shared<RunnerOptions>();
+  app->add_option("--url", opt->url, "the server, e.g. http://127.0.0.1:8080")
+      ->required()
+      ->type_name("URL");
+  app->add_option("--token-file", opt->token_file, "file whose first line is a bearer token")
+      ->required()
+      ->type_name("FILE");
+  app->add_option("--rig", opt->rig_file, "the robot cell's rig file (JSON)")->type_name("FILE");
+  app->add_flag("--fake-rig", opt->fake_rig,
+                "run on loopback fakes started in this process (the block is put back before "
+                "every push)")
+      ->disable_flag_override();
+  app->add_option("--campaign", opt->campaign,
+                  "serve this campaign only (default: every active "
+                  "backend-none campaign of four time constants)")
+      ->type_name("ID");
+  app->add_option("--max-pushes", opt->max_pushes, "exit after N reported pushes (0: never)")
+      ->type_name("N");
+  app->add_option("--idle-exit", opt->idle_exit,
+                  "exit 0 after S seconds with nothing to claim (0: never)")
+      ->type_name("S");
+  app->add_option("--attempts", opt->attempts,
+                  "runs of one push before giving up when the safety monitor stops it (3)")
+      ->type_name("N");
+  app->add_option("--weights", opt->weights,
+                  "cost weights a1,a2,a3 of the reported cost (default: the first ones)")
+      ->type_name("A1,A2,A3");
+  return [opt] { return run_runner(*opt); };
+}
+
+namespace {
+
+int usage_error(const std::string& msg) {
+  return cli::usage_error("runner", msg);
+}
+
+class Api {
+ public:
+  Api(const std::string& url, std::string token) : cli_(url), token_(std::move(token)) {
+    cli_.set_read_timeout(60, 0);
+    cli_.set_connection_timeout(5, 0);
+  }
+  std::pair<int, json> call(const std::string& method, const std::string& path,
+                            const json* body = nullptr) {
+    httplib::Headers h{{"Authorization", "Bearer " + token_}};
+    httplib::Result r = method == "GET"
+                            ? cli_.Get(path, h)
+                            : cli_.Post(path, h, body ? body->dump() : "", "application/json");
+    if (!r) throw std::runtime_error("cannot reach the server: " + httplib::to_string(r.error()));
+    return {r->status, json::parse(r->body, nullptr, false)};
+  }
+
+ private:
+  httplib::Client cli_;
+  std::string token_;
+};
+
+std::string message_of(const json& body) {
+  if (body.is_object() && body.contains("error")) return body["error"].value("message", "?");
+  return body.dump();
+}
+
+json trajectory_of(const std::string& text) {
+  return text.empty() ? json::array() : json::parse(text);
+}
+
+// One claimed push: run (again after a safety stop, up to `attempts`), then report.
+bool run_one(Api& api, backends::RobotBackendEntry& robot, const json& e, int attempts,
+             const hw::CostWeights& w) {
+  const std::int64_t id = e.at("id").get<std::int64_t>();
+  const json& xs = e.at("x");
+  if (!xs.is_array() || xs.size() != 4) {
+    std::cerr << "prefpush runner: experiment " << id << " is not 4 time constants; skipped\n";
+    return false;
+  }
+  Eigen::VectorXd x(4);
+  for (int i = 0; i < 4; ++i) x[i] = xs[static_cast<std::size_t>(i)].get<double>();
+  int failed = 0;
+  for (int attempt = 1; attempt <= attempts; ++attempt) {
+    backends::PushResult res;
+    try {
+      res = robot.run_for(e.at("campaign_id").get<std::int64_t>(), x,
+                          static_cast<std::uint64_t>(e.value("seed", std::int64_t{0})), w);
+    } catch (const std::runtime_error& ex) {
+      std::cerr << "prefpush runner: experiment " << id << ": push did not start: " << ex.what()
+                << "\n";
+      ++failed;
+      continue;
+    }
+    if (res.failed) {
+      ++failed;
+      std::cerr << "prefpush runner: experiment " << id << ": attempt " << attempt
+                << " stopped for safety (" << res.error.value_or("?") << "); run again\n";
+      continue;
+    }
+    if (!res.terms) {
+      std::cerr << "prefpush runner: experiment " << id << ": " << res.error.value_or(res.status)
+                << "\n";
+      return false;
+    }
+    json body{{"cost", w.total(*res.terms)},
+              {"cost_terms", {{"j1", res.terms->j1}, {"j2", res.terms->j2}, {"j3", res.terms->j3}}},
+              {"metrics",
+               {{"steps", res.steps.value_or(0)},
+                {"success", res.status == "success" ? 1 : 0},
+                {"failed_attempts", failed}}},
+              {"trajectory", trajectory_of(res.trajectory_json.value_or(""))}};
+    auto [st, r] = api.call("POST", "/api/v1/experiments/" + std::to_string(id) + ":report", &body);
+    if (st != 200) {
+      std::cerr << "prefpush runner: report of experiment " << id << ": " << st << " "
+                << message_of(r) << "\n";
+      return false;
+    }
+    std::cerr << "prefpush runner: experiment " << id << ": " << res.status << " in "
+              << res.steps.value_or(0) << " steps, cost " << body["cost"].get<double>()
+              << (failed ? " after " + std::to_string(failed) + " failed attempt(s)" : "") << "\n";
+    return true;
+  }
+  std::cerr << "prefpush runner: experiment " << id << ": " << failed
+            << " attempts failed; left claimed and unreported (check the cell)\n";
+  return false;
+}
+
+int run_runner(RunnerOptions& opt) {
+  int max_pushes = 0, attempts = 3;
+  double idle_exit = 0;
+  std::optional<std::int64_t> only;
+  hw::CostWeights w = hw::CostWeights::initial();
+  try {
+    max_pushes = parse_integer<int>(opt.max_pushes, "--max-pushes", 0, 1 << 30);
+    attempts = parse_integer<int>(opt.attempts, "--attempts", 1, 100);
+    idle_exit = parse_number(opt.idle_exit, "--idle-exit");
+    if (idle_exit < 0) throw std::invalid_argument("--idle-exit: must be >= 0");
+    if (!opt.campaign.empty())
+      only = parse_integer<std::int64_t>(opt.campaign, "--campaign", 1, INT64_MAX);
+    if (!opt.weights.empty()) {
+      const auto a = parse_numbers(opt.weights, 3, "--weights");
+      w = hw::CostWeights{a[0], a[1], a[2]};
+    }
+  } catch (const std::invalid_argument& e) {
+    return usage_error(e.what());
+  }
+  if (opt.url.rfind("http://", 0) != 0 && opt.url.rfind("https://", 0) != 0)
+    return usage_error("--url: must start with http:// or https://, got '" + opt.url + "'");
+  if (!opt.fake_rig && !opt.rig_file) return usage_error("give --fake-rig or --rig FILE");
+  std::string token;
+  {
+    std::ifstream f(opt.token_file);
+    if (!f || !std::getline(f, token))
+      return usage_error("--token-file: cannot read " + opt.token_file);
+    while (!token.empty() && (token.back() == '\r' || token.back() == ' ')) token.pop_back();
+  }
+  std::unique_ptr<backends::RobotBackendEntry> robot;
+  try {
+    robot = make_robot(opt.rig_file, opt.fake_rig, /*auto_reset=*/true);
+  } catch (const std::invalid_argument& e) {
+    return usage_error(e.what());
+  }
+  std::cerr << "prefpush runner: " << describe_robot(*robot, opt.rig_file, opt.fake_rig) << "\n";
+  // On a real cell the operator confirms each reset on stdin.
+  std::thread operator_thread;
+  if (robot->rig().require_reset_confirmation) {
+    std::cerr << "prefpush runner: put the block at its start pose and press Enter before each "
+                 "push\n";
+    operator_thread = std::thread([&robot] {
+      std::string line;
+      while (std::getline(std::cin, line)) robot->confirm_reset();
+    });
+    operator_thread.detach();
+  }
+  Api api(opt.url, token);
+  int reported = 0;
+  auto idle_since = std::chrono::steady_clock::now();
+  while (max_pushes == 0 || reported < max_pushes) {
+    bool worked = false;
+    auto [st, list] = api.call("GET", "/api/v1/campaigns");
+    if (st != 200) {
+      std::cerr << "prefpush runner: campaigns: " << st << " " << message_of(list) << "\n";
+      return 1;
+    }
+    for (const auto& c : list.value("campaigns", json::array())) {
+      if (!c.contains("backend") || c["backend"] != "none" || c.value("status", "") != "active")
+        continue;
+      const std::int64_t cid = c.at("id").get<std::int64_t>();
+      if (only && cid != *only) continue;
+      auto [se, exps] =
+          api.call("GET", "/api/v1/campaigns/" + std::to_string(cid) + "/experiments");
+      if (se != 200) continue;
+      for (const auto& e : exps.value("experiments", json::array())) {
+        if (e.value("status", "") != "pending") continue;
+        const std::string eid = std::to_string(e.at("id").get<std::int64_t>());
+        auto [sc, claimed] = api.call("POST", "/api/v1/experiments/" + eid + ":claim");
+        if (sc != 200) continue;  // another runner took it
+        worked = true;
+        if (run_one(api, *robot, claimed, attempts, w)) ++reported;
+        if (max_pushes && reported >= max_pushes) break;
+      }
+      if (max_pushes && reported >= max_pushes) break;
+    }
+    if (worked) {
+      idle_since = std::chrono::steady_clock::now();
+      continue;
+    }
+    if (idle_exit > 0 &&
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - idle_since).count() >
+            idle_exit)
+      break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  }
+  std::cout << json{{"reported", reported}}.dump() << "\n";
+  return 0;
+}
+
+}  // namespace
+}  // namespace prefpush::cli

@@ -1,0 +1,253 @@
+// Backend robot end to end with the real binary: `prefpush serve --fake-rig` and a whole
+// campaign voted by the oracle script (which also confirms each reset), the reference runner
+// (`prefpush runner --fake-rig`) driving a backend-none campaign, and bad rig files refused at
+// start. Pushes run in real time through the loopback fakes (each up to 20 s), hence slow.
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <thread>
+
+#include "test_support.hpp"
+
+using namespace prefpush;
+using test::json;
+
+namespace {
+
+struct Child {
+  pid_t pid = -1;
+  int port = 0;
+  std::string first_lines;
+};
+
+// Starts `prefpush ARGS` (serve: reads the port from the banner).
+Child start(const std::vector<std::string>& args, bool serve) {
+  int out[2];
+  EXPECT_EQ(::pipe(out), 0);
+  Child c;
+  c.pid = ::fork();
+  if (c.pid == 0) {
+    ::dup2(out[1], 1);
+    ::close(out[0]);
+    ::close(out[1]);
+    std::vector<std::string> all{PREFPUSH_BINARY};
+    all.insert(all.end(), args.begin(), args.end());
+    std::vector<char*> argv;
+    for (auto& a : all) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    ::execv(PREFPUSH_BINARY, argv.data());
+    ::_exit(127);
+  }
+  ::close(out[1]);
+  FILE* f = ::fdopen(out[0], "r");
+  char line[4096];
+  while (serve && std::fgets(line, sizeof line, f)) {
+    c.first_lines += line;
+    const std::string s = line;
+    if (s.find("listening on http") != std::string::npos) {
+      c.port = std::stoi(s.substr(s.rfind(':') + 1));
+      break;
+    }
+  }
+  std::thread([f] {
+    char buf[4096];
+    while (std::fgets(buf, sizeof buf, f)) {
+    }
+    std::fclose(f);
+  }).detach();
+  return c;
+}
+
+int wait_exit(pid_t pid) {
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+}
+
+int run(const std::string& cmd, std::string* out = nullptr) {
+  FILE* p = ::popen(cmd.c_str(), "r");
+  if (!p) return -1;
+  char buf[4096];
+  std::string s;
+  while (std::fgets(buf, sizeof buf, p)) s += buf;
+  if (out) *out = s;
+  const int st = ::pclose(p);
+  return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+}
+
+const std::string kAdmin = "pp_test_admin_token_0123456789abcdef";
+
+std::string write_token(const std::string& dir) {
+  const std::string path = dir + "/admin.token";
+  std::ofstream(path) << kAdmin << "\n";
+  return path;
+}
+
+// Every experiment in a duel completed; every safety-stopped one is in none.
+void expect_failed_pushes_never_in_a_duel(test::Client& c, std::int64_t id) {
+  const std::string base = "/api/v1/campaigns/" + std::to_string(id);
+  const json exps = c.get(base + "/experiments", kAdmin).body["experiments"];
+  const json duels = c.get(base + "/duels", kAdmin).body["duels"];
+  std::map<std::int64_t, std::string> status;
+  for (const auto& e : exps) status[e["id"]] = e["status"];
+  ASSERT_FALSE(duels.empty());
+  for (const auto& d : duels)
+    for (const char* side : {"a", "b"}) {
+      const std::int64_t e = d[side]["id"];
+      EXPECT_NE(status[e], "safety_stop") << d;
+      EXPECT_NE(status[e], "pending") << d;
+    }
+}
+
+}  // namespace
+
+TEST(RobotProcess, BadRigFilesAreRefusedAtStart) {
+  const std::string bin = PREFPUSH_BINARY;
+  const std::string dir = test::temp_dir();
+  std::ofstream(dir + "/bad.json") << R"({"rsi_period_s": 0.5})";
+  std::ofstream(dir + "/unknown.json") << R"({"natnet_port": 1510})";
+  std::ofstream(dir + "/notjson.json") << "{";
+  std::string err;
+  EXPECT_EQ(run(bin + " serve --db " + dir + "/x.db --rig " + dir + "/bad.json 2>&1", &err), 2);
+  EXPECT_NE(err.find("rsi_period_s"), std::string::npos) << err;
+  EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1) << err;
+  EXPECT_EQ(run(bin + " serve --db " + dir + "/x.db --rig " + dir + "/unknown.json 2>&1", &err), 2);
+  EXPECT_NE(err.find("natnet_port"), std::string::npos) << err;
+  EXPECT_EQ(run(bin + " serve --db " + dir + "/x.db --rig " + dir + "/notjson.json 2>&1", &err), 2);
+  EXPECT_NE(err.find("not JSON"), std::string::npos) << err;
+  EXPECT_EQ(run(bin + " serve --db " + dir + "/x.db --rig /no/such.json 2>&1", &err), 2);
+  EXPECT_NE(err.find("cannot read"), std::string::npos) << err;
+  EXPECT_FALSE(std::filesystem::exists(dir + "/x.db"));  // nothing started
+  // The runner: a cell is required, and a URL.
+  const std::string tok = write_token(dir);
+  EXPECT_EQ(run(bin + " runner --url http://127.0.0.1:1 --token-file " + tok + " 2>&1", &err), 2);
+  EXPECT_NE(err.find("--fake-rig"), std::string::npos) << err;
+  EXPECT_EQ(run(bin + " runner --url ftp://x --token-file " + tok + " --fake-rig 2>&1", &err), 2);
+  EXPECT_EQ(
+      run(bin + " runner --url http://127.0.0.1:1 --token-file /no/file --fake-rig 2>&1", &err), 2);
+  std::filesystem::remove_all(dir);
+}
+
+TEST(RobotProcess, WholeCampaignOnTheFakesWithTheOracle) {
+  const std::string dir = test::temp_dir();
+  const std::string tok = write_token(dir);
+  Child s = start(
+      {"serve", "--port", "0", "--db", dir + "/robot.db", "--admin-token-file", tok, "--fake-rig"},
+      true);
+  ASSERT_GT(s.port, 0) << s.first_lines;
+  {
+    test::Client c("127.0.0.1", s.port);
+    const auto b = c.get("/api/v1/backends", kAdmin);
+    EXPECT_NE(b.text.find("\"robot\""), std::string::npos) << b.text;
+  }
+  std::string out;
+  const std::string cmd = std::string("python3 ") + PREFPUSH_ORACLE_SCRIPT +
+                          " --url http://127.0.0.1:" + std::to_string(s.port) + " --token-file " +
+                          tok +
+                          " --function sim --backend robot --confirm-resets --method random"
+                          " --budget 2 --init 1 --seed 4 2>" +
+                          dir + "/oracle.log";
+  const int rc = run(cmd, &out);
+  std::string log;
+  {
+    std::ifstream f(dir + "/oracle.log");
+    log.assign(std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>());
+  }
+  ASSERT_EQ(rc, 0) << out << log;
+  const json summary = json::parse(out);
+  EXPECT_EQ(summary["status"], "completed") << out;
+  EXPECT_EQ(summary["votes"], 2) << out;
+  test::Client c("127.0.0.1", s.port);
+  expect_failed_pushes_never_in_a_duel(c, summary["campaign_id"]);
+  const json exps = c.get("/api/v1/campaigns/" + std::to_string(summary["campaign_id"].get<int>()) +
+                              "/experiments",
+                          kAdmin)
+                        .body["experiments"];
+  for (const auto& e : exps)
+    if (e["status"] != "safety_stop") {
+      EXPECT_TRUE(e["cost"].is_number()) << e;
+      EXPECT_TRUE(e["has_trajectory"]) << e;
+    }
+  ::kill(s.pid, SIGTERM);
+  EXPECT_EQ(wait_exit(s.pid), 0);
+  std::filesystem::remove_all(dir);
+}
+
+TEST(RobotProcess, ReferenceRunnerDrivesTheFakesForABackendNoneCampaign) {
+  const std::string dir = test::temp_dir();
+  const std::string tok = write_token(dir);
+  Child s =
+      start({"serve", "--port", "0", "--db", dir + "/none.db", "--admin-token-file", tok}, true);
+  ASSERT_GT(s.port, 0) << s.first_lines;
+  test::Client c("127.0.0.1", s.port);
+  const hw::PusherParams box;
+  json space = json::array();
+  for (std::size_t i = 0; i < 4; ++i)
+    space.push_back(
+        {{"name", hw::kTauNames[i]}, {"low", box.tau_min[i]}, {"high", box.tau_max[i]}});
+  auto cr = c.post("/api/v1/campaigns", kAdmin,
+                   {{"name", "lab"},
+                    {"backend", "none"},
+                    {"method", "random"},
+                    {"space", space},
+                    {"init_duels", 1},
+                    {"budget", 2},
+                    {"seed", 5}});
+  ASSERT_EQ(cr.status, 201) << cr.text;
+  const std::int64_t id = cr.body["id"];
+  Child runner = start({"runner", "--url", "http://127.0.0.1:" + std::to_string(s.port),
+                        "--token-file", tok, "--fake-rig", "--campaign", std::to_string(id)},
+                       false);
+  // The expert: votes for the cheaper push once the runner has reported both.
+  int votes = 0;
+  const auto until = std::chrono::steady_clock::now() + std::chrono::minutes(4);
+  while (votes < 2 && std::chrono::steady_clock::now() < until) {
+    auto n =
+        c.call("POST", "/api/v1/campaigns/" + std::to_string(id) + "/duels:next?trajectories=false",
+               kAdmin, "");
+    ASSERT_TRUE(n.status == 200 || n.status == 202) << n.text;
+    if (n.body["status"] != "ready") {
+      std::this_thread::sleep_for(std::chrono::milliseconds(200));
+      continue;
+    }
+    const json d = n.body["duel"];
+    json a, b;
+    while (std::chrono::steady_clock::now() < until) {
+      a = c.get("/api/v1/experiments/" + std::to_string(d["a"]["id"].get<int>()) +
+                    "?trajectory=false",
+                kAdmin)
+              .body;
+      b = c.get("/api/v1/experiments/" + std::to_string(d["b"]["id"].get<int>()) +
+                    "?trajectory=false",
+                kAdmin)
+              .body;
+      if (a["status"] == "reported" && b["status"] == "reported") break;
+      std::this_thread::sleep_for(std::chrono::milliseconds(200));
+    }
+    ASSERT_EQ(a["status"], "reported") << a;
+    ASSERT_EQ(b["status"], "reported") << b;
+    for (const json* e : {&a, &b}) {
+      EXPECT_TRUE((*e)["has_trajectory"]) << *e;
+      EXPECT_TRUE((*e)["cost_terms"].is_object()) << *e;
+      EXPECT_TRUE((*e)["metrics"].contains("failed_attempts")) << *e;
+    }
+    const std::string outcome = a["cost"].get<double>() <= b["cost"].get<double>() ? "a" : "b";
+    auto v = c.post("/api/v1/duels/" + std::to_string(d["id"].get<int>()) + "/vote", kAdmin,
+                    {{"outcome", outcome}, {"vote_id", "v" + std::to_string(votes)}});
+    ASSERT_EQ(v.status, 201) << v.text;
+    ++votes;
+  }
+  EXPECT_EQ(votes, 2);
+  auto camp = c.get("/api/v1/campaigns/" + std::to_string(id), kAdmin);
+  EXPECT_EQ(camp.body["status"], "completed") << camp.text;
+  ::kill(runner.pid, SIGTERM);
+  wait_exit(runner.pid);
+  ::kill(s.pid, SIGTERM);
+  EXPECT_EQ(wait_exit(s.pid), 0);
+  std::filesystem::remove_all(dir);
+}
