@@ -44,7 +44,7 @@ CellState Cell::abort(const store::ExpertRow& caller, std::int64_t campaign_id) 
   if (!before.active)
     throw conflict("the robot is not on a push of campaign " + std::to_string(campaign_id) +
                    " (phase " + before.live.phase + ")");
-  f.backend->abort("operator abort (expert " + std::to_string(caller.id) + ")");
+  f.backend->abort("by expert " + std::to_string(caller.id));
   ctx_.events.publish(campaign_id, "robot-abort", nlohmann::json{{"expert_id", caller.id}});
   return make_state(f);
 }

@@ -110,6 +110,9 @@ json trajectory_of(const std::string& text) {
   return text.empty() ? json::array() : json::parse(text);
 }
 
+// Starts that may fail (nothing moved) before the runner gives a push up.
+constexpr int kMaxNotStarted = 20;
+
 // One claimed push: run (again after a safety stop, up to `attempts`), then report.
 bool run_one(Api& api, backends::RobotBackendEntry& robot, const json& e, int attempts,
              const hw::CostWeights& w) {
@@ -121,18 +124,22 @@ bool run_one(Api& api, backends::RobotBackendEntry& robot, const json& e, int at
   }
   Eigen::VectorXd x(4);
   for (int i = 0; i < 4; ++i) x[i] = xs[static_cast<std::size_t>(i)].get<double>();
-  int failed = 0;
-  for (int attempt = 1; attempt <= attempts; ++attempt) {
+  int failed = 0, not_started = 0;
+  for (int attempt = 1; attempt <= attempts;) {
     backends::PushResult res;
     try {
       res = robot.run_for(e.at("campaign_id").get<std::int64_t>(), x,
                           static_cast<std::uint64_t>(e.value("seed", std::int64_t{0})), w);
     } catch (const std::runtime_error& ex) {
+      // Nothing moved (links not ready, block off its start): try again after a pause; on a
+      // real cell the next try waits for the operator's next reset anyway.
       std::cerr << "prefpush runner: experiment " << id << ": push did not start: " << ex.what()
                 << "\n";
-      ++failed;
+      if (++not_started >= kMaxNotStarted) break;
+      std::this_thread::sleep_for(std::chrono::milliseconds(500));
       continue;
     }
+    ++attempt;
     if (res.failed) {
       ++failed;
       std::cerr << "prefpush runner: experiment " << id << ": attempt " << attempt
@@ -163,7 +170,8 @@ bool run_one(Api& api, backends::RobotBackendEntry& robot, const json& e, int at
     return true;
   }
   std::cerr << "prefpush runner: experiment " << id << ": " << failed
-            << " attempts failed; left claimed and unreported (check the cell)\n";
+            << " attempts stopped for safety, " << not_started
+            << " did not start; left claimed and unreported (check the cell)\n";
   return false;
 }
 

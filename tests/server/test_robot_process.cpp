@@ -2,6 +2,7 @@
 // campaign voted by the oracle script (which also confirms each reset), the reference runner
 // (`prefpush runner --fake-rig`) driving a backend-none campaign, and bad rig files refused at
 // start. Pushes run in real time through the loopback fakes (each up to 20 s), hence slow.
+#include <fcntl.h>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -25,8 +26,8 @@ struct Child {
   std::string first_lines;
 };
 
-// Starts `prefpush ARGS` (serve: reads the port from the banner).
-Child start(const std::vector<std::string>& args, bool serve) {
+// Starts `prefpush ARGS` (serve: reads the port from the banner); stderr into `err_file`.
+Child start(const std::vector<std::string>& args, bool serve, const std::string& err_file = "") {
   int out[2];
   EXPECT_EQ(::pipe(out), 0);
   Child c;
@@ -35,6 +36,11 @@ Child start(const std::vector<std::string>& args, bool serve) {
     ::dup2(out[1], 1);
     ::close(out[0]);
     ::close(out[1]);
+    if (!err_file.empty()) {
+      const int fd = ::open(err_file.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0600);
+      ::dup2(fd, 2);
+      ::close(fd);
+    }
     std::vector<std::string> all{PREFPUSH_BINARY};
     all.insert(all.end(), args.begin(), args.end());
     std::vector<char*> argv;
@@ -81,6 +87,20 @@ int run(const std::string& cmd, std::string* out = nullptr) {
 }
 
 const std::string kAdmin = "pp_test_admin_token_0123456789abcdef";
+
+// Ends the children however the test leaves (a failed ASSERT returns early).
+struct Reaper {
+  std::vector<pid_t> pids;
+  ~Reaper() {
+    for (pid_t p : pids)
+      if (p > 0 && ::kill(p, SIGTERM) == 0) ::waitpid(p, nullptr, 0);
+  }
+};
+
+std::string slurp(const std::string& file) {
+  std::ifstream f(file);
+  return std::string(std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>());
+}
 
 std::string write_token(const std::string& dir) {
   const std::string path = dir + "/admin.token";
@@ -136,9 +156,10 @@ TEST(RobotProcess, BadRigFilesAreRefusedAtStart) {
 TEST(RobotProcess, WholeCampaignOnTheFakesWithTheOracle) {
   const std::string dir = test::temp_dir();
   const std::string tok = write_token(dir);
-  Child s = start(
-      {"serve", "--port", "0", "--db", dir + "/robot.db", "--admin-token-file", tok, "--fake-rig"},
-      true);
+  Child s = start({"serve", "--port", "0", "--db", dir + "/robot.db", "--admin-token-file", tok,
+                   "--fake-rig", "--log", dir + "/access.log"},
+                  true, dir + "/serve.err");
+  Reaper reaper{{s.pid}};
   ASSERT_GT(s.port, 0) << s.first_lines;
   {
     test::Client c("127.0.0.1", s.port);
@@ -158,7 +179,7 @@ TEST(RobotProcess, WholeCampaignOnTheFakesWithTheOracle) {
     std::ifstream f(dir + "/oracle.log");
     log.assign(std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>());
   }
-  ASSERT_EQ(rc, 0) << out << log;
+  ASSERT_EQ(rc, 0) << out << log << slurp(dir + "/serve.err");
   const json summary = json::parse(out);
   EXPECT_EQ(summary["status"], "completed") << out;
   EXPECT_EQ(summary["votes"], 2) << out;
@@ -173,6 +194,7 @@ TEST(RobotProcess, WholeCampaignOnTheFakesWithTheOracle) {
       EXPECT_TRUE(e["cost"].is_number()) << e;
       EXPECT_TRUE(e["has_trajectory"]) << e;
     }
+  reaper.pids.clear();
   ::kill(s.pid, SIGTERM);
   EXPECT_EQ(wait_exit(s.pid), 0);
   std::filesystem::remove_all(dir);
@@ -181,8 +203,10 @@ TEST(RobotProcess, WholeCampaignOnTheFakesWithTheOracle) {
 TEST(RobotProcess, ReferenceRunnerDrivesTheFakesForABackendNoneCampaign) {
   const std::string dir = test::temp_dir();
   const std::string tok = write_token(dir);
-  Child s =
-      start({"serve", "--port", "0", "--db", dir + "/none.db", "--admin-token-file", tok}, true);
+  Child s = start({"serve", "--port", "0", "--db", dir + "/none.db", "--admin-token-file", tok,
+                   "--log", dir + "/access.log"},
+                  true);
+  Reaper reaper{{s.pid}};
   ASSERT_GT(s.port, 0) << s.first_lines;
   test::Client c("127.0.0.1", s.port);
   const hw::PusherParams box;
@@ -202,7 +226,8 @@ TEST(RobotProcess, ReferenceRunnerDrivesTheFakesForABackendNoneCampaign) {
   const std::int64_t id = cr.body["id"];
   Child runner = start({"runner", "--url", "http://127.0.0.1:" + std::to_string(s.port),
                         "--token-file", tok, "--fake-rig", "--campaign", std::to_string(id)},
-                       false);
+                       false, dir + "/runner.err");
+  reaper.pids.insert(reaper.pids.begin(), runner.pid);
   // The expert: votes for the cheaper push once the runner has reported both.
   int votes = 0;
   const auto until = std::chrono::steady_clock::now() + std::chrono::minutes(4);
@@ -229,7 +254,7 @@ TEST(RobotProcess, ReferenceRunnerDrivesTheFakesForABackendNoneCampaign) {
       if (a["status"] == "reported" && b["status"] == "reported") break;
       std::this_thread::sleep_for(std::chrono::milliseconds(200));
     }
-    ASSERT_EQ(a["status"], "reported") << a;
+    ASSERT_EQ(a["status"], "reported") << a << slurp(dir + "/runner.err");
     ASSERT_EQ(b["status"], "reported") << b;
     for (const json* e : {&a, &b}) {
       EXPECT_TRUE((*e)["has_trajectory"]) << *e;
@@ -244,7 +269,8 @@ TEST(RobotProcess, ReferenceRunnerDrivesTheFakesForABackendNoneCampaign) {
   }
   EXPECT_EQ(votes, 2);
   auto camp = c.get("/api/v1/campaigns/" + std::to_string(id), kAdmin);
-  EXPECT_EQ(camp.body["status"], "completed") << camp.text;
+  EXPECT_EQ(camp.body["status"], "completed") << camp.text << slurp(dir + "/runner.err");
+  reaper.pids.clear();
   ::kill(runner.pid, SIGTERM);
   wait_exit(runner.pid);
   ::kill(s.pid, SIGTERM);

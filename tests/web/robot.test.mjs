@@ -31,6 +31,7 @@ test('robot duel page: confirm the reset, watch the live pose, abort', async () 
   await u.page.goto(`${server.url}/#/duel/${cid}`);
   await u.page.waitForSelector('#robot-panel');
   await phaseIs(u.page, 'waiting for the block reset');
+  assert.deepEqual(u.errors, []);
   assert.equal(await u.page.isDisabled('#robot-reset'), false);
   assert.match(await u.page.textContent('#robot-note'), /Put the block back/);
   await u.page.screenshot({ path: path.join(SHOTS, 'robot-waiting-1280x800.png'), fullPage: true });

@@ -2,9 +2,11 @@
 // phase, why the last push stopped, the tracked pose against the expected start (polled at
 // 4 Hz), an Abort button and the operator's "Block reset — confirm" button.
 import { get, post, showError } from './api.js';
-import { h, clear, fmt } from './dom.js';
+import { h, clear } from './dom.js';
 
 const POLL_MS = 250;
+// Fixed decimals (dom.js fmt gives significant digits).
+const fmt = (v, d) => (typeof v === 'number' && Number.isFinite(v) ? v.toFixed(d) : '—');
 
 const PHASE_TEXT = {
   idle: 'idle',
