@@ -141,6 +141,7 @@ CampaignSummary Campaigns::set_remote(const store::ExpertRow& caller, std::int64
 CampaignSummary Campaigns::set_status(const store::ExpertRow& caller, std::int64_t id,
                                       const std::string& status) {
   require_role(caller, {"admin", "expert"});
+  std::string backend;
   ctx_.store.write([&](store::Repo& r) {
     auto row = r.campaign(id);
     if (!row) throw not_found("campaign " + std::to_string(id) + " does not exist");
@@ -148,7 +149,15 @@ CampaignSummary Campaigns::set_status(const store::ExpertRow& caller, std::int64
     if (row->status == "closed" && status != "closed")
       throw conflict("campaign " + std::to_string(id) + " is closed; closing is final");
     r.update_campaign_status(id, status);
+    backend = row->backend;
   });
+  // A robot push of a paused or closed campaign that still waits for its reset does not start
+  // (it would hold the cell); a running one finishes. Resuming waits for a reset again.
+  if (status != "active")
+    if (auto* b = ctx_.backends.find(backend))
+      if (auto live = b->live_state();
+          live && live->busy && live->campaign_id == id && live->phase == "waiting_for_reset")
+        b->abort("campaign " + status);
   ctx_.events.publish(id, "campaign-status", nlohmann::json{{"status", status}});
   ctx_.trigger(id);
   return get(caller, id);

@@ -53,6 +53,9 @@ CellState Cell::confirm_reset(const store::ExpertRow& caller, std::int64_t campa
   require_role(caller, {"admin", "expert"});
   const Found f = find(caller, campaign_id);
   require_owner(caller, f.row);
+  if (f.row.status != "active")
+    throw conflict("campaign " + std::to_string(campaign_id) + " is " + f.row.status +
+                   "; resume it before confirming a reset");
   const CellState before = make_state(f);
   if (before.live.busy && before.live.phase != "waiting_for_reset" && before.live.phase != "idle")
     throw conflict("a push is " + before.live.phase +

@@ -197,6 +197,20 @@ TEST_F(RobotApi, AbortWhileWaitingForTheResetStartsNothing) {
   ASSERT_EQ(c.call("POST", path(id, "/robot:abort"), srv.admin, "").status, 200);
 }
 
+// Found probing: a paused campaign's push kept waiting for its reset (holding the cell from every
+// other campaign) and a reset confirmed meanwhile started it.
+TEST_F(RobotApi, PausingFreesTheCellAndTakesNoReset) {
+  const auto id = make_campaign(srv.admin);
+  ASSERT_TRUE(wait_for(id, waiting));
+  ASSERT_EQ(c.call("POST", path(id, ":pause"), srv.admin, "").status, 200);
+  ASSERT_TRUE(wait_for(id, [](const json& s) { return s["busy"] == false; })) << state(id);
+  expect_error(c.call("POST", path(id, "/robot:confirm-reset"), srv.admin, ""), 409, "conflict");
+  EXPECT_TRUE(experiments(id).empty());
+  ASSERT_EQ(c.call("POST", path(id, ":resume"), srv.admin, "").status, 200);
+  ASSERT_TRUE(wait_for(id, waiting)) << state(id);
+  ASSERT_EQ(c.call("POST", path(id, "/robot:abort"), srv.admin, "").status, 200);
+}
+
 TEST_F(RobotApi, StartPoseIsCheckedBeforeThePush) {
   const hw::PusherParams p;
   // The operator's reset leaves the block 3 cm off its start (tolerance 1 cm).
