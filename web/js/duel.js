@@ -429,7 +429,13 @@ export async function mount(root, params) {
     await refreshCampaign();
     scene = await sceneFor(campaign.backend);
     if (campaign.backend === 'robot' && !destroyed) {
-      robot = robotPanel(cid);
+      const waitText = 'Waiting for the block reset: put the block at its start pose, then press "Block reset — confirm".';
+      robot = robotPanel(cid, (s) => {
+        if (!duel && s.waiting_for_reset && !s.reset_confirmed && statusLine.textContent !== waitText) {
+          setStatus(waitText);
+          setBusyOverlay(waitText);
+        }
+      });
       root.querySelector('#robot-slot').replaceWith(robot.el);
       robot.start();
     }

@@ -16,7 +16,8 @@ const PHASE_TEXT = {
   stopped: 'stopped',
 };
 
-export function robotPanel(cid) {
+// onState(s): called with every state read (the duel page says what the campaign waits for).
+export function robotPanel(cid, onState = () => {}) {
   const phase = h('span.chip.robot-phase#robot-phase', '…');
   const note = h('p.robot-note#robot-note', { 'aria-live': 'polite' }, '');
   const stop = h('p.robot-stop#robot-stop', { hidden: true });
@@ -45,6 +46,7 @@ export function robotPanel(cid) {
 
   function render(s) {
     last = s;
+    onState(s);
     phase.textContent = PHASE_TEXT[s.phase] || s.phase;
     phase.className = 'chip robot-phase ph-' + s.phase;
     el.querySelector('#robot-fake').hidden = !s.fake;
