@@ -242,6 +242,8 @@ int run_runner(RunnerOptions& opt) {
       if (se != 200) continue;
       for (const auto& e : exps.value("experiments", json::array())) {
         if (e.value("status", "") != "pending") continue;
+        // Only pushes of four time constants, checked before the claim (a claim is kept).
+        if (!e.contains("x") || !e["x"].is_array() || e["x"].size() != 4) continue;
         const std::string eid = std::to_string(e.at("id").get<std::int64_t>());
         auto [sc, claimed] = api.call("POST", "/api/v1/experiments/" + eid + ":claim");
         if (sc != 200) continue;  // another runner took it
