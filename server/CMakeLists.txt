@@ -20,6 +20,8 @@ add_library(prefpush_cli STATIC
   cli/bench/bench_runner.cpp
   cli/serve_command.cpp
   cli/analyse_command.cpp
+  cli/runner_command.cpp
+  cli/rig_option.cpp
 )
 target_include_directories(prefpush_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(prefpush_cli PUBLIC prefpush_engine prefpush_engine_json prefpush_hw
@@ -52,6 +54,7 @@ add_library(prefpush_server STATIC
   backends/registry.cpp
   backends/none_backend.cpp
   backends/sim_backend_entry.cpp
+  backends/robot_backend_entry.cpp
   campaign/events.cpp
   campaign/worker.cpp
   campaign/tokens.cpp
@@ -72,6 +75,7 @@ add_library(prefpush_server STATIC
   analysis/simulated_expert.cpp
   analysis/campaign_analysis.cpp
   http/analysis_view.cpp
+  campaign/cell.cpp
   campaign/proposer.cpp
   campaign/services.cpp
   http/openapi.cpp
@@ -90,7 +94,7 @@ add_library(prefpush_server STATIC
   http/static_files.cpp
 )
 target_include_directories(prefpush_server PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${prefpush_generated})
-target_link_libraries(prefpush_server PUBLIC prefpush_engine prefpush_engine_json prefpush_hw
+target_link_libraries(prefpush_server PUBLIC prefpush_engine prefpush_engine_json prefpush_hw prefpush_robot
                                       nlohmann_json::nlohmann_json SQLite::SQLite3
                                       PkgConfig::HTTPLIB OpenSSL::SSL OpenSSL::Crypto
                                       Threads::Threads

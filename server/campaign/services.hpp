@@ -5,6 +5,7 @@
 
 #include "campaign/analysis.hpp"
 #include "campaign/campaigns.hpp"
+#include "campaign/cell.hpp"
 #include "campaign/context.hpp"
 #include "campaign/duels.hpp"
 #include "campaign/experiments.hpp"
@@ -36,6 +37,7 @@ class Services {
   Votes votes{ctx};
   Experiments experiments{ctx};
   Insight insight{ctx};
+  Cell cell{ctx};
   Proposer proposer{ctx};
   Analyses analyses{ctx.store, ctx.backends};
 

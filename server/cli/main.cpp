@@ -31,6 +31,7 @@ int main(int argc, char** argv) {
   const Run bench = add_bench(app);
   const Run analyse = add_analyse(app);
   const Run learn_cost = add_learn_cost(app);
+  const Run runner = add_runner(app);
   if (argc == 2 && std::string(argv[1]) == "help") {
     std::cout << app.help();
     return 0;
@@ -58,6 +59,7 @@ int main(int argc, char** argv) {
     if (command == "simulate") return simulate();
     if (command == "analyse") return analyse();
     if (command == "learn-cost") return learn_cost();
+    if (command == "runner") return runner();
     return bench();
   } catch (const std::exception& e) {
     std::cerr << "prefpush " << command << ": " << e.what() << "\n";
