@@ -59,6 +59,9 @@ class BackendEntry {
   virtual std::string name() const = 0;
   // False for "none": the client runs the push and reports it (experiments:claim / :report).
   virtual bool runs_pushes() const = 0;
+  // True when run() moves nothing real, so views may run extra pushes for people to watch (the
+  // recommendation's push, the optimum of BO on a learned cost). False for a robot cell.
+  virtual bool simulates() const { return false; }
   // The space a campaign gets when it names none; nullopt when the campaign must give one.
   virtual std::optional<engine::Space> default_space() const = 0;
   // Throws std::invalid_argument naming the field when the backend cannot run `space`.

@@ -19,6 +19,7 @@ class SimBackendEntry : public BackendEntry {
   explicit SimBackendEntry(std::unique_ptr<hw::Backend> backend, hw::PusherParams box = {});
   std::string name() const override { return backend_->name(); }
   bool runs_pushes() const override { return true; }
+  bool simulates() const override { return true; }
   std::optional<engine::Space> default_space() const override { return tau_space(box_); }
   void check_space(const engine::Space& space) const override;
   // Throws std::invalid_argument unless `space` is the four time constants inside `box`.

@@ -91,7 +91,7 @@ BoResult Analyses::bo(const store::ExpertRow& caller, std::int64_t campaign_id,
   const std::string backend =
       store_.read([&](store::Repo& r) { return load_campaign(r, campaign_id).row.backend; });
   backends::BackendEntry* be = backends_.find(backend);
-  if (be && be->runs_pushes()) {
+  if (be && be->simulates()) {  // never an extra push on a robot cell
     const auto seed = static_cast<std::uint64_t>(campaign_id) ^ 0xB0ULL;
     out.push = be->run(a.bo->optimum, seed, a.weights.value_or(hw::CostWeights{}));
   }

@@ -116,9 +116,9 @@ SimulatedPush Insight::simulate_recommended(const store::ExpertRow& caller,
     return c;
   });
   backends::BackendEntry* backend = ctx_.backends.find(c.row.backend);
-  if (!backend || !backend->runs_pushes())
+  if (!backend || !backend->simulates())
     throw conflict("campaign " + std::to_string(campaign_id) + ": the " + c.row.backend +
-                   " backend runs no pushes of its own");
+                   " backend has no simulator to run an extra push on (watch its stored pushes)");
   if (!c.recommended)
     throw conflict("campaign " + std::to_string(campaign_id) +
                    " has no recommendation yet (no duel proposed)");

@@ -54,13 +54,16 @@ json designed_json(const analysis::Dataset& d, const analysis::DesignedConsisten
   json it = json::array(), dis = json::array(), gap = json::array(), rank = json::array(),
        terms = json::array();
   for (const auto& s : c.duels) {
-    it.push_back({{"iteration", s.iteration},
-                  {"duel_id", s.vote->duel_id},
-                  {"expert_id", s.vote->expert_id},
-                  {"outcome", analysis::to_string(s.verdict)},
-                  {"cost_a", num(s.cost_a)},
-                  {"cost_b", num(s.cost_b)},
-                  {"choice", choice(s.vote->outcome)}});
+    it.push_back(
+        {{"iteration", s.iteration},
+         {"duel_id", s.vote->duel_id},
+         {"expert_id", s.vote->expert_id},
+         {"outcome", analysis::to_string(s.verdict)},
+         {"cost_a", num(s.cost_a)},
+         {"cost_b", num(s.cost_b)},
+         {"choice", choice(s.vote->outcome)},
+         {"a", {{"experiment_id", d.pushes[static_cast<std::size_t>(s.vote->a)].experiment_id}}},
+         {"b", {{"experiment_id", d.pushes[static_cast<std::size_t>(s.vote->b)].experiment_id}}}});
     if (s.verdict == analysis::Verdict::disagree)
       dis.push_back({{"duel_id", s.vote->duel_id},
                      {"iteration", s.iteration},

@@ -61,6 +61,18 @@ TEST_F(Analysis, CountsAgainstTheDesignedCostWithTiesApart) {
   EXPECT_EQ(a["designed"]["by_iteration"][4]["choice"], "tie");
   ASSERT_EQ(a["designed"]["disagreements"].size(), 2u);
   EXPECT_EQ(a["designed"]["disagreements"][0]["iteration"], 3);
+  // Every duel names both pushes, so a reader draws the terms of all duels, not only of the
+  // disagreements.
+  EXPECT_EQ(a["designed"]["by_iteration"][2]["a"]["experiment_id"],
+            a["designed"]["disagreements"][0]["a"]["experiment_id"]);
+  EXPECT_EQ(a["designed"]["by_iteration"][2]["b"]["experiment_id"],
+            a["designed"]["disagreements"][0]["b"]["experiment_id"]);
+  std::set<std::int64_t> pushes;
+  for (const auto& e : a["experiments"]) pushes.insert(e["experiment_id"].get<std::int64_t>());
+  for (const auto& it : a["designed"]["by_iteration"]) {
+    EXPECT_EQ(pushes.count(it["a"]["experiment_id"].get<std::int64_t>()), 1u) << it;
+    EXPECT_EQ(pushes.count(it["b"]["experiment_id"].get<std::int64_t>()), 1u) << it;
+  }
   ASSERT_EQ(a["designed"]["by_terms"].size(), 7u);
   EXPECT_EQ(a["designed"]["by_terms"][6]["agree"], 5);  // all three terms = the designed cost
   int in_gaps = 0;

@@ -5,6 +5,7 @@
 #include "backends/robot_backend_entry.hpp"
 #include "test_support.hpp"
 
+#include <atomic>
 #include <chrono>
 #include <thread>
 
@@ -232,6 +233,59 @@ TEST_F(RobotApi, StartPoseIsCheckedBeforeThePush) {
   ASSERT_EQ(c.call("POST", path(id, "/robot:confirm-reset"), srv.admin, "").status, 200);
   ASSERT_TRUE(wait_for(id, running)) << state(id);
   ASSERT_EQ(c.call("POST", path(id, "/robot:abort"), srv.admin, "").status, 200);
+}
+
+// A backend that pushes something real (as the cell does), counting its pushes.
+class CountingCell : public FakeBackend {
+ public:
+  std::string name() const override { return "cell"; }
+  hw::Episode run(const hw::Tau& tau, std::uint64_t seed) override {
+    ++runs;
+    return FakeBackend::run(tau, seed);
+  }
+  std::atomic<int> runs{0};
+};
+class CellEntry : public backends::SimBackendEntry {
+ public:
+  using SimBackendEntry::SimBackendEntry;
+  bool simulates() const override { return false; }
+};
+
+// Found reviewing the merge: "watch the recommendation's push" called run() on any backend that
+// runs pushes, so on the robot it would have been an unplanned push of the real cell. Only a
+// simulator runs such extra pushes.
+TEST(RobotCell, TheRecommendationIsNeverAnExtraPushOfTheCell) {
+  const std::string dir = temp_dir();
+  backends::Registry reg = fake_registry();
+  auto cell = std::make_unique<CountingCell>();
+  CountingCell* counter = cell.get();
+  reg.add(std::make_unique<CellEntry>(std::move(cell)));
+  {
+    App app(config(dir + "/test.db"), std::move(reg));
+    const std::string admin = app.services().experts.ensure_admin(std::nullopt)->token;
+    app.http().bind();
+    app.http().start();
+    Client c{"127.0.0.1", app.http().port()};
+    auto made = c.post("/api/v1/campaigns", admin,
+                       {{"name", "cell"}, {"backend", "cell"}, {"budget", 2}, {"init_duels", 1}});
+    ASSERT_EQ(made.status, 201) << made.text;
+    const std::string path = "/api/v1/campaigns/" + std::to_string(made.body["id"].get<int>());
+    auto next = c.call("POST", path + "/duels:next?wait=30&trajectories=false", admin, "");
+    ASSERT_EQ(next.status, 200) << next.text;
+    auto v = c.post("/api/v1/duels/" + std::to_string(next.body["duel"]["id"].get<int>()) + "/vote",
+                    admin, {{"outcome", "a"}, {"vote_id", "v1"}});
+    ASSERT_EQ(v.status, 201) << v.text;
+    app.services().wait_idle();
+    ASSERT_FALSE(c.get(path, admin).body["recommended"].is_null());
+    const int before = counter->runs;
+    const auto r = c.call("POST", path + "/recommended:simulate", admin, "");
+    expect_error(r, 409, "conflict");
+    EXPECT_NE(r.body["error"]["message"].get<std::string>().find("no simulator"),
+              std::string::npos);
+    EXPECT_EQ(counter->runs, before);
+  }
+  std::error_code ec;
+  std::filesystem::remove_all(dir, ec);
 }
 
 }  // namespace
