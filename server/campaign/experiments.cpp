@@ -99,4 +99,25 @@ ExperimentDetail Experiments::report(const store::ExpertRow& caller, std::int64_
   return out;
 }
 
+ExperimentDetail Experiments::fail(const store::ExpertRow& caller, std::int64_t id,
+                                   const ExperimentFailure& failure) {
+  require_role(caller, {"admin", "expert"});
+  failure.check();
+  const ExperimentDetail out = ctx_.store.write([&](store::Repo& r) {
+    auto [e, c] = load(r, caller, id);
+    require_external(e);
+    if (e.status != "running" || !e.claimed_by)
+      throw conflict("experiment " + std::to_string(id) + " is " + e.status +
+                     "; only a claimed push can fail");
+    if (*e.claimed_by != caller.id && caller.role != "admin")
+      throw conflict("experiment " + std::to_string(id) + " is claimed by another runner");
+    if (!r.fail_experiment(id, *e.claimed_by, caller.id, failure.reason))
+      throw conflict("experiment " + std::to_string(id) + " changed meanwhile; read it again");
+    return ExperimentDetail{*r.experiment(id), c.space, std::nullopt};
+  });
+  ctx_.events.publish(out.row.campaign_id, "experiment-failed",
+                      nlohmann::json{{"experiment_id", id}, {"reason", failure.reason}});
+  return out;
+}
+
 }  // namespace prefpush::campaign

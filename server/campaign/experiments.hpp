@@ -1,7 +1,8 @@
 #pragma once
 // Experiments (pushes). For backend none an external runner drives each one through a state
-// machine: pending -> claimed by X (status running) -> reported (immutable). A report on a
-// pending experiment claims it in the same step; one on another runner's claim is refused.
+// machine: pending -> claimed by X (status running) -> reported (immutable), or back to pending
+// when X reports the run failed (logged). A report on a pending experiment claims it in the same
+// step; one on another runner's claim is refused.
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -28,6 +29,10 @@ class Experiments {
   ExperimentDetail claim(const store::ExpertRow& caller, std::int64_t id);
   ExperimentDetail report(const store::ExpertRow& caller, std::int64_t id,
                           const ExperimentReport& report);
+  // The claimant (or an admin, releasing a stuck claim) says the push failed: the failure is
+  // logged with its reason and the experiment is pending again, for a runner to run anew.
+  ExperimentDetail fail(const store::ExpertRow& caller, std::int64_t id,
+                        const ExperimentFailure& failure);
 
  private:
   Context& ctx_;

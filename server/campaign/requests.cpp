@@ -72,6 +72,13 @@ void VoteRequest::check() const {
     throw invalid("body.vote_id: required, 1 to 128 characters");
 }
 
+void ExperimentFailure::check() const {
+  if (reason.empty() || reason.size() > 500)
+    throw invalid("body.reason: required, 1 to 500 characters");
+  for (const unsigned char ch : reason)
+    if (ch < 0x20 && ch != '\t') throw invalid("body.reason: one line of text");
+}
+
 void ExperimentReport::check() const {
   if (cost) require_finite(*cost, "body.cost");
   if (cost_terms) {

@@ -60,6 +60,13 @@ struct ExperimentReport {
   void check() const;
 };
 
+// A claimed push that did not complete (a safety stop on the runner's robot): it is logged and
+// goes back to pending to be run again.
+struct ExperimentFailure {
+  std::string reason;
+  void check() const;
+};
+
 // A slice of the campaign model: one or two parameters varied over their range, the others at
 // `at` (default: the recommendation).
 struct ModelQuery {

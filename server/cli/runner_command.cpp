@@ -1,9 +1,11 @@
 // prefpush runner: a reference runner for backend "none" (a lab whose robot is driven by its own
 // software): claims the pending pushes of the server's campaigns (experiments/{id}:claim), runs
 // each on the robot cell (--rig FILE, or the loopback fakes with --fake-rig) and reports its cost
-// terms, cost and trajectory (experiments/{id}:report). A push the safety monitor stops is run
-// again after a reset, up to --attempts times; the report counts the failed attempts
-// (metrics.failed_attempts) and stderr gives each reason, so no stop goes unrecorded.
+// terms, cost and trajectory (experiments/{id}:report). A push the safety monitor stops is
+// reported failed with its reason (experiments/{id}:fail, logged by the server; the experiment is
+// pending again), claimed again and run again after a reset, up to --attempts times; the report
+// also counts the failed attempts (metrics.failed_attempts). A push given up is left pending,
+// never claimed, so another runner (or a later run) can take it.
 #include "cli/rig_option.hpp"  // Eigen (through the backend headers) before httplib.h
 
 #include <httplib.h>
@@ -124,6 +126,23 @@ bool run_one(Api& api, backends::RobotBackendEntry& robot, const json& e, int at
   }
   Eigen::VectorXd x(4);
   for (int i = 0; i < 4; ++i) x[i] = xs[static_cast<std::size_t>(i)].get<double>();
+  const std::string path = "/api/v1/experiments/" + std::to_string(id);
+  // The server logs the failure and puts the push back to pending; `reclaim` takes it again.
+  auto fail = [&](const std::string& reason, bool reclaim) {
+    json body{{"reason", reason.substr(0, 500)}};
+    auto [st, r] = api.call("POST", path + ":fail", &body);
+    if (st != 200) {
+      std::cerr << "prefpush runner: failure of experiment " << id << ": " << st << " "
+                << message_of(r) << "\n";
+      return false;
+    }
+    if (!reclaim) return true;
+    auto [cst, cr] = api.call("POST", path + ":claim", nullptr);
+    if (cst != 200)
+      std::cerr << "prefpush runner: experiment " << id << " taken meanwhile: " << message_of(cr)
+                << "\n";
+    return cst == 200;
+  };
   int failed = 0, not_started = 0;
   for (int attempt = 1; attempt <= attempts;) {
     backends::PushResult res;
@@ -135,15 +154,21 @@ bool run_one(Api& api, backends::RobotBackendEntry& robot, const json& e, int at
       // real cell the next try waits for the operator's next reset anyway.
       std::cerr << "prefpush runner: experiment " << id << ": push did not start: " << ex.what()
                 << "\n";
-      if (++not_started >= kMaxNotStarted) break;
+      if (++not_started >= kMaxNotStarted) {
+        fail(std::string("push did not start: ") + ex.what(), false);
+        break;
+      }
       std::this_thread::sleep_for(std::chrono::milliseconds(500));
       continue;
     }
     ++attempt;
     if (res.failed) {
       ++failed;
-      std::cerr << "prefpush runner: experiment " << id << ": attempt " << attempt
-                << " stopped for safety (" << res.error.value_or("?") << "); run again\n";
+      const std::string reason = "stopped for safety: " + res.error.value_or("?");
+      const bool again = attempt <= attempts;
+      std::cerr << "prefpush runner: experiment " << id << ": run " << failed << " " << reason
+                << (again ? "; run again" : "") << "\n";
+      if (!fail(reason, again)) return false;
       continue;
     }
     if (!res.terms) {
@@ -171,7 +196,7 @@ bool run_one(Api& api, backends::RobotBackendEntry& robot, const json& e, int at
   }
   std::cerr << "prefpush runner: experiment " << id << ": " << failed
             << " attempts stopped for safety, " << not_started
-            << " did not start; left claimed and unreported (check the cell)\n";
+            << " did not start; left pending for another run (check the cell)\n";
   return false;
 }
 

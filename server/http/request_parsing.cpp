@@ -97,6 +97,12 @@ campaign::VoteRequest parse_vote(const json& body) {
   return v;
 }
 
+campaign::ExperimentFailure parse_failure(const json& body) {
+  require_object(body, "body");
+  only_keys(body, {"reason"}, "body");
+  return campaign::ExperimentFailure{req_string(body, "reason", 500, "body")};
+}
+
 campaign::ExperimentReport parse_report(const json& body) {
   require_object(body, "body");
   only_keys(body, {"cost_terms", "cost", "metrics", "trajectory"}, "body");

@@ -18,6 +18,7 @@ campaign::CampaignSpec parse_campaign_spec(const nlohmann::json& body);
 campaign::RemoteSettings parse_remote_settings(const nlohmann::json& body);
 campaign::VoteRequest parse_vote(const nlohmann::json& body);
 campaign::ExperimentReport parse_report(const nlohmann::json& body);
+campaign::ExperimentFailure parse_failure(const nlohmann::json& body);
 campaign::ModelQuery parse_model_query(const httplib::Request& req);
 
 // The body as a JSON object; an empty body is {} when `optional`, else a 400.

@@ -204,6 +204,10 @@ struct Api {
     const auto r = parse_report(parse_body(c.req, false));
     send_json(c.res, 200, experiment_view(s.experiments.report(c.caller, c.id(), r)));
   }
+  void fail(Call& c) {
+    const auto f = parse_failure(parse_body(c.req, false));
+    send_json(c.res, 200, experiment_view(s.experiments.fail(c.caller, c.id(), f)));
+  }
 };
 
 }  // namespace
@@ -262,6 +266,7 @@ void install_routes(Router& r, campaign::Services& services, const backends::Reg
   r.add("GET", v1 + "/experiments/{id}", A::any_expert, h(&Api::get_experiment));
   r.add("POST", v1 + "/experiments/{id}:claim", A::staff, h(&Api::claim));
   r.add("POST", v1 + "/experiments/{id}:report", A::staff, h(&Api::report));
+  r.add("POST", v1 + "/experiments/{id}:fail", A::staff, h(&Api::fail));
 }
 
 }  // namespace prefpush::http

@@ -113,6 +113,8 @@ json experiment_view(const campaign::ExperimentDetail& d) {
          {"error", opt(e.error)},
          {"has_trajectory", e.has_trajectory},
          {"claimed_by", opt(e.claimed_by)},
+         {"failed_attempts", e.failed_attempts},
+         {"last_failure", opt(e.last_failure)},
          {"created_at", e.created_at},
          {"finished_at", opt(e.finished_at)}};
   if (d.trajectory) o["trajectory"] = json::parse(*d.trajectory);

@@ -57,6 +57,8 @@ struct ExperimentRow {
   std::optional<std::string> finished_at;
   bool has_trajectory = false;
   std::optional<std::int64_t> claimed_by;
+  std::int64_t failed_attempts = 0;         // runs its runner reported failed (experiments:fail)
+  std::optional<std::string> last_failure;  // the reason of the latest
 };
 
 struct DuelRow {

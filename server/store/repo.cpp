@@ -44,7 +44,10 @@ CampaignRow read_campaign(const Stmt& s) {
 
 #define PP_EXPERIMENT_COLS                                                                       \
   "id, campaign_id, params_json, backend, seed, status, steps, j1, j2, j3, cost, metrics_json, " \
-  "error, created_at, finished_at, trajectory_json IS NOT NULL, claimed_by"
+  "error, created_at, finished_at, trajectory_json IS NOT NULL, claimed_by, "                    \
+  "(SELECT COUNT(*) FROM experiment_failures f WHERE f.experiment_id = experiments.id), "        \
+  "(SELECT reason FROM experiment_failures f WHERE f.experiment_id = experiments.id "            \
+  "ORDER BY f.id DESC LIMIT 1)"
 ExperimentRow read_experiment(const Stmt& s) {
   ExperimentRow e;
   e.id = s.i64(0);
@@ -64,6 +67,8 @@ ExperimentRow read_experiment(const Stmt& s) {
   e.finished_at = s.opt_text(14);
   e.has_trajectory = s.i64(15) != 0;
   e.claimed_by = s.opt_i64(16);
+  e.failed_attempts = s.i64(17);
+  e.last_failure = s.opt_text(18);
   return e;
 }
 
@@ -284,6 +289,22 @@ bool Repo::report_experiment(std::int64_t id, std::int64_t expert, const Experim
                 now_iso(), id, expert)
       .run();
   return db_.changes() == 1;
+}
+
+bool Repo::fail_experiment(std::int64_t id, std::int64_t claimant, std::int64_t by,
+                           const std::string& reason) {
+  db_.prepare(
+         "UPDATE experiments SET status = 'pending', claimed_by = NULL, claimed_at = NULL "
+         "WHERE id = ? AND status = 'running' AND claimed_by = ?")
+      .bind_all(id, claimant)
+      .run();
+  if (db_.changes() != 1) return false;
+  db_.prepare(
+         "INSERT INTO experiment_failures(experiment_id, expert_id, reason, failed_at) "
+         "VALUES (?, ?, ?, ?)")
+      .bind_all(id, by, reason, now_iso())
+      .run();
+  return true;
 }
 
 // ---------------------------------------------------------------- duels and assignments

@@ -46,6 +46,10 @@ class Repo {
   std::vector<ExperimentRow> experiments(std::int64_t campaign_id);
   // pending -> running for `expert`; false when the experiment is not pending.
   bool claim_experiment(std::int64_t id, std::int64_t expert);
+  // running and claimed by `claimant` -> pending again, the failure logged with its reason and
+  // who said so (`by`: the claimant, or an admin releasing the claim); false otherwise.
+  bool fail_experiment(std::int64_t id, std::int64_t claimant, std::int64_t by,
+                       const std::string& reason);
   // pending, or running and claimed by `expert` -> reported (immutable after); false otherwise.
   bool report_experiment(std::int64_t id, std::int64_t expert, const ExperimentRow& e,
                          const std::optional<std::string>& trajectory);

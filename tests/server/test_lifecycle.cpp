@@ -105,6 +105,52 @@ TEST_F(Lifecycle, ExperimentsArePendingThenClaimedThenReportedForGood) {
   EXPECT_DOUBLE_EQ(c.get(b, srv.admin).body["cost"].get<double>(), 2.0);
 }
 
+// Found with the robot runner: a push stopped for safety on the runner's robot could only stay
+// claimed for ever (no route released a claim) or be reported as if it had run. Now the claimant
+// says it failed: the failure is logged with its reason and the push is pending again.
+TEST_F(Lifecycle, AFailedRunIsLoggedAndThePushIsPendingAgain) {
+  const auto bob = make_expert("bob");
+  const auto carol = make_expert("carol");
+  const auto id = make_campaign(none_campaign());
+  auto duel = next(id, srv.admin, false, false)["duel"];
+  const std::string a = "/api/v1/experiments/" + std::to_string(duel["a"]["id"].get<int>());
+  const std::string vote_path = "/api/v1/duels/" + std::to_string(duel["id"].get<int>()) + "/vote";
+  // Only a claimed push can fail, and only by its claimant (or an admin).
+  const auto pending = test::db_snapshot(srv.db);
+  expect_error(c.post(a + ":fail", bob, {{"reason", "x"}}), 409);
+  EXPECT_EQ(test::db_snapshot(srv.db), pending);
+  ASSERT_EQ(c.post(a + ":claim", bob, json::object()).status, 200);
+  const auto claimed = test::db_snapshot(srv.db);
+  expect_error(c.post(a + ":fail", carol, {{"reason", "not mine"}}), 409);
+  expect_error(c.post(a + ":fail", bob, json::object()), 400);
+  expect_error(c.post(a + ":fail", bob, {{"reason", ""}}), 400);
+  expect_error(c.post(a + ":fail", bob, {{"reason", "two\nlines"}}), 400);
+  expect_error(c.post(a + ":fail", bob, {{"reason", std::string(501, 'r')}}), 400);
+  expect_error(c.post(a + ":fail", bob, {{"reason", "r"}, {"cost", 1.0}}), 400);
+  EXPECT_EQ(test::db_snapshot(srv.db), claimed);
+  auto f = c.post(a + ":fail", bob, {{"reason", "stopped for safety: lost tracking"}});
+  ASSERT_EQ(f.status, 200) << f.text;
+  EXPECT_EQ(f.body["status"], "pending");
+  EXPECT_TRUE(f.body["claimed_by"].is_null());
+  EXPECT_EQ(f.body["failed_attempts"], 1);
+  EXPECT_EQ(f.body["last_failure"], "stopped for safety: lost tracking");
+  EXPECT_TRUE(f.body["cost"].is_null());
+  expect_error(c.post(vote_path, srv.admin, {{"outcome", "a"}, {"vote_id", "early"}}), 409);
+  // Run again by another runner; an admin releases a claim that got stuck.
+  ASSERT_EQ(c.post(a + ":claim", carol, json::object()).status, 200);
+  auto rel = c.post(a + ":fail", srv.admin, {{"reason", "runner gone"}});
+  ASSERT_EQ(rel.status, 200) << rel.text;
+  EXPECT_EQ(rel.body["failed_attempts"], 2);
+  EXPECT_EQ(rel.body["last_failure"], "runner gone");
+  // Third time lucky: reported, and then it can fail no more.
+  ASSERT_EQ(c.post(a + ":report", bob, {{"cost", 1.5}}).status, 200);
+  expect_error(c.post(a + ":fail", bob, {{"reason", "late"}}), 409);
+  auto got = c.get(a, srv.admin).body;
+  EXPECT_EQ(got["status"], "reported");
+  EXPECT_EQ(got["failed_attempts"], 2);
+  EXPECT_DOUBLE_EQ(got["cost"].get<double>(), 1.5);
+}
+
 // ---------------------------------------------------------------- item 9: revocation
 TEST_F(Lifecycle, RevokedTokensAreRefusedAtOnce) {
   auto made = c.post("/api/v1/experts", srv.admin, {{"name", "carol"}});

@@ -197,7 +197,8 @@ export async function mount(root, params) {
     chip.textContent = campaign.status;
     chip.className = 'chip st-' + campaign.status;
     const p = campaign.progress || {};
-    progress.textContent = `${p.primary_votes ?? 0} / ${campaign.budget} votes · ${p.experiments_executed ?? 0} pushes`;
+    const pushes = p.experiments_executed ?? 0;
+    progress.textContent = `${p.primary_votes ?? 0} / ${campaign.budget} votes · ${pushes} push${pushes === 1 ? '' : 'es'}`;
     if (!duel) title.textContent = campaign.name;
   }
 
