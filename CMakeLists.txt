@@ -11,6 +11,7 @@ endif()
 
 option(PREFPUSH_WERROR "Treat warnings in project code as errors (CI)" OFF)
 option(PREFPUSH_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(PREFPUSH_UNITY "Compile each library in batches of files (unity build): CI's faster build" OFF)
 option(PREFPUSH_BENCHMARKS "Build the Google Benchmark programs in tests/bench" ON)
 
 # Every dependency comes from Debian 12 packages; nothing is vendored or downloaded.
@@ -46,6 +47,14 @@ endif()
 add_subdirectory(engine)
 add_subdirectory(hw)
 add_subdirectory(server)
+# A server file spends most of its compile time parsing the project's own headers; a batch of
+# twelve parses them once. The libraries only: test programs are single files, and their fixtures
+# in anonymous namespaces would trip -Wsubobject-linkage inside a batch.
+if(PREFPUSH_UNITY)
+  set_target_properties(prefpush_engine prefpush_engine_json prefpush_hw prefpush_robot
+                        prefpush_server prefpush_cli prefpush_report
+                        PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 12)
+endif()
 
 enable_testing()
 add_subdirectory(tests)

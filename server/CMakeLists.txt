@@ -102,3 +102,7 @@ target_link_libraries(prefpush_server PUBLIC prefpush_engine prefpush_engine_jso
 target_link_libraries(prefpush_cli PUBLIC prefpush_server)
 
 target_compile_definitions(prefpush_cli PRIVATE PREFPUSH_SOURCE_WEB_DIR="${PROJECT_SOURCE_DIR}/web")
+
+# In a unity build (PREFPUSH_UNITY) this file stays alone: it defines a type with a member of
+# internal linkage, which GCC accepts only in the main file.
+set_source_files_properties(http/static_files.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)

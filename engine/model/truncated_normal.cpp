@@ -8,12 +8,13 @@
 #include <stdexcept>
 #include <string>
 
+#include "math/normal.hpp"  // kLogSqrt2Pi
+
 namespace prefpush::engine {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 const double kSqrt2Pi = std::sqrt(2.0 * std::numbers::pi);
-const double kLogSqrt2Pi = 0.5 * std::log(2.0 * std::numbers::pi);
 
 void check_bounds(double lower, double upper, const char* who) {
   if (std::isnan(lower) || std::isnan(upper) || !(lower < upper))

@@ -9,7 +9,7 @@ namespace prefpush::engine {
 namespace {
 using nlohmann::json;
 
-json vec(const Eigen::VectorXd& v) {
+json array_of(const Eigen::VectorXd& v) {
   json a = json::array();
   for (Eigen::Index i = 0; i < v.size(); ++i) a.push_back(v[i]);
   return a;
@@ -39,13 +39,14 @@ const json& field(const json& j, const char* key) {
 json to_json(const LearnedCost& c) {
   json comps = json::array();
   for (const auto& x : c.comparisons())
-    comps.push_back({{"a", vec(x.a)}, {"b", vec(x.b)}, {"outcome", to_string(x.outcome)}});
+    comps.push_back(
+        {{"a", array_of(x.a)}, {"b", array_of(x.b)}, {"outcome", to_string(x.outcome)}});
   const Kernel& k = c.kernel();
   return {{"format", kLearnedCostFormat},
           {"space", space_to_json(c.space())},
           {"kernel",
            {{"type", k.type == KernelType::se ? "se" : "matern52"},
-            {"lengthscales", vec(k.lengthscales)},
+            {"lengthscales", array_of(k.lengthscales)},
             {"outputscale", k.outputscale}}},
           {"tie_threshold", c.configured_threshold()},
           {"scale", "latent"},

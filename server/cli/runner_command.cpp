@@ -78,7 +78,7 @@ Run add_runner(CLI::App& parent) {
 
 namespace {
 
-int usage_error(const std::string& msg) {
+int runner_usage_error(const std::string& msg) {
   return cli::usage_error("runner", msg);
 }
 
@@ -217,23 +217,23 @@ int run_runner(RunnerOptions& opt) {
       w = hw::CostWeights{a[0], a[1], a[2]};
     }
   } catch (const std::invalid_argument& e) {
-    return usage_error(e.what());
+    return runner_usage_error(e.what());
   }
   if (opt.url.rfind("http://", 0) != 0 && opt.url.rfind("https://", 0) != 0)
-    return usage_error("--url: must start with http:// or https://, got '" + opt.url + "'");
-  if (!opt.fake_rig && !opt.rig_file) return usage_error("give --fake-rig or --rig FILE");
+    return runner_usage_error("--url: must start with http:// or https://, got '" + opt.url + "'");
+  if (!opt.fake_rig && !opt.rig_file) return runner_usage_error("give --fake-rig or --rig FILE");
   std::string token;
   {
     std::ifstream f(opt.token_file);
     if (!f || !std::getline(f, token))
-      return usage_error("--token-file: cannot read " + opt.token_file);
+      return runner_usage_error("--token-file: cannot read " + opt.token_file);
     while (!token.empty() && (token.back() == '\r' || token.back() == ' ')) token.pop_back();
   }
   std::unique_ptr<backends::RobotBackendEntry> robot;
   try {
     robot = make_robot(opt.rig_file, opt.fake_rig, /*auto_reset=*/true);
   } catch (const std::invalid_argument& e) {
-    return usage_error(e.what());
+    return runner_usage_error(e.what());
   }
   std::cerr << "prefpush runner: " << describe_robot(*robot, opt.rig_file, opt.fake_rig) << "\n";
   // On a real cell the operator confirms each reset on stdin.

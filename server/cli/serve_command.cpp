@@ -116,7 +116,7 @@ Run add_serve(CLI::App& parent) {
 
 namespace {
 
-int usage_error(const std::string& msg) {
+int serve_usage_error(const std::string& msg) {
   return cli::usage_error("serve", msg);
 }
 
@@ -131,16 +131,17 @@ int run_serve(ServeOptions& opt) {
         parse_integer<int>(opt.max_connections, "--max-connections", 8, 4096);
     cfg.worker_threads = parse_integer<int>(opt.workers, "--workers", 1, 64);
   } catch (const std::invalid_argument& e) {
-    return usage_error(e.what());
+    return serve_usage_error(e.what());
   }
   if (!cfg.http.access_log) cfg.http.access_log = "-";
   if (cfg.http.tls_cert.has_value() != cfg.http.tls_key.has_value())
-    return usage_error("--tls-cert and --tls-key go together");
+    return serve_usage_error("--tls-cert and --tls-key go together");
   if (!cfg.http.tls_cert && !is_loopback(cfg.http.host) && !insecure)
-    return usage_error("refusing plain HTTP on non-loopback address " + cfg.http.host +
-                       ": give --tls-cert/--tls-key, or --insecure behind a TLS reverse proxy");
+    return serve_usage_error(
+        "refusing plain HTTP on non-loopback address " + cfg.http.host +
+        ": give --tls-cert/--tls-key, or --insecure behind a TLS reverse proxy");
   if (cfg.http.web_dir && !std::filesystem::is_directory(*cfg.http.web_dir))
-    return usage_error("--web: not a directory: " + *cfg.http.web_dir);
+    return serve_usage_error("--web: not a directory: " + *cfg.http.web_dir);
   if (!cfg.http.web_dir) cfg.http.web_dir = find_web_dir();
   // SIGINT/SIGTERM end the server in order; block them before any thread starts (the robot's too).
   sigset_t signals;
@@ -154,7 +155,7 @@ int run_serve(ServeOptions& opt) {
   try {
     robot = make_robot(opt.rig_file, opt.fake_rig);
   } catch (const std::invalid_argument& e) {
-    return usage_error(e.what());
+    return serve_usage_error(e.what());
   }
   const std::string rig_line = robot ? describe_robot(*robot, opt.rig_file, opt.fake_rig) : "";
   std::optional<std::string> admin_token;
@@ -162,16 +163,16 @@ int run_serve(ServeOptions& opt) {
     if (!std::filesystem::exists(*admin_token_file)) {
       // Created if new (mode 0600, never readable by others, not even briefly).
       if (!write_private_file(*admin_token_file, campaign::new_token() + "\n"))
-        return usage_error("--admin-token-file: cannot create " + *admin_token_file);
+        return serve_usage_error("--admin-token-file: cannot create " + *admin_token_file);
       std::cout << "prefpush serve: created a new admin token in " << *admin_token_file << "\n";
     }
     std::ifstream f(*admin_token_file);
     std::string line;
     if (!f || !std::getline(f, line))
-      return usage_error("--admin-token-file: cannot read " + *admin_token_file);
+      return serve_usage_error("--admin-token-file: cannot read " + *admin_token_file);
     while (!line.empty() && (line.back() == '\r' || line.back() == ' ')) line.pop_back();
     if (line.size() < 16)
-      return usage_error("--admin-token-file: token shorter than 16 characters");
+      return serve_usage_error("--admin-token-file: token shorter than 16 characters");
     admin_token = line;
   }
 
