@@ -15,6 +15,7 @@ target_link_libraries(prefpush_report PUBLIC nlohmann_json::nlohmann_json PRIVAT
 
 # Command-line front end: one file per subcommand.
 add_library(prefpush_cli STATIC
+  cli/usage_error.cpp
   cli/simulate_command.cpp
   cli/bench_command.cpp
   cli/bench/bench_runner.cpp

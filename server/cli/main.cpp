@@ -5,20 +5,6 @@
 
 #include "cli/commands.hpp"
 
-namespace prefpush::cli {
-
-int usage_error(const std::string& command, const std::string& message) {
-  const std::string who = command.empty() ? "prefpush" : "prefpush " + command;
-  std::string line = message;
-  for (char& c : line)
-    if (c == '\n') c = ' ';
-  while (!line.empty() && line.back() == ' ') line.pop_back();
-  std::cerr << who << ": " << line << " (see " << who << " --help)\n";
-  return 2;
-}
-
-}  // namespace prefpush::cli
-
 int main(int argc, char** argv) {
   using namespace prefpush::cli;
   CLI::App app{"Tunes a robot pusher controller from an expert's pairwise preferences.",
