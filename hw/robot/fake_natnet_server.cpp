@@ -145,7 +145,7 @@ void FakeNatNetServer::stream_frame() {
     out.send_to(to, junk);
     return;
   }
-  const BodyPose& pose = f.freeze_pose ? frozen_pose_ : pose_;
+  const BodyPose& pose = f.pose_override ? *f.pose_override : f.freeze_pose ? frozen_pose_ : pose_;
   natnet::Frame frame;
   frame.frame_number = frame_number_;
   if (!f.omit_body) {

@@ -41,6 +41,8 @@ struct NatNetFaults {
   bool omit_body = false;            // body missing from the frame
   bool garbage = false;              // send random bytes instead of frames
   bool frozen_frame_number = false;  // keep sending the same frame number
+  // Send this pose instead of the block's (a marker swap, a bumped body: a wrong but valid pose).
+  std::optional<BodyPose> pose_override{};
 };
 
 class FakeNatNetServer {

@@ -310,6 +310,15 @@ RobotRun RobotBackend::run_detailed(const Tau& tau) {
   std::optional<std::string> stop;
   Vec2 prev_cmd;
   const double r2 = params_.success_radius_cm * params_.success_radius_cm;
+  const auto outcome = [&](const PusherState& x) -> std::optional<EpisodeStatus> {
+    const double gx = x.x - params_.goal_x_cm, gy = x.y - params_.goal_y_cm;
+    if (gx * gx + gy * gy <= r2) return EpisodeStatus::success;
+    if (!(x.x >= params_.x_min_cm && x.x <= params_.x_max_cm && x.y >= params_.y_min_cm &&
+          x.y <= params_.y_max_cm))
+      return EpisodeStatus::out_of_bounds;
+    if (!(std::abs(x.d) <= params_.side_cm / 2)) return EpisodeStatus::contact_lost;
+    return std::nullopt;
+  };
   for (int k = 1; k < params_.max_samples && !stop; ++k) {
     // Command for the next period.
     const PusherInput u = controller.command(x);
@@ -344,6 +353,21 @@ RobotRun RobotBackend::run_detailed(const Tau& tau) {
       std::this_thread::sleep_until(std::min(tick, now + std::chrono::milliseconds(10)));
     }
     if (stop) break;
+    std::optional<EpisodeStatus> end = outcome(s.slider->x);
+    if (end) {
+      // An end of the push is judged on a frame newer than the one that showed it: the pose may
+      // be up to stale_pose_s old, and a frozen or lagging mocap must end as a safety stop, never
+      // as an outcome the expert would vote on.
+      const std::int32_t frame = s.pose->frame;
+      while (!stop && s.pose->frame == frame) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(2));
+        s = measure();
+        s.m.robot_delay_rise = s.rsi.robot_delay - delay0;
+        if (const auto v = check_measurements(s.m, rig_); v.stop) stop = v.reason;
+      }
+      if (stop) break;
+      end = outcome(s.slider->x);
+    }
     x = s.slider->x;
     ep.trajectory.push_back({k * params_.dt_s, x.x, x.y, x.theta, x.d, 0, 0});
     {
@@ -351,18 +375,8 @@ RobotRun RobotBackend::run_detailed(const Tau& tau) {
       live_.state = x;
       live_.control_step = k;
     }
-    const double gx = x.x - params_.goal_x_cm, gy = x.y - params_.goal_y_cm;
-    if (gx * gx + gy * gy <= r2) {
-      ep.status = EpisodeStatus::success;
-      break;
-    }
-    if (!(x.x >= params_.x_min_cm && x.x <= params_.x_max_cm && x.y >= params_.y_min_cm &&
-          x.y <= params_.y_max_cm)) {
-      ep.status = EpisodeStatus::out_of_bounds;
-      break;
-    }
-    if (!(std::abs(x.d) <= params_.side_cm / 2)) {
-      ep.status = EpisodeStatus::contact_lost;
+    if (end) {
+      ep.status = *end;
       break;
     }
   }

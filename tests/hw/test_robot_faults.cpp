@@ -4,10 +4,12 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <cmath>
 #include <cstdio>
 #include <thread>
 
 #include "pusher/simulate.hpp"
+#include "robot/rig_geometry.hpp"
 #include "robot_cell.hpp"
 
 using namespace prefpush::hw;
@@ -190,4 +192,52 @@ TEST(RobotLoopback, FrozenMocapFrameNumberStops) {
   const auto r = push_with_fault(
       cell, [&] { cell.fake.natnet().set_faults({.frozen_frame_number = true}); }, "frozen mocap");
   expect_stopped(r, "stale pose", 3, 4);
+}
+
+namespace {
+
+// The block as the mocap will report it after jumping sideways by 0.8 of its side: the pusher's
+// offset d then exceeds half the side, so the push ends as contact lost on that frame.
+BodyPose block_jumped_sideways(const Cell& cell, const PusherState& x) {
+  const double psi = x.theta + cell.params.theta_off_rad;
+  const double s = 0.8 * cell.params.side_cm;
+  const PlanarPose moved{{x.x - s * std::sin(psi), x.y + s * std::cos(psi)}, x.theta};
+  return body_pose_of(moved, cell_rig());
+}
+
+// Runs a push in which the block jumps sideways at the start of control period 5; with
+// `then_freeze`, the mocap's frame number freezes 50 ms later, after a few frames (120 Hz) have
+// carried the jump to the client.
+Episode push_with_jump(Cell& cell, bool then_freeze) {
+  cell.reset_and_confirm();
+  cell.backend->set_command_hook([&](int k, Vec2&) {
+    if (k != 5) return;
+    NatNetFaults f{.pose_override =
+                       block_jumped_sideways(cell, cell.backend->live_state().state.value())};
+    cell.fake.natnet().set_faults(f);
+    if (!then_freeze) return;
+    std::this_thread::sleep_for(50ms);
+    f.frozen_frame_number = true;
+    cell.fake.natnet().set_faults(f);
+  });
+  return cell.backend->run(kGoodTau, 0);
+}
+
+}  // namespace
+
+TEST(RobotLoopback, AnEndConfirmedByAFreshFrameIsTheOutcome) {
+  Cell cell;
+  const Episode ep = push_with_jump(cell, false);
+  EXPECT_EQ(ep.status, EpisodeStatus::contact_lost) << ep.stop_reason;
+  EXPECT_EQ(ep.steps - 1, 5);
+}
+
+// Found in CI: the frame number froze, and at the next control tick the pose, not yet older than
+// stale_pose_s, showed the pusher off the block; the push was recorded as contact lost (an
+// outcome to vote on) instead of a stale-pose safety stop.
+TEST(RobotLoopback, AnEndSeenOnlyOnTheLastFrameBeforeTheMocapFreezesIsAStalePose) {
+  Cell cell;
+  const Episode ep = push_with_jump(cell, true);
+  EXPECT_EQ(ep.status, EpisodeStatus::safety_stop);
+  EXPECT_NE(ep.stop_reason.find("stale pose"), std::string::npos) << ep.stop_reason;
 }
