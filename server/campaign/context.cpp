@@ -12,9 +12,9 @@ void Demand::got_live(std::int64_t c, std::int64_t e) {
   std::lock_guard lk(mutex_);
   live_[c].erase(e);
 }
-std::size_t Demand::live_waiting(std::int64_t c) {
+std::set<std::int64_t> Demand::live_waiting(std::int64_t c) {
   std::lock_guard lk(mutex_);
-  return live_[c].size();
+  return live_[c];
 }
 void Demand::want_pool(std::int64_t c, std::int64_t e) {
   std::lock_guard lk(mutex_);

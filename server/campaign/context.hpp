@@ -22,7 +22,8 @@ class Demand {
  public:
   void want_live(std::int64_t campaign, std::int64_t expert);
   void got_live(std::int64_t campaign, std::int64_t expert);
-  std::size_t live_waiting(std::int64_t campaign);
+  // The experts who asked for a live duel and were not yet handed one.
+  std::set<std::int64_t> live_waiting(std::int64_t campaign);
   void want_pool(std::int64_t campaign, std::int64_t expert);
   void drop_pool(std::int64_t campaign, std::int64_t expert);
   // Remote experts waiting for a pool duel, first come first served.

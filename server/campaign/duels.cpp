@@ -110,7 +110,8 @@ NextDuel Duels::next(const store::ExpertRow& caller, std::int64_t campaign_id) {
   }
   if (d.live && d.assign) {
     ctx_.demand.got_live(campaign_id, caller.id);
-    trigger = trigger || ctx_.demand.live_waiting(campaign_id) > 0;  // prepare the others' duels
+    trigger =
+        trigger || !ctx_.demand.live_waiting(campaign_id).empty();  // prepare the others' duels
   }
   if (trigger) ctx_.trigger(campaign_id);
   return d.answer;

@@ -50,7 +50,7 @@ struct Proposer::Plan {
 };
 
 bool Proposer::plan(std::int64_t campaign_id, Plan& p) {
-  const std::size_t live_waiting = ctx_.demand.live_waiting(campaign_id);
+  const auto live_waiting = ctx_.demand.live_waiting(campaign_id);
   const auto pool_waiting = ctx_.demand.pool_waiting(campaign_id);
   return ctx_.store.read([&](store::Repo& r) {
     auto row = r.campaign(campaign_id);
@@ -60,9 +60,14 @@ bool Proposer::plan(std::int64_t campaign_id, Plan& p) {
     if (method_duels < row->budget) {
       const int open = r.count_open_method_duels(campaign_id);
       const int unassigned = r.count_unassigned_method_duels(campaign_id);
+      // An expert counts as waiting only if this snapshot shows them holding no duel: the demand
+      // is updated after the hand-out commits, and counting an expert who has just been handed
+      // a duel made a second duel from the same votes, a copy of the first.
+      int waiting = 0;
+      for (std::int64_t e : live_waiting) waiting += r.open_assignment(campaign_id, e) ? 0 : 1;
       // One duel ahead when nobody holds one (the next expert gets it at once); more when
       // several experts are waiting at the same time.
-      if ((open == 0 && unassigned == 0) || unassigned < static_cast<int>(live_waiting)) {
+      if ((open == 0 && unassigned == 0) || unassigned < waiting) {
         p.kind = Plan::Kind::live;
         return true;
       }

@@ -77,6 +77,44 @@ TEST(Services, ACampaignRunsFromTypedRequestsToAFinalRecommendation) {
   ASSERT_TRUE(done.data.recommended);
 }
 
+// Found by CI under the sanitizers (Resume.RestartedServerProposesTheSameDuels, 1 run in ~40): an
+// expert handed the prepared duel is still counted as waiting until duels:next updates the demand
+// after its commit; a worker step in between made a third duel from the same votes, a copy of the
+// second, which the expert got after voting. The window is opened here by hand.
+TEST(Services, AnExpertHandedADuelIsNotWaitingForAnotherOne) {
+  Harness h;
+  const auto admin = h.services.experts.ensure_admin(std::nullopt)->expert;
+  const auto c = h.services.campaigns.create(admin, quadratic(4));
+  const std::int64_t id = c.data.row.id;
+  const auto n = h.services.duels.next_wait(admin, id, 30000);
+  ASSERT_EQ(n.status, "ready");
+  const auto d = h.services.duels.get(admin, *n.duel_id, false);
+  for (const auto* e : {&d.a, &d.b}) {
+    campaign::ExperimentReport r;
+    r.cost = 1;
+    h.services.experiments.report(admin, e->id, r);
+  }
+  campaign::VoteRequest v;
+  v.outcome = campaign::VoteOutcome::a;
+  v.vote_id = "v0";
+  h.services.votes.vote(admin, *n.duel_id, v);
+  h.services.wait_idle();  // duel 2 prepared, one ahead
+  const auto counts = [&] {
+    return h.store.read([&](store::Repo& r) { return r.count_duels(id, "method"); });
+  };
+  ASSERT_EQ(counts(), 2);
+  // The expert asked, and duel 2 was handed to them; duels:next has not yet told the demand.
+  h.services.ctx.demand.want_live(id, admin.id);
+  h.store.write([&](store::Repo& r) {
+    const auto second = r.unassigned_method_duel(id);
+    ASSERT_TRUE(second);
+    r.set_assigned_expert(*second, admin.id);
+    r.insert_assignment(*second, admin.id);
+  });
+  h.services.proposer.step(id);
+  EXPECT_EQ(counts(), 2);  // no duel from the same votes as the one being looked at
+}
+
 TEST(Services, RulesAreDomainErrorsNotHttpCodes) {
   Harness h;
   const auto admin = h.services.experts.ensure_admin(std::nullopt)->expert;
