@@ -34,8 +34,12 @@ endif()
 # Warning flags for project targets only (not for third-party headers, which are SYSTEM).
 add_library(prefpush_warnings INTERFACE)
 # -Wrestrict is off: GCC 12 reports false positives inside libstdc++'s std::string at -O3
-# (GCC bug 105329), e.g. for "x" + std::to_string(i).
-target_compile_options(prefpush_warnings INTERFACE -Wall -Wextra -Wpedantic -Wno-restrict)
+# (GCC bug 105329), e.g. for "x" + std::to_string(i). Clang (the sanitizer build of CI) warns of
+# string literals over the standard's 65,536-character minimum: the embedded OpenAPI document is
+# one, and both compilers take it.
+target_compile_options(prefpush_warnings INTERFACE -Wall -Wextra -Wpedantic
+                       $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>
+                       $<$<CXX_COMPILER_ID:Clang>:-Wno-overlength-strings>)
 if(PREFPUSH_WERROR)
   target_compile_options(prefpush_warnings INTERFACE -Werror)
 endif()

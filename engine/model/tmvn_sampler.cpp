@@ -192,9 +192,12 @@ TmvnDraws sample_tmvn(const TruncatedMvn& target, const Eigen::VectorXd& start,
                       const TmvnSamplerOptions& options, Rng& rng) {
   options.check();
   const Eigen::Index n = target.dim();
-  Eigen::VectorXd v = target.repair(start, rng);
   TmvnDraws out;
   out.samples.resize(options.samples, n);
+  // No comparisons yet: nothing to sample (and row views of a matrix without columns would offset
+  // a null pointer, which UBSan rejects).
+  if (n == 0) return out;
+  Eigen::VectorXd v = target.repair(start, rng);
 
   const Eigen::MatrixXd& Q = target.precision();
   Eigen::VectorXd r = Q * v;

@@ -276,7 +276,8 @@ TEST(RigConfigJson, RoundTripAndErrorsNameTheKey) {
       {R"({"up_axis": "yz"})", "up_axis"},
   };
   for (const auto& [text, needle] : bad) {
-    const std::string msg = error_of([&] { parse_rig_config(text); });
+    const std::string& json = text;  // Clang 14 cannot capture a structured binding (C++20)
+    const std::string msg = error_of([&] { parse_rig_config(json); });
     EXPECT_NE(msg.find(needle), std::string::npos) << text << " -> " << msg;
   }
 }
