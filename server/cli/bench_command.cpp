@@ -41,13 +41,16 @@ nlohmann::json to_json(const bench::BenchResult& r) {
     for (const auto& run : m.runs) {
       std::vector<double> rec(run.recommended.data(),
                               run.recommended.data() + run.recommended.size());
+      std::vector<double> best(run.best_push.data(), run.best_push.data() + run.best_push.size());
       runs.push_back({{"seed", run.seed},
                       {"best_cost", run.best_cost},
                       {"experiments", run.experiments},
                       {"best_cost_by_experiment", run.best_cost_by_experiment},
                       {"suggest_seconds", run.suggest_seconds},
                       {"recommended", rec},
-                      {"recommended_cost", run.recommended_cost}});
+                      {"recommended_cost", run.recommended_cost},
+                      {"best_push", best},
+                      {"best_push_cost", run.best_push_cost}});
     }
     methods.push_back({{"name", m.name},
                        {"runs", runs},
@@ -57,6 +60,8 @@ nlohmann::json to_json(const bench::BenchResult& r) {
                        {"stderr_best_cost_by_experiment", m.stderr_best_cost_by_experiment},
                        {"mean_recommended_cost", m.recommended_cost.mean},
                        {"stderr_recommended_cost", m.recommended_cost.stderr_of_mean},
+                       {"mean_best_push_cost", m.best_push_cost.mean},
+                       {"stderr_best_push_cost", m.best_push_cost.stderr_of_mean},
                        {"mean_experiments", m.pushes.mean}});
   }
   std::vector<int> seeds;
@@ -78,7 +83,8 @@ nlohmann::json to_json(const bench::BenchResult& r) {
 
 // Human summary on stderr, two tables of mean +- standard error. By duel: the best cost (the
 // regret, cost - minimum, when the problem's minimum is known) every fifth iteration, the
-// recommendation's noise-free cost (regret), the pushes run and the median suggest time. By push:
+// noise-free cost (regret) of the best push and of the recommendation, the pushes run and the
+// median suggest time. By push:
 // the best after every fifth push from the end of the initial duels, up to the number of pushes
 // every run of every method reached, so methods that spend two pushes a duel compare at equal cost.
 void print_summary(const bench::BenchResult& r) {
@@ -91,12 +97,13 @@ void print_summary(const bench::BenchResult& r) {
   std::fprintf(stderr, "%-10s", "method");
   for (int k = 0; k <= r.config.iters; k += 5)
     std::fprintf(stderr, "  %19s", ("iter " + std::to_string(k)).c_str());
-  std::fprintf(stderr, "  %19s  %7s  %12s\n", (std::string("recommended ") + what).c_str(),
-               "pushes", "median s/duel");
+  std::fprintf(stderr, "  %19s  %19s  %7s  %12s\n", (std::string("best push ") + what).c_str(),
+               (std::string("recommended ") + what).c_str(), "pushes", "median s/duel");
   for (const auto& m : r.methods) {
     std::fprintf(stderr, "%-10s", m.name.c_str());
     for (int k = 0; k <= r.config.iters; k += 5)
       cell(m.mean_best_cost[k] - shift, m.stderr_best_cost[k]);
+    cell(m.best_push_cost.mean - shift, m.best_push_cost.stderr_of_mean);
     cell(m.recommended_cost.mean - shift, m.recommended_cost.stderr_of_mean);
     std::vector<double> t;
     for (const auto& run : m.runs)

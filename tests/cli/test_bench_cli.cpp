@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -47,6 +48,9 @@ TEST(BenchCli, JsonFollowsTheContractAndDoesNotDependOnJobs) {
       for (int k = 1; k < 4; ++k)
         EXPECT_LE(r["best_cost"][k].get<double>(), r["best_cost"][k - 1].get<double>());
       EXPECT_EQ(r["recommended"].size(), 1u);
+      // Noise-free problem: the best push's noise-free cost is the best cost seen.
+      EXPECT_EQ(r["best_push"].size(), 1u);
+      EXPECT_EQ(r["best_push_cost"], r["best_cost"][3]);
       // Best cost by push: one entry per push, non-increasing, and after the pushes of
       // iteration k it is the best cost of that iteration.
       const auto& by_push = r["best_cost_by_experiment"];
@@ -78,6 +82,28 @@ TEST(BenchCli, JsonFollowsTheContractAndDoesNotDependOnJobs) {
   // The same seed gives every method the same initial duels.
   EXPECT_EQ(ja["methods"][0]["runs"][1]["best_cost"][0],
             ja["methods"][1]["runs"][1]["best_cost"][0]);
+}
+
+// On the noisy pusher the lowest observed cost is one noisy draw; the best push's noise-free cost
+// is that push run again without noise, the measure the recommendation's cost is given in.
+TEST(BenchCli, TheBestPushOfANoisyProblemIsScoredWithoutNoiseLikeTheRecommendation) {
+  const Result r = bench({"--problem", "pusher", "--methods", "random", "--seeds", "3", "--init",
+                          "2", "--iters", "2"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("best push cost"), std::string::npos) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  int differs = 0;
+  for (const auto& run : j["methods"][0]["runs"]) {
+    std::string tau;
+    for (double v : run["best_push"]) tau += (tau.empty() ? "" : ",") + std::to_string(v);
+    // to_string keeps 6 decimals: the replayed push is the same one up to that rounding.
+    const Result sim = cli_test::run_prefpush("simulate", {"--tau", tau, "--noiseless"});
+    ASSERT_EQ(sim.code, 0) << sim.err;
+    const double replay = nlohmann::json::parse(sim.out)["J"].get<double>();
+    EXPECT_NEAR(run["best_push_cost"].get<double>(), replay, 1e-3 * (1 + std::abs(replay)));
+    if (run["best_push_cost"] != run["best_cost"][2]) ++differs;
+  }
+  EXPECT_GT(differs, 0);  // the push noise is real: observed and noise-free costs differ
 }
 
 TEST(BenchCli, OptionsChooseTheKnockoutInitialDesign) {

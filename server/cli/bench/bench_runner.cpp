@@ -1,5 +1,6 @@
 #include "cli/bench/bench_runner.hpp"
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -148,6 +149,11 @@ RunResult run_one(const BenchConfig& cfg, const Problem& problem, const std::str
   }
   r.recommended = opt.recommend();
   r.recommended_cost = problem.noise_free_cost(r.recommended);
+  const auto lowest =
+      std::min_element(experiments.begin(), experiments.end(),
+                       [](const auto& a, const auto& b) { return a.cost < b.cost; });
+  r.best_push = lowest->x;
+  r.best_push_cost = problem.noise_free_cost(r.best_push);
   return r;
 }
 
@@ -260,12 +266,14 @@ BenchResult run_bench(const BenchConfig& cfg,
       mr.mean_best_cost_by_experiment.push_back(e.mean);
       mr.stderr_best_cost_by_experiment.push_back(e.stderr_of_mean);
     }
-    std::vector<double> rec, count;
+    std::vector<double> rec, best_push, count;
     for (const auto& r : mr.runs) {
       rec.push_back(r.recommended_cost);
+      best_push.push_back(r.best_push_cost);
       count.push_back(static_cast<double>(r.best_cost_by_experiment.size()));
     }
     mr.recommended_cost = mean_and_error(rec);
+    mr.best_push_cost = mean_and_error(best_push);
     mr.pushes = mean_and_error(count);
     out.methods.push_back(std::move(mr));
   }

@@ -49,6 +49,11 @@ struct RunResult {
   std::vector<double> suggest_seconds;  // iterations 1..T
   Eigen::VectorXd recommended;
   double recommended_cost = 0;  // noise-free cost of the recommendation
+  // The push with the lowest observed cost and its noise-free cost: with a noisy problem (the
+  // pusher) the lowest observed cost is biased low (the minimum of noisy draws), so this, not
+  // best_cost, is what the recommendation's noise-free cost compares with.
+  Eigen::VectorXd best_push;
+  double best_push_cost = 0;
 };
 
 struct MeanAndError {
@@ -64,6 +69,7 @@ struct MethodResult {
   // Over the pushes every run reached (the shortest run's best_cost_by_experiment).
   std::vector<double> mean_best_cost_by_experiment, stderr_best_cost_by_experiment;
   MeanAndError recommended_cost;  // noise-free cost of the final recommendation
+  MeanAndError best_push_cost;    // noise-free cost of the push with the lowest observed cost
   MeanAndError pushes;            // pushes executed by the end of the run
 };
 
