@@ -4,6 +4,19 @@
 
 namespace prefpush::hw::robot {
 
+RigConfig loopback_rig() {
+  RigConfig r;
+  r.up_axis = 'y';
+  r.mocap_to_task = {0.3, 5.0, -3.0};
+  r.body_yaw_offset_rad = 0.2;
+  r.task_to_base = {-0.5, 450.0, 20.0};
+  r.stale_pose_s = 0.2;
+  r.rsi_silence_s = 0.2;
+  r.max_robot_delay = 15;
+  r.rist_tolerance_mm = 15;
+  return r;
+}
+
 FakeRig::FakeRig(RigConfig rig, PusherParams params, natnet::Version version)
     : rig_(std::move(rig)), params_(params), model_(params_) {
   FakeNatNetConfig c;

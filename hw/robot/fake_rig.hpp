@@ -13,6 +13,12 @@
 
 namespace prefpush::hw::robot {
 
+// A rig for the fakes: non-trivial calibrated transforms (Y-up mocap, rotated and shifted frames)
+// so that every conversion is exercised, and safety limits looser than a real cell's (50 ms,
+// 60 ms, 5 late packets): a loopback peer shares a machine that is not real-time, and a thread
+// starved for 100 ms must not stop a good push.
+RigConfig loopback_rig();
+
 class FakeRig {
  public:
   // Starts the NatNet fake at once (rig.natnet_* describe what the client should do; the

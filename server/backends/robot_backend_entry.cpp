@@ -16,15 +16,7 @@ using hw::robot::RigConfig;
 using hw::robot::RobotBackend;
 
 RigConfig fake_cell_rig() {
-  RigConfig r;
-  r.up_axis = 'y';
-  r.mocap_to_task = {0.3, 5.0, -3.0};
-  r.body_yaw_offset_rad = 0.2;
-  r.task_to_base = {-0.5, 450.0, 20.0};
-  r.stale_pose_s = 0.2;
-  r.rsi_silence_s = 0.2;
-  r.max_robot_delay = 15;
-  r.rist_tolerance_mm = 15;
+  RigConfig r = hw::robot::loopback_rig();
   r.block_box_cm = {-23, 23, -28, 48};
   r.pusher_box_cm = {-32, 32, -37, 57};
   r.reset_timeout_s = 3600;

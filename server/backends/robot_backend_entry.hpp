@@ -21,10 +21,9 @@ class RobotBackend;
 
 namespace prefpush::backends {
 
-// The rig of the loopback fakes: calibrated transforms that are not the identity (so every
-// conversion runs), thresholds loose enough for a shared, non-real-time machine, and boxes a few
-// cm wider than the simulator's out-of-bounds box, so a bad tau ends out_of_bounds (a result
-// to vote on, as in the simulator) before the safety box stops it.
+// The rig `serve --fake-rig` runs: hw::robot::loopback_rig() with boxes a few cm wider than the
+// simulator's out-of-bounds box, so a bad tau ends out_of_bounds (a result to vote on, as in the
+// simulator) before the safety box stops it, and an hour to confirm a reset.
 hw::robot::RigConfig fake_cell_rig();
 
 class RobotBackendEntry : public BackendEntry {

@@ -1,7 +1,6 @@
 #pragma once
 // A whole robot cell on loopback for tests: fake NatNet server + fake RSI robot around a block
-// simulated by hw/, and the RobotBackend connected to them. Non-trivial calibrated transforms
-// (Y-up mocap, rotated and shifted frames) so the conversions are exercised.
+// simulated by hw/, and the RobotBackend connected to them, on loopback_rig()'s calibration.
 #include <memory>
 
 #include "robot/fake_rig.hpp"
@@ -16,17 +15,7 @@ inline PusherParams cell_params() {
 }
 
 inline RigConfig cell_rig() {
-  RigConfig r;
-  r.up_axis = 'y';
-  r.mocap_to_task = {0.3, 5.0, -3.0};
-  r.body_yaw_offset_rad = 0.2;
-  r.task_to_base = {-0.5, 450.0, 20.0};
-  // Looser than the real-cell defaults (50 ms, 60 ms, 5): the test machine is shared and not
-  // real-time, and a thread starved for 100 ms must not fail a good push.
-  r.stale_pose_s = 0.2;
-  r.rsi_silence_s = 0.2;
-  r.max_robot_delay = 15;
-  r.rist_tolerance_mm = 15;
+  RigConfig r = loopback_rig();
   r.reset_timeout_s = 2;
   return r;
 }

@@ -3,73 +3,23 @@
 // code and message the client got; never a token, also not one passed as ?access_token=.
 #include <signal.h>
 #include <sys/wait.h>
-#include <unistd.h>
 
 #include <chrono>
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
-#include <thread>
 
+#include "child_process.hpp"
 #include "raw_http.hpp"
 #include "test_support.hpp"
 
 using namespace prefpush;
 using test::json;
+using test::slurp;
 
 namespace {
 
 const std::string kAdmin = "pp_log_admin_token_0123456789abcdef";
-
-struct Server {
-  pid_t pid = -1;
-  int port = 0;
-};
-
-// `prefpush serve --port 0 ARGS`, its port read from the banner.
-Server start(const std::vector<std::string>& args) {
-  int out[2];
-  EXPECT_EQ(::pipe(out), 0);
-  Server s;
-  s.pid = ::fork();
-  if (s.pid == 0) {
-    ::dup2(out[1], 1);
-    ::close(out[0]);
-    ::close(out[1]);
-    std::vector<std::string> all{PREFPUSH_BINARY, "serve", "--port", "0"};
-    all.insert(all.end(), args.begin(), args.end());
-    std::vector<char*> argv;
-    for (auto& a : all) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    ::execv(PREFPUSH_BINARY, argv.data());
-    ::_exit(127);
-  }
-  ::close(out[1]);
-  FILE* f = ::fdopen(out[0], "r");
-  char line[4096];
-  while (std::fgets(line, sizeof line, f)) {
-    const std::string l = line;
-    if (l.find("listening on http") != std::string::npos) {
-      s.port = std::stoi(l.substr(l.rfind(':') + 1));
-      break;
-    }
-  }
-  std::thread([f] {
-    char buf[4096];
-    while (std::fgets(buf, sizeof buf, f)) {
-    }
-    std::fclose(f);
-  }).detach();
-  return s;
-}
-
-std::string slurp(const std::string& path) {
-  std::ifstream in(path);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 }  // namespace
 
@@ -77,7 +27,8 @@ TEST(HttpAccessLog, OneLinePerRequestWithRouteStatusExpertAndCauseButNoToken) {
   const std::string dir = test::temp_dir();
   const std::string token_file = dir + "/admin.token", log = dir + "/access.log";
   std::ofstream(token_file) << kAdmin << "\n";
-  Server s = start({"--db", dir + "/log.db", "--admin-token-file", token_file, "--log", log});
+  test::Child s =
+      test::start_server({"--db", dir + "/log.db", "--admin-token-file", token_file, "--log", log});
   ASSERT_GT(s.port, 0);
   {
     test::Client c("127.0.0.1", s.port);

@@ -1,89 +1,23 @@
 // The real binary as a child process on a free loopback port: bad flags, acknowledged votes
 // surviving SIGKILL, the oracle script running a whole campaign, HTTPS.
-#include <fcntl.h>
 #include <signal.h>
-#include <sys/stat.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <chrono>
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <set>
 #include <thread>
 
+#include "child_process.hpp"
 #include "test_support.hpp"
 
 using namespace prefpush;
+using test::Child;
 using test::json;
+using test::start_server;
+using test::wait_exit;
 
 namespace {
-
-struct Child {
-  pid_t pid = -1;
-  int port = 0;
-  std::string first_lines;
-};
-
-// Starts `prefpush serve ARGS --port 0` and reads the port from its first stdout line.
-Child start_server(const std::vector<std::string>& args) {
-  int out[2];
-  EXPECT_EQ(::pipe(out), 0);
-  Child c;
-  c.pid = ::fork();
-  if (c.pid == 0) {
-    ::dup2(out[1], 1);
-    ::close(out[0]);
-    ::close(out[1]);
-    std::vector<std::string> all{PREFPUSH_BINARY, "serve", "--port", "0"};
-    all.insert(all.end(), args.begin(), args.end());
-    std::vector<char*> argv;
-    for (auto& a : all) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    ::execv(PREFPUSH_BINARY, argv.data());
-    ::_exit(127);
-  }
-  ::close(out[1]);
-  FILE* f = ::fdopen(out[0], "r");
-  char line[4096];
-  while (std::fgets(line, sizeof line, f)) {
-    c.first_lines += line;
-    const std::string s = line;
-    const auto p = s.find("listening on http");
-    if (p != std::string::npos) {
-      const auto colon = s.rfind(':');
-      c.port = std::stoi(s.substr(colon + 1));
-      break;
-    }
-  }
-  // Keep reading the rest of the banner in the background so the child never blocks on stdout.
-  std::thread([f] {
-    char buf[4096];
-    while (std::fgets(buf, sizeof buf, f)) {
-    }
-    std::fclose(f);
-  }).detach();
-  return c;
-}
-
-int wait_exit(pid_t pid) {
-  int status = 0;
-  ::waitpid(pid, &status, 0);
-  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-}
-
-// Runs a command line, returns its exit code; stdout into *out.
-int run(const std::string& cmd, std::string* out = nullptr) {
-  FILE* p = ::popen(cmd.c_str(), "r");
-  if (!p) return -1;
-  char buf[4096];
-  std::string s;
-  while (std::fgets(buf, sizeof buf, p)) s += buf;
-  if (out) *out = s;
-  const int st = ::pclose(p);
-  return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-}
 
 std::string write_token(const std::string& dir) {
   const std::string path = dir + "/admin.token";
@@ -97,15 +31,15 @@ const std::string kAdmin = "pp_test_admin_token_0123456789abcdef";
 
 TEST(Process, BadFlagsExitWith2) {
   const std::string bin = PREFPUSH_BINARY;
-  EXPECT_EQ(run(bin + " serve --port abc 2>/dev/null"), 2);
-  EXPECT_EQ(run(bin + " serve --port 70000 2>/dev/null"), 2);
-  EXPECT_EQ(run(bin + " serve --bogus 2>/dev/null"), 2);
-  EXPECT_EQ(run(bin + " serve --db 2>/dev/null"), 2);
-  EXPECT_EQ(run(bin + " serve --tls-cert only.pem 2>/dev/null"), 2);
-  EXPECT_EQ(run(bin + " serve --web /no/such/dir 2>/dev/null"), 2);
+  EXPECT_EQ(test::run_command(bin + " serve --port abc 2>/dev/null"), 2);
+  EXPECT_EQ(test::run_command(bin + " serve --port 70000 2>/dev/null"), 2);
+  EXPECT_EQ(test::run_command(bin + " serve --bogus 2>/dev/null"), 2);
+  EXPECT_EQ(test::run_command(bin + " serve --db 2>/dev/null"), 2);
+  EXPECT_EQ(test::run_command(bin + " serve --tls-cert only.pem 2>/dev/null"), 2);
+  EXPECT_EQ(test::run_command(bin + " serve --web /no/such/dir 2>/dev/null"), 2);
   // Plain HTTP off loopback needs --insecure.
   std::string err;
-  EXPECT_EQ(run(bin + " serve --host 0.0.0.0 2>&1 >/dev/null", &err), 2);
+  EXPECT_EQ(test::run_command(bin + " serve --host 0.0.0.0 2>&1 >/dev/null", &err), 2);
   EXPECT_NE(err.find("TLS"), std::string::npos) << err;
   EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1) << err;
 }
@@ -190,17 +124,18 @@ TEST(Process, AcknowledgedVotesSurviveSigkill) {
 }
 
 TEST(Process, OracleScriptRunsAWholeCampaign) {
-  if (run("python3 -c 'import sys' 2>/dev/null") != 0) GTEST_SKIP() << "python3 not installed";
+  if (test::run_command("python3 -c 'import sys' 2>/dev/null") != 0)
+    GTEST_SKIP() << "python3 not installed";
   const std::string dir = test::temp_dir();
   const std::string tok = write_token(dir);
   Child s = start_server({"--db", dir + "/oracle.db", "--admin-token-file", tok});
   ASSERT_GT(s.port, 0) << s.first_lines;
   const std::string url = "http://127.0.0.1:" + std::to_string(s.port);
   std::string out;
-  const int rc =
-      run(std::string("python3 ") + PREFPUSH_ORACLE_SCRIPT + " --url " + url + " --token-file " +
-              tok + " --function branin --budget 6 --init 2 --seed 3 2>/dev/null",
-          &out);
+  const int rc = test::run_command(
+      std::string("python3 ") + PREFPUSH_ORACLE_SCRIPT + " --url " + url + " --token-file " + tok +
+          " --function branin --budget 6 --init 2 --seed 3 2>/dev/null",
+      &out);
   EXPECT_EQ(rc, 0) << out;
   const json summary = json::parse(out, nullptr, false);
   ASSERT_TRUE(summary.is_object()) << out;
@@ -219,9 +154,10 @@ TEST(Process, OracleScriptRunsAWholeCampaign) {
   auto health = c.get("/api/v1/health", "");
   const auto& b = health.body["backends"];
   if (std::find(b.begin(), b.end(), "sim") != b.end()) {
-    EXPECT_EQ(run(std::string("python3 ") + PREFPUSH_ORACLE_SCRIPT + " --url " + url +
-                      " --token-file " + tok + " --function sim --budget 3 --init 1 2>/dev/null",
-                  &out),
+    EXPECT_EQ(test::run_command(std::string("python3 ") + PREFPUSH_ORACLE_SCRIPT + " --url " + url +
+                                    " --token-file " + tok +
+                                    " --function sim --budget 3 --init 1 2>/dev/null",
+                                &out),
               0)
         << out;
     EXPECT_EQ(json::parse(out, nullptr, false).value("status", ""), "completed") << out;
@@ -233,9 +169,11 @@ TEST(Process, OracleScriptRunsAWholeCampaign) {
 }
 
 TEST(Process, ServesHttpsWithCertificateAndKey) {
-  if (run("command -v openssl >/dev/null 2>&1") != 0) GTEST_SKIP() << "openssl CLI not installed";
+  if (test::run_command("command -v openssl >/dev/null 2>&1") != 0)
+    GTEST_SKIP() << "openssl CLI not installed";
   const std::string dir = test::temp_dir();
-  ASSERT_EQ(run("openssl req -x509 -newkey rsa:2048 -nodes -subj /CN=127.0.0.1 -days 1 -keyout " +
+  ASSERT_EQ(test::run_command(
+                "openssl req -x509 -newkey rsa:2048 -nodes -subj /CN=127.0.0.1 -days 1 -keyout " +
                 dir + "/key.pem -out " + dir + "/cert.pem >/dev/null 2>&1"),
             0);
   const std::string tok = write_token(dir);

@@ -2,105 +2,26 @@
 // campaign voted by the oracle script (which also confirms each reset), the reference runner
 // (`prefpush runner --fake-rig`) driving a backend-none campaign, and bad rig files refused at
 // start. Pushes run in real time through the loopback fakes (each up to 20 s), hence slow.
-#include <fcntl.h>
 #include <signal.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <chrono>
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <thread>
 
+#include "child_process.hpp"
 #include "test_support.hpp"
 
 using namespace prefpush;
+using test::Child;
 using test::json;
+using test::Reaper;
+using test::slurp;
+using test::wait_exit;
 
 namespace {
 
-struct Child {
-  pid_t pid = -1;
-  int port = 0;
-  std::string first_lines;
-};
-
-// Starts `prefpush ARGS` (serve: reads the port from the banner); stderr into `err_file`.
-Child start(const std::vector<std::string>& args, bool serve, const std::string& err_file = "") {
-  int out[2];
-  EXPECT_EQ(::pipe(out), 0);
-  Child c;
-  c.pid = ::fork();
-  if (c.pid == 0) {
-    ::dup2(out[1], 1);
-    ::close(out[0]);
-    ::close(out[1]);
-    if (!err_file.empty()) {
-      const int fd = ::open(err_file.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0600);
-      ::dup2(fd, 2);
-      ::close(fd);
-    }
-    std::vector<std::string> all{PREFPUSH_BINARY};
-    all.insert(all.end(), args.begin(), args.end());
-    std::vector<char*> argv;
-    for (auto& a : all) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    ::execv(PREFPUSH_BINARY, argv.data());
-    ::_exit(127);
-  }
-  ::close(out[1]);
-  FILE* f = ::fdopen(out[0], "r");
-  char line[4096];
-  while (serve && std::fgets(line, sizeof line, f)) {
-    c.first_lines += line;
-    const std::string s = line;
-    if (s.find("listening on http") != std::string::npos) {
-      c.port = std::stoi(s.substr(s.rfind(':') + 1));
-      break;
-    }
-  }
-  std::thread([f] {
-    char buf[4096];
-    while (std::fgets(buf, sizeof buf, f)) {
-    }
-    std::fclose(f);
-  }).detach();
-  return c;
-}
-
-int wait_exit(pid_t pid) {
-  int status = 0;
-  ::waitpid(pid, &status, 0);
-  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-}
-
-int run(const std::string& cmd, std::string* out = nullptr) {
-  FILE* p = ::popen(cmd.c_str(), "r");
-  if (!p) return -1;
-  char buf[4096];
-  std::string s;
-  while (std::fgets(buf, sizeof buf, p)) s += buf;
-  if (out) *out = s;
-  const int st = ::pclose(p);
-  return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-}
-
 const std::string kAdmin = "pp_test_admin_token_0123456789abcdef";
-
-// Ends the children however the test leaves (a failed ASSERT returns early).
-struct Reaper {
-  std::vector<pid_t> pids;
-  ~Reaper() {
-    for (pid_t p : pids)
-      if (p > 0 && ::kill(p, SIGTERM) == 0) ::waitpid(p, nullptr, 0);
-  }
-};
-
-std::string slurp(const std::string& file) {
-  std::ifstream f(file);
-  return std::string(std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>());
-}
 
 std::string write_token(const std::string& dir) {
   const std::string path = dir + "/admin.token";
@@ -133,32 +54,46 @@ TEST(RobotProcess, BadRigFilesAreRefusedAtStart) {
   std::ofstream(dir + "/unknown.json") << R"({"natnet_port": 1510})";
   std::ofstream(dir + "/notjson.json") << "{";
   std::string err;
-  EXPECT_EQ(run(bin + " serve --db " + dir + "/x.db --rig " + dir + "/bad.json 2>&1", &err), 2);
+  EXPECT_EQ(
+      test::run_command(bin + " serve --db " + dir + "/x.db --rig " + dir + "/bad.json 2>&1", &err),
+      2);
   EXPECT_NE(err.find("rsi_period_s"), std::string::npos) << err;
   EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1) << err;
-  EXPECT_EQ(run(bin + " serve --db " + dir + "/x.db --rig " + dir + "/unknown.json 2>&1", &err), 2);
+  EXPECT_EQ(test::run_command(
+                bin + " serve --db " + dir + "/x.db --rig " + dir + "/unknown.json 2>&1", &err),
+            2);
   EXPECT_NE(err.find("natnet_port"), std::string::npos) << err;
-  EXPECT_EQ(run(bin + " serve --db " + dir + "/x.db --rig " + dir + "/notjson.json 2>&1", &err), 2);
+  EXPECT_EQ(test::run_command(
+                bin + " serve --db " + dir + "/x.db --rig " + dir + "/notjson.json 2>&1", &err),
+            2);
   EXPECT_NE(err.find("not JSON"), std::string::npos) << err;
-  EXPECT_EQ(run(bin + " serve --db " + dir + "/x.db --rig /no/such.json 2>&1", &err), 2);
+  EXPECT_EQ(test::run_command(bin + " serve --db " + dir + "/x.db --rig /no/such.json 2>&1", &err),
+            2);
   EXPECT_NE(err.find("cannot read"), std::string::npos) << err;
   EXPECT_FALSE(std::filesystem::exists(dir + "/x.db"));  // nothing started
   // The runner: a cell is required, and a URL.
   const std::string tok = write_token(dir);
-  EXPECT_EQ(run(bin + " runner --url http://127.0.0.1:1 --token-file " + tok + " 2>&1", &err), 2);
+  EXPECT_EQ(test::run_command(
+                bin + " runner --url http://127.0.0.1:1 --token-file " + tok + " 2>&1", &err),
+            2);
   EXPECT_NE(err.find("--fake-rig"), std::string::npos) << err;
-  EXPECT_EQ(run(bin + " runner --url ftp://x --token-file " + tok + " --fake-rig 2>&1", &err), 2);
+  EXPECT_EQ(test::run_command(
+                bin + " runner --url ftp://x --token-file " + tok + " --fake-rig 2>&1", &err),
+            2);
   EXPECT_EQ(
-      run(bin + " runner --url http://127.0.0.1:1 --token-file /no/file --fake-rig 2>&1", &err), 2);
+      test::run_command(
+          bin + " runner --url http://127.0.0.1:1 --token-file /no/file --fake-rig 2>&1", &err),
+      2);
   std::filesystem::remove_all(dir);
 }
 
 TEST(RobotProcess, WholeCampaignOnTheFakesWithTheOracle) {
   const std::string dir = test::temp_dir();
   const std::string tok = write_token(dir);
-  Child s = start({"serve", "--port", "0", "--db", dir + "/robot.db", "--admin-token-file", tok,
-                   "--fake-rig", "--log", dir + "/access.log"},
-                  true, dir + "/serve.err");
+  Child s =
+      test::start_prefpush({"serve", "--port", "0", "--db", dir + "/robot.db", "--admin-token-file",
+                            tok, "--fake-rig", "--log", dir + "/access.log"},
+                           true, dir + "/serve.err");
   Reaper reaper{{s.pid}};
   ASSERT_GT(s.port, 0) << s.first_lines;
   {
@@ -173,7 +108,7 @@ TEST(RobotProcess, WholeCampaignOnTheFakesWithTheOracle) {
                           " --function sim --backend robot --confirm-resets --method random"
                           " --budget 2 --init 1 --seed 4 2>" +
                           dir + "/oracle.log";
-  const int rc = run(cmd, &out);
+  const int rc = test::run_command(cmd, &out);
   std::string log;
   {
     std::ifstream f(dir + "/oracle.log");
@@ -203,9 +138,9 @@ TEST(RobotProcess, WholeCampaignOnTheFakesWithTheOracle) {
 TEST(RobotProcess, ReferenceRunnerDrivesTheFakesForABackendNoneCampaign) {
   const std::string dir = test::temp_dir();
   const std::string tok = write_token(dir);
-  Child s = start({"serve", "--port", "0", "--db", dir + "/none.db", "--admin-token-file", tok,
-                   "--log", dir + "/access.log"},
-                  true);
+  Child s = test::start_prefpush({"serve", "--port", "0", "--db", dir + "/none.db",
+                                  "--admin-token-file", tok, "--log", dir + "/access.log"},
+                                 true);
   Reaper reaper{{s.pid}};
   ASSERT_GT(s.port, 0) << s.first_lines;
   test::Client c("127.0.0.1", s.port);
@@ -224,9 +159,10 @@ TEST(RobotProcess, ReferenceRunnerDrivesTheFakesForABackendNoneCampaign) {
                     {"seed", 5}});
   ASSERT_EQ(cr.status, 201) << cr.text;
   const std::int64_t id = cr.body["id"];
-  Child runner = start({"runner", "--url", "http://127.0.0.1:" + std::to_string(s.port),
-                        "--token-file", tok, "--fake-rig", "--campaign", std::to_string(id)},
-                       false, dir + "/runner.err");
+  Child runner =
+      test::start_prefpush({"runner", "--url", "http://127.0.0.1:" + std::to_string(s.port),
+                            "--token-file", tok, "--fake-rig", "--campaign", std::to_string(id)},
+                           false, dir + "/runner.err");
   reaper.pids.insert(reaper.pids.begin(), runner.pid);
   // The expert: votes for the cheaper push once the runner has reported both.
   int votes = 0;
