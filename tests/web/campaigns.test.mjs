@@ -36,7 +36,10 @@ test('create a campaign in the form, after a validation error at its field', asy
   await u.page.fill('#f-space tr:nth-child(2) .p-high', '99');
   await u.page.click('#create');
   await u.page.waitForSelector('[data-field="space[1]"].invalid');
-  assert.match(await u.page.textContent('[data-field="space"] .field-error'), /space\[1\] \(tau_y\)/);
+  // said as a person reads it: the parameter's name, not the JSON path ("body.space[1] (tau_y)")
+  const rowError = await u.page.textContent('[data-field="space"] .field-error');
+  assert.match(rowError, /^tau_y: /);
+  assert.doesNotMatch(await u.page.textContent('#form-error'), /body\./);
 
   await u.page.fill('#f-space tr:nth-child(2) .p-high', '4');
   await u.page.click('#create');

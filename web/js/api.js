@@ -13,6 +13,12 @@ export class ApiError extends Error {
     const m = /^body\.([A-Za-z_]+(?:\[\d+\])?)/.exec(this.message || '');
     return m ? m[1] : null;
   }
+  // The message as a person reads it, without the JSON path: "body.budget: must be ..." ->
+  // "budget: must be ...", "body.space[1] (tau_y): high ..." -> "tau_y: high ...".
+  get detail() {
+    const m = /^body\.([A-Za-z_]+)(?:\[\d+\])?(?:\.[A-Za-z_0-9]+)*(?:\s*\(([^)]*)\))?:\s*([\s\S]*)$/.exec(this.message || '');
+    return m ? `${m[2] || m[1]}: ${m[3]}` : this.message;
+  }
 }
 
 export const token = () => localStorage.getItem(TOKEN_KEY) || '';

@@ -4,6 +4,13 @@ import { get, post, showError, clearError, download, guarded } from './api.js';
 import { h, clear, fmt, when, currentCampaign } from './dom.js';
 import { backendInfo } from './player.js';
 
+// What each backend does with the two pushes of a duel (the form's hint names those the server has).
+const BACKEND_HINTS = {
+  sim: 'sim: the simulator runs both pushes',
+  robot: 'robot: the robot cell of this server runs them, after a confirmed reset',
+  none: 'none: a runner of your own claims and reports them',
+};
+
 const SIM_SPACE = [
   { name: 'tau_x', low: 1, high: 4, unit: 's' },
   { name: 'tau_y', low: 1, high: 4, unit: 's' },
@@ -137,7 +144,7 @@ export async function mount(root, _params, session) {
     const form = h(
       'form#create-form',
       { novalidate: true, onsubmit: (ev) => (ev.preventDefault(), submit()) },
-      h('div.grid2', field('Name', name, 'name'), field('Backend', backend, 'backend', 'sim: the simulator runs both pushes; none: a robot runner reports them'), field('Method', method, 'method'), field('Initial duels', init, 'init_duels', 'knockout over init + 1 random points'), field('Budget (duels)', budget, 'budget'), field('Seed', seed, 'seed')),
+      h('div.grid2', field('Name', name, 'name'), field('Backend', backend, 'backend', backends.map((b) => BACKEND_HINTS[b] || b).join('; ')), field('Method', method, 'method'), field('Initial duels', init, 'init_duels', 'knockout over init + 1 random points'), field('Budget (duels)', budget, 'budget'), field('Seed', seed, 'seed')),
       spaceField,
       weightsField,
       formError,
@@ -183,11 +190,11 @@ export async function mount(root, _params, session) {
         if (target) {
           target.classList.add('invalid');
           const slot = target.querySelector('.field-error') || spaceField.querySelector('.field-error');
-          slot.textContent = e.message;
+          slot.textContent = e.detail;
           const inp = target.querySelector('input, select');
           if (inp) inp.focus();
         }
-        formError.textContent = (target ? 'Please fix the marked field: ' : 'Not created: ') + e.message;
+        formError.textContent = (target ? 'Please fix the marked field: ' : 'Not created: ') + e.detail;
         if (!e.status || e.status >= 500) showError(e, submit);
       } finally {
         submitBtn.disabled = false;

@@ -43,7 +43,7 @@ export async function mount(root, _params, session) {
       'section.card',
       h('h2', 'Campaign: remote voting and agreement'),
       h('div.inline', campSel),
-      h('div.inline', h('label.check', remoteOpen, ' open to remote experts (they vote on the recorded pushes)'), remoteBudget, h('button.btn#remote-save', { onclick: saveRemote }, 'Save')),
+      h('div.inline', h('label.check', remoteOpen, ' open to remote experts (they vote on the recorded pushes)'), h('label', { for: 'remote-budget' }, 'Pool duels per remote expert'), remoteBudget, h('button.btn#remote-save', { onclick: saveRemote }, 'Save')),
       remoteMsg,
       agreeBox,
     ),
@@ -73,7 +73,7 @@ export async function mount(root, _params, session) {
       name.value = '';
       await loadExperts();
     } catch (e) {
-      createErr.textContent = e.message; // the typed name stays
+      createErr.textContent = e.detail; // the typed name stays
       if (!e.status || e.status >= 500) showError(e, createExpert);
     }
   }
@@ -200,7 +200,7 @@ export async function mount(root, _params, session) {
       Object.assign(c, r);
       remoteMsg.textContent = r.remote && r.remote.open ? `Campaign #${c.id} is open to remote voting.` : `Campaign #${c.id} is closed to remote voting.`;
     } catch (e) {
-      remoteMsg.textContent = e.message;
+      remoteMsg.textContent = e.detail;
       showError(e, saveRemote);
     }
   }
