@@ -75,6 +75,7 @@ nlohmann::json to_json(const bench::BenchResult& r) {
           {"iters", r.config.iters},
           {"seeds", seeds},
           {"oracle_noise", r.config.oracle_noise},
+          {"cost_range", r.cost_range > 0 ? nlohmann::json(r.cost_range) : nlohmann::json(nullptr)},
           {"oracle", r.config.oracle},
           {"oracle_flip", r.config.oracle == "lexicographic" ? nlohmann::json(r.config.oracle_flip)
                                                              : nlohmann::json(nullptr)},
@@ -171,7 +172,8 @@ Run add_bench(CLI::App& parent) {
                   "run (method, seed) pairs on N threads; results do not depend on N")
       ->type_name("N");
   app->add_option("--oracle-noise", opt->oracle_noise,
-                  "probit noise of scale S on the cost difference (a noisy expert)")
+                  "probit noise of scale S on the cost difference (a noisy expert); S% is a "
+                  "share of the cost's range over the box")
       ->type_name("S");
   app->add_option("--oracle", opt->oracle,
                   "cost (prefers the lower cost) or lexicographic (pusher: goal, then smoothness, "
@@ -197,8 +199,13 @@ int run_bench(const BenchOptions& opt, const CLI::App& app) {
     if (app.count("--init")) cfg.init = parse_integer<int>(opt.init, "--init");
     if (app.count("--iters")) cfg.iters = parse_integer<int>(opt.iters, "--iters");
     if (app.count("--jobs")) cfg.jobs = parse_integer<int>(opt.jobs, "--jobs");
-    if (app.count("--oracle-noise"))
-      cfg.oracle_noise = parse_number(opt.oracle_noise, "--oracle-noise");
+    if (app.count("--oracle-noise")) {
+      std::string noise = opt.oracle_noise;
+      cfg.oracle_noise_of_range = !noise.empty() && noise.back() == '%';
+      if (cfg.oracle_noise_of_range) noise.pop_back();
+      cfg.oracle_noise = parse_number(noise, "--oracle-noise");
+      if (cfg.oracle_noise_of_range) cfg.oracle_noise /= 100;
+    }
     cfg.oracle = opt.oracle;
     if (app.count("--oracle-flip"))
       cfg.oracle_flip = parse_number(opt.oracle_flip, "--oracle-flip");

@@ -140,6 +140,30 @@ TEST(BenchCli, EuboKeepingOneSideRunsAtMostOnePushPerDuel) {
   EXPECT_EQ(*std::max_element(free.begin(), free.end()), 2);
 }
 
+// `--oracle-noise 5%` is 5 % of the cost's range over the box; forrester's range, from a
+// 100,001-point grid here: f(1) = 16 sin 8 = 15.83 down to the minimum -6.02.
+TEST(BenchCli, ARelativeOracleNoiseIsAShareOfTheRangeOverTheBox) {
+  const Result r = bench({"--problem", "forrester", "--methods", "random", "--seeds", "1", "--init",
+                          "2", "--iters", "1", "--oracle-noise", "5%"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  double lo = 1e300, hi = -1e300;
+  for (int i = 0; i <= 100000; ++i) {
+    const double x = i / 100000.0;
+    const double f = (6 * x - 2) * (6 * x - 2) * std::sin(12 * x - 4);
+    lo = std::min(lo, f), hi = std::max(hi, f);
+  }
+  EXPECT_NEAR(j["cost_range"].get<double>(), hi - lo, 1e-3 * (hi - lo));
+  EXPECT_NEAR(j["oracle_noise"].get<double>(), 0.05 * (hi - lo), 1e-3 * (hi - lo));
+  // An absolute scale is kept as given, with no range.
+  const Result a = bench({"--problem", "forrester", "--methods", "random", "--seeds", "1", "--init",
+                          "2", "--iters", "1", "--oracle-noise", "0.5"});
+  ASSERT_EQ(a.code, 0) << a.err;
+  const nlohmann::json ja = nlohmann::json::parse(a.out);
+  EXPECT_EQ(ja["oracle_noise"], 0.5);
+  EXPECT_TRUE(ja["cost_range"].is_null());
+}
+
 TEST(BenchCli, BadArgumentsAreRefused) {
   const std::vector<std::vector<std::string>> bad = {
       {"--problem", "nope", "--methods", "eubo"},
@@ -150,6 +174,9 @@ TEST(BenchCli, BadArgumentsAreRefused) {
       {"--problem", "branin", "--methods", "eubo", "--seeds", "0"},
       {"--problem", "branin", "--methods", "eubo", "--iters", "-1"},
       {"--problem", "branin", "--methods", "eubo", "--oracle-noise", "nan"},
+      {"--problem", "branin", "--methods", "eubo", "--oracle-noise", "%"},
+      {"--problem", "branin", "--methods", "eubo", "--oracle-noise", "-5%"},
+      {"--problem", "branin", "--methods", "eubo", "--oracle-noise", "1e308%"},
       {"--problem", "branin", "--methods", "eubo", "--options", "{\"no_such_option\": 1}"},
       {"--problem", "branin", "--methods", "eubo", "--options", "not json"},
       {"--problem", "branin", "--methods", "eubo", "--options", "{\"initial_design\": \"x\"}"},

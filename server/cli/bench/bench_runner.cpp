@@ -13,6 +13,7 @@
 #include "analysis/simulated_expert.hpp"
 #include "backends/sim_backend_entry.hpp"
 #include "math/normal.hpp"
+#include "optimise/quasi_random.hpp"
 #include "optimizer.hpp"
 #include "pusher/params.hpp"
 #include "pusher/simulate.hpp"
@@ -157,6 +158,19 @@ RunResult run_one(const BenchConfig& cfg, const Problem& problem, const std::str
   return r;
 }
 
+// The noise-free cost's range over the box, for an oracle noise given relative to it.
+double cost_range(const Problem& problem) {
+  Rng rng(0x4a4e4745ULL);
+  const Eigen::MatrixXd u = engine::shifted_halton(4096, problem.space.dim(), rng);
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  for (Eigen::Index i = 0; i < u.rows(); ++i) {
+    const double c = problem.noise_free_cost(problem.space.from_unit(u.row(i).transpose()));
+    lo = std::min(lo, c);
+    hi = std::max(hi, c);
+  }
+  return hi - (std::isfinite(problem.minimum) ? std::min(problem.minimum, lo) : lo);
+}
+
 }  // namespace
 
 MeanAndError mean_and_error(const std::vector<double>& values) {
@@ -206,17 +220,25 @@ void BenchConfig::check() const {
   if (jobs < 1 || jobs > 256) throw std::invalid_argument("--jobs: must be in [1, 256]");
   if (!(oracle_noise >= 0) || !std::isfinite(oracle_noise))
     throw std::invalid_argument("--oracle-noise: must be >= 0");
+  if (oracle_noise_of_range && oracle_noise > 10)
+    throw std::invalid_argument("--oracle-noise: a share of the range is at most 1000%");
   options.check();
 }
 
-BenchResult run_bench(const BenchConfig& cfg,
+BenchResult run_bench(const BenchConfig& config,
                       const std::function<void(const std::string&)>& progress) {
-  cfg.check();
-  const Problem problem = make_problem(cfg.problem);
+  config.check();
+  const Problem problem = make_problem(config.problem);
   BenchResult out;
-  out.problem = cfg.problem;
+  out.problem = config.problem;
   out.dim = problem.space.dim();
   out.minimum = problem.minimum;
+  BenchConfig cfg = config;
+  if (cfg.oracle_noise_of_range) {
+    out.cost_range = cost_range(problem);
+    cfg.oracle_noise *= out.cost_range;
+    cfg.oracle_noise_of_range = false;
+  }
   out.config = cfg;
   const int nm = static_cast<int>(cfg.methods.size());
   std::vector<std::vector<RunResult>> runs(nm, std::vector<RunResult>(cfg.seeds));

@@ -27,6 +27,9 @@ struct BenchConfig {
   int iters = 15;
   int jobs = 1;
   double oracle_noise = 0.0;  // probit scale on the cost difference; 0 = exact oracle
+  // oracle_noise is a fraction of the problem's range over the box (`--oracle-noise 5%`), made
+  // absolute by run_bench (BenchResult::config then holds the scale, cost_range the range).
+  bool oracle_noise_of_range = false;
   // "cost": the oracle prefers the lower cost; "lexicographic": the simulated expert of
   // analysis/simulated_expert.hpp on the pushes' cost terms (pusher problems only), flipping a
   // strict answer with probability oracle_flip.
@@ -79,6 +82,9 @@ struct BenchResult {
   // The problem's known minimum (test functions; NaN for the pusher): regret = cost - minimum.
   double minimum = 0;
   BenchConfig config;
+  // With a relative oracle noise: the noise-free cost's range over the box, the largest of 4096
+  // Halton points less the known minimum (or the smallest of those points).
+  double cost_range = 0;
   std::vector<MethodResult> methods;
 };
 
