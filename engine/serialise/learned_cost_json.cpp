@@ -3,30 +3,14 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "serialise/json_vectors.hpp"
 #include "serialise/optimizer_json.hpp"
 
 namespace prefpush::engine {
 namespace {
+using json_vectors::array_of;
+using json_vectors::vector_from;
 using nlohmann::json;
-
-json array_of(const Eigen::VectorXd& v) {
-  json a = json::array();
-  for (Eigen::Index i = 0; i < v.size(); ++i) a.push_back(v[i]);
-  return a;
-}
-
-Eigen::VectorXd vec_from(const json& j, const std::string& field, Eigen::Index size) {
-  if (!j.is_array() || static_cast<Eigen::Index>(j.size()) != size)
-    throw std::invalid_argument(field + ": must be an array of " + std::to_string(size) +
-                                " numbers");
-  Eigen::VectorXd v(size);
-  for (std::size_t i = 0; i < j.size(); ++i) {
-    if (!j[i].is_number() || !std::isfinite(j[i].get<double>()))
-      throw std::invalid_argument(field + "[" + std::to_string(i) + "]: must be a finite number");
-    v[static_cast<Eigen::Index>(i)] = j[i].get<double>();
-  }
-  return v;
-}
 
 const json& field(const json& j, const char* key) {
   if (!j.is_object() || !j.contains(key))
@@ -73,7 +57,7 @@ LearnedCost learned_cost_from_json(const json& j) {
   } catch (const std::exception&) {
     throw std::invalid_argument("learned cost: kernel.type: \"se\" or \"matern52\"");
   }
-  k.lengthscales = vec_from(field(kj, "lengthscales"), "kernel.lengthscales", d);
+  k.lengthscales = vector_from(field(kj, "lengthscales"), "kernel.lengthscales", d);
   const json& os = field(kj, "outputscale");
   if (!os.is_number() || !(os.get<double>() > 0) || !std::isfinite(os.get<double>()))
     throw std::invalid_argument("learned cost: kernel.outputscale: must be a positive number");
@@ -89,8 +73,8 @@ LearnedCost learned_cost_from_json(const json& j) {
   std::vector<Comparison> comps;
   for (const auto& c : cj) {
     Comparison x;
-    x.a = vec_from(field(c, "a"), "comparisons.a", d);
-    x.b = vec_from(field(c, "b"), "comparisons.b", d);
+    x.a = vector_from(field(c, "a"), "comparisons.a", d);
+    x.b = vector_from(field(c, "b"), "comparisons.b", d);
     try {
       x.outcome = outcome_from_string(field(c, "outcome").get<std::string>());
     } catch (const std::exception&) {

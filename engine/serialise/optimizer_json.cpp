@@ -2,26 +2,13 @@
 
 #include <stdexcept>
 
+#include "serialise/json_vectors.hpp"
+
 namespace prefpush::engine {
 namespace {
+using json_vectors::array_of;
+using json_vectors::vector_from;
 using nlohmann::json;
-
-json vec(const Eigen::VectorXd& v) {
-  json a = json::array();
-  for (Eigen::Index i = 0; i < v.size(); ++i) a.push_back(v[i]);
-  return a;
-}
-
-Eigen::VectorXd vec_from(const json& j, const std::string& field) {
-  if (!j.is_array()) throw std::invalid_argument(field + ": must be an array of numbers");
-  Eigen::VectorXd v(static_cast<Eigen::Index>(j.size()));
-  for (std::size_t i = 0; i < j.size(); ++i) {
-    if (!j[i].is_number())
-      throw std::invalid_argument(field + "[" + std::to_string(i) + "]: must be a number");
-    v[static_cast<Eigen::Index>(i)] = j[i].get<double>();
-  }
-  return v;
-}
 
 template <class T>
 T get(const json& j, const char* key, const std::string& where) {
@@ -133,9 +120,10 @@ Space space_from_json(const json& j) {
 json to_json(const OptimizerState& s) {
   json comps = json::array();
   for (const auto& c : s.comparisons)
-    comps.push_back({{"a", vec(c.a)}, {"b", vec(c.b)}, {"outcome", to_string(c.outcome)}});
+    comps.push_back(
+        {{"a", array_of(c.a)}, {"b", array_of(c.b)}, {"outcome", to_string(c.outcome)}});
   json costs = json::array();
-  for (const auto& c : s.costs) costs.push_back({{"x", vec(c.x)}, {"cost", c.cost}});
+  for (const auto& c : s.costs) costs.push_back({{"x", array_of(c.x)}, {"cost", c.cost}});
   return json{{"version", 1},
               {"space", space_to_json(s.space)},
               {"method", s.method},
@@ -144,12 +132,12 @@ json to_json(const OptimizerState& s) {
               {"comparisons", comps},
               {"costs", costs},
               {"duels_proposed", s.duels_proposed},
-              {"lengthscales", vec(s.lengthscales)},
+              {"lengthscales", array_of(s.lengthscales)},
               {"outputscale", s.outputscale},
               {"hyper_fitted_at", s.hyper_fitted_at},
-              {"latent_warm", vec(s.latent_warm)},
-              {"chain_state", vec(s.chain_state)},
-              {"incumbent", vec(s.incumbent)}};
+              {"latent_warm", array_of(s.latent_warm)},
+              {"chain_state", array_of(s.chain_state)},
+              {"incumbent", array_of(s.incumbent)}};
 }
 
 OptimizerState state_from_json(const json& j) {
@@ -163,18 +151,18 @@ OptimizerState state_from_json(const json& j) {
   s.seed = get<std::uint64_t>(j, "seed", "state");
   for (const auto& c : j.at("comparisons"))
     s.comparisons.push_back(
-        Comparison{vec_from(c.at("a"), "comparisons.a"), vec_from(c.at("b"), "comparisons.b"),
+        Comparison{vector_from(c.at("a"), "comparisons.a"), vector_from(c.at("b"), "comparisons.b"),
                    outcome_from_string(get<std::string>(c, "outcome", "comparisons"))});
   for (const auto& c : j.at("costs"))
     s.costs.push_back(
-        CostObservation{vec_from(c.at("x"), "costs.x"), get<double>(c, "cost", "costs")});
+        CostObservation{vector_from(c.at("x"), "costs.x"), get<double>(c, "cost", "costs")});
   s.duels_proposed = get<int>(j, "duels_proposed", "state");
-  s.lengthscales = vec_from(j.at("lengthscales"), "lengthscales");
+  s.lengthscales = vector_from(j.at("lengthscales"), "lengthscales");
   s.outputscale = get<double>(j, "outputscale", "state");
   s.hyper_fitted_at = get<int>(j, "hyper_fitted_at", "state");
-  s.latent_warm = vec_from(j.at("latent_warm"), "latent_warm");
-  s.chain_state = vec_from(j.at("chain_state"), "chain_state");
-  s.incumbent = vec_from(j.at("incumbent"), "incumbent");
+  s.latent_warm = vector_from(j.at("latent_warm"), "latent_warm");
+  s.chain_state = vector_from(j.at("chain_state"), "chain_state");
+  s.incumbent = vector_from(j.at("incumbent"), "incumbent");
   return s;
 }
 
