@@ -46,32 +46,41 @@ std::shared_ptr<analysis::Dataset> load_dataset(store::Repo& r, const CampaignDa
 }
 
 namespace {
-struct Loaded {
-  CampaignData campaign;
-  std::shared_ptr<analysis::Dataset> data;
-};
-}  // namespace
 
-analysis::CampaignAnalysis Analyses::analyse(const store::ExpertRow& caller,
-                                             std::int64_t campaign_id,
-                                             const analysis::AnalysisRequest& req) {
+// The campaign as loaded for an analysis, and the analysis of it.
+struct Analysed {
+  CampaignData campaign;
+  analysis::CampaignAnalysis analysis;
+};
+
+Analysed analysed(store::Store& store, const store::ExpertRow& caller, std::int64_t campaign_id,
+                  const analysis::AnalysisRequest& req) {
   require_role(caller, {"admin", "expert"});
   try {
     req.check();
   } catch (const std::invalid_argument& e) {
     throw invalid(e.what());
   }
-  const Loaded l = store_.read([&](store::Repo& r) {
-    Loaded l{load_campaign(r, campaign_id), nullptr};
-    check_visible(caller, l.campaign.row);
-    l.data = load_dataset(r, l.campaign);
-    return l;
+  auto [campaign, data] = store.read([&](store::Repo& r) {
+    CampaignData c = load_campaign(r, campaign_id);
+    check_visible(caller, c.row);
+    auto d = load_dataset(r, c);
+    return std::pair{std::move(c), std::move(d)};
   });
   try {
-    return analysis::analyse(campaign_id, l.data, req, l.campaign.weights);
+    auto a = analysis::analyse(campaign_id, data, req, campaign.weights);
+    return {std::move(campaign), std::move(a)};
   } catch (const std::invalid_argument& e) {
     throw invalid(e.what());
   }
+}
+
+}  // namespace
+
+analysis::CampaignAnalysis Analyses::analyse(const store::ExpertRow& caller,
+                                             std::int64_t campaign_id,
+                                             const analysis::AnalysisRequest& req) {
+  return analysed(store_, caller, campaign_id, req).analysis;
 }
 
 BoResult Analyses::bo(const store::ExpertRow& caller, std::int64_t campaign_id,
@@ -81,16 +90,15 @@ BoResult Analyses::bo(const store::ExpertRow& caller, std::int64_t campaign_id,
   } catch (const std::invalid_argument& e) {
     throw invalid(e.what());
   }
-  BoResult out{analyse(caller, campaign_id, req), std::nullopt};
+  Analysed done = analysed(store_, caller, campaign_id, req);
+  BoResult out{std::move(done.analysis), std::nullopt};
   auto& a = out.analysis;
   if (!a.learned.model)
     throw conflict("campaign " + std::to_string(campaign_id) +
                    " has no votes to learn a cost from (" + a.learned.unavailable.value_or("") +
                    ")");
   a.bo = analysis::bo_on_learned(*a.learned.model, *a.data, settings);
-  const std::string backend =
-      store_.read([&](store::Repo& r) { return load_campaign(r, campaign_id).row.backend; });
-  backends::BackendEntry* be = backends_.find(backend);
+  backends::BackendEntry* be = backends_.find(done.campaign.row.backend);
   if (be && be->simulates()) {  // never an extra push on a robot cell
     const auto seed = static_cast<std::uint64_t>(campaign_id) ^ 0xB0ULL;
     out.push = be->run(a.bo->optimum, seed, a.weights.value_or(hw::CostWeights{}));
