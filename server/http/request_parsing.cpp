@@ -230,8 +230,14 @@ std::pair<analysis::AnalysisRequest, analysis::BoSettings> parse_bo_body(const j
   analysis::AnalysisRequest q;
   analysis::BoSettings s;
   if (auto m = opt_string(body, "method", 32, "body")) s.method = *m;
-  if (auto b = opt_int(body, "budget", 2, 500, "body")) s.budget = static_cast<int>(*b);
+  // Bounded through the API: the run holds an HTTP worker until it ends, and its time grows with
+  // the cube of the budget (the GP refitted on every evaluation). `prefpush analyse` runs any.
+  if (auto b = opt_int(body, "budget", 2, kApiMaxBoBudget, "body")) s.budget = static_cast<int>(*b);
   if (auto n = opt_int(body, "seeds", 1, 50, "body")) s.seeds = static_cast<int>(*n);
+  if (s.budget * s.seeds > kApiMaxBoEvaluations)
+    throw bad_request("body.budget: budget x seeds at most " +
+                      std::to_string(kApiMaxBoEvaluations) + " through the API, got " +
+                      std::to_string(s.budget * s.seeds) + " (prefpush analyse runs larger ones)");
   if (auto f = opt_int(body, "folds", 2, 50, "body")) q.folds = static_cast<int>(*f);
   if (auto it = body.find("weights"); it != body.end() && !it->is_null()) {
     require_object(*it, "body.weights");

@@ -37,6 +37,8 @@ namespace prefpush::http {
 // GET /campaigns/{id}/analysis?weights=a1,a2,a3&folds=5&experts=1,2
 analysis::AnalysisRequest parse_analysis_query(const httplib::Request& req);
 // POST /campaigns/{id}/analysis:bo {"method", "budget", "seeds", "weights", "folds", "experts"}
+// with budget <= kApiMaxBoBudget and budget x seeds <= kApiMaxBoEvaluations.
+inline constexpr int kApiMaxBoBudget = 200, kApiMaxBoEvaluations = 2000;
 std::pair<analysis::AnalysisRequest, analysis::BoSettings> parse_bo_body(
     const nlohmann::json& body);
 }  // namespace prefpush::http

@@ -169,6 +169,13 @@ TEST_F(Analysis, BadInputIs4xx) {
   expect_error(c.get(path(id, "/analysis"), ""), 401);
   const auto rex = make_expert("rex", "remote");
   expect_error(c.get(path(id, "/analysis"), rex), 403);
+  // A run through the API is bounded (it holds an HTTP worker): budget 500 x 50 seeds was taken.
+  for (const json& b : {json{{"budget", 201}}, json{{"budget", 200}, {"seeds", 11}},
+                        json{{"budget", 500}, {"seeds", 50}}}) {
+    const auto r = c.post(path(id, "/analysis:bo"), srv.admin, b);
+    expect_error(r, 400);
+    EXPECT_NE(r.text.find("body.budget"), std::string::npos) << r.text;
+  }
   for (const json& b : {json{{"budget", 1}}, json{{"seeds", 0}}, json{{"method", "nope"}},
                         json{{"budget", "ten"}}, json{{"extra", 1}}, json{{"folds", 1}},
                         json{{"weights", {{"a1", 1}}}}, json{{"experts", {"x"}}}})

@@ -71,7 +71,7 @@ export async function mount(root, params) {
   const sortSel = h('select#an-sort', { 'aria-label': 'sort pushes by' }, h('option', { value: 'learned' }, 'learned cost'), h('option', { value: 'designed' }, 'designed cost'));
   const disBox = h('div.table-wrap#an-disagreements');
   const boMethod = h('select#bo-method', { 'aria-label': 'BO method' }, h('option', { value: 'bo-ei' }, 'bo-ei'), h('option', { value: 'random' }, 'random'));
-  const boBudget = h('input#bo-budget', { type: 'number', min: '2', step: '1', value: '30', inputmode: 'numeric', 'aria-label': 'BO budget' });
+  const boBudget = h('input#bo-budget', { type: 'number', min: '2', max: '200', step: '1', value: '30', inputmode: 'numeric', 'aria-label': 'BO budget' });
   const boSeeds = h('input#bo-seeds', { type: 'number', min: '1', step: '1', value: '5', inputmode: 'numeric', 'aria-label': 'BO seeds' });
   const boBtn = h('button.btn.primary#bo-run', { type: 'submit' }, 'Run BO on the learned cost');
   const boStatus = h('p.status-line#bo-status', { role: 'status' });
@@ -140,7 +140,7 @@ export async function mount(root, params) {
       render();
     } catch (e) {
       if (destroyed) return;
-      if (e.status === 400) wErr.textContent = e.message;
+      if (e.status === 400) wErr.textContent = e.detail;
       else showError(e, load);
     } finally {
       recompute.disabled = false;
@@ -445,7 +445,7 @@ export async function mount(root, params) {
       clearError();
     } catch (e) {
       if (destroyed) return;
-      boStatus.textContent = e.message;
+      boStatus.textContent = e.detail || e.message;
       boStatus.className = 'status-line field-error';
       root.dataset.boState = 'error';
     } finally {
