@@ -14,9 +14,10 @@ export class ApiError extends Error {
     return m ? m[1] : null;
   }
   // The message as a person reads it, without the JSON path: "body.budget: must be ..." ->
-  // "budget: must be ...", "body.space[1] (tau_y): high ..." -> "tau_y: high ...".
+  // "budget: must be ...", "body.cost_weights.a1: ..." -> "cost_weights.a1: ...",
+  // "body.space[1] (tau_y): high ..." -> "tau_y: high ...".
   get detail() {
-    const m = /^body\.([A-Za-z_]+)(?:\[\d+\])?(?:\.[A-Za-z_0-9]+)*(?:\s*\(([^)]*)\))?:\s*([\s\S]*)$/.exec(this.message || '');
+    const m = /^body\.([A-Za-z_0-9.[\]]+?)(?:\s*\(([^)]*)\))?:\s*([\s\S]*)$/.exec(this.message || '');
     return m ? `${m[2] || m[1]}: ${m[3]}` : this.message;
   }
 }
