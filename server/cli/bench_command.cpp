@@ -42,15 +42,19 @@ nlohmann::json to_json(const bench::BenchResult& r) {
       std::vector<double> rec(run.recommended.data(),
                               run.recommended.data() + run.recommended.size());
       std::vector<double> best(run.best_push.data(), run.best_push.data() + run.best_push.size());
-      runs.push_back({{"seed", run.seed},
-                      {"best_cost", run.best_cost},
-                      {"experiments", run.experiments},
-                      {"best_cost_by_experiment", run.best_cost_by_experiment},
-                      {"suggest_seconds", run.suggest_seconds},
-                      {"recommended", rec},
-                      {"recommended_cost", run.recommended_cost},
-                      {"best_push", best},
-                      {"best_push_cost", run.best_push_cost}});
+      runs.push_back(
+          {{"seed", run.seed},
+           {"best_cost", run.best_cost},
+           {"experiments", run.experiments},
+           {"best_cost_by_experiment", run.best_cost_by_experiment},
+           {"suggest_seconds", run.suggest_seconds},
+           {"recommended", rec},
+           {"recommended_cost", run.recommended_cost},
+           {"best_push", best},
+           {"best_push_cost", run.best_push_cost},
+           {"lengthscales", std::vector<double>(run.lengthscales.data(),
+                                                run.lengthscales.data() + run.lengthscales.size())},
+           {"outputscale", run.outputscale}});
     }
     methods.push_back({{"name", m.name},
                        {"runs", runs},

@@ -51,6 +51,9 @@ TEST(BenchCli, JsonFollowsTheContractAndDoesNotDependOnJobs) {
       // Noise-free problem: the best push's noise-free cost is the best cost seen.
       EXPECT_EQ(r["best_push"].size(), 1u);
       EXPECT_EQ(r["best_push_cost"], r["best_cost"][3]);
+      // The model's kernel at the end: one unit-box lengthscale a parameter, a positive scale.
+      EXPECT_EQ(r["lengthscales"].size(), 1u);
+      EXPECT_GT(r["outputscale"].get<double>(), 0);
       // Best cost by push: one entry per push, non-increasing, and after the pushes of
       // iteration k it is the best cost of that iteration.
       const auto& by_push = r["best_cost_by_experiment"];

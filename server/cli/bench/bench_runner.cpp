@@ -155,6 +155,8 @@ RunResult run_one(const BenchConfig& cfg, const Problem& problem, const std::str
                        [](const auto& a, const auto& b) { return a.cost < b.cost; });
   r.best_push = lowest->x;
   r.best_push_cost = problem.noise_free_cost(r.best_push);
+  r.lengthscales = opt.state().lengthscales;
+  r.outputscale = opt.state().outputscale;
   return r;
 }
 

@@ -57,6 +57,11 @@ struct RunResult {
   // best_cost, is what the recommendation's noise-free cost compares with.
   Eigen::VectorXd best_push;
   double best_push_cost = 0;
+  // The model's kernel at the end, after the recommendation's fit (bo-ei: its regression GP's):
+  // unit-box lengthscales, and the outputscale, which for a preference GP is its confidence in a
+  // vote (the probit noise is 1), so what the evidence made of the voter.
+  Eigen::VectorXd lengthscales;
+  double outputscale = 0;
 };
 
 struct MeanAndError {
