@@ -41,7 +41,6 @@ Episode simulate_episode(const Tau& tau, const PusherParams& params, std::uint64
   ep.trajectory.reserve(static_cast<std::size_t>(params.max_samples));
   ep.trajectory.push_back(sample_of(0.0, x));
 
-  const double r2 = params.success_radius_cm * params.success_radius_cm;
   for (int k = 1; k < params.max_samples; ++k) {
     PusherInput u = controller.command(x);
     if (noisy) {
@@ -60,26 +59,26 @@ Episode simulate_episode(const Tau& tau, const PusherParams& params, std::uint64
       x.theta += params.pose_noise_std_rad * rng.normal();
     }
     ep.trajectory.push_back(sample_of(k * params.dt_s, x));
-
-    const double gx = x.x - params.goal_x_cm, gy = x.y - params.goal_y_cm;
-    if (gx * gx + gy * gy <= r2) {
-      ep.status = EpisodeStatus::success;
-      break;
-    }
-    // Written so that NaN counts as out of bounds.
-    if (!(x.x >= params.x_min_cm && x.x <= params.x_max_cm && x.y >= params.y_min_cm &&
-          x.y <= params.y_max_cm)) {
-      ep.status = EpisodeStatus::out_of_bounds;
-      break;
-    }
-    if (!(std::abs(x.d) <= params.side_cm / 2)) {
-      ep.status = EpisodeStatus::contact_lost;
+    if (const auto end = episode_end(x, params)) {
+      ep.status = *end;
       break;
     }
   }
   ep.steps = static_cast<int>(ep.trajectory.size());
   ep.cost = cost_terms(ep.trajectory, ep.status, params);
   return ep;
+}
+
+std::optional<EpisodeStatus> episode_end(const PusherState& x, const PusherParams& params) {
+  const double gx = x.x - params.goal_x_cm, gy = x.y - params.goal_y_cm;
+  if (gx * gx + gy * gy <= params.success_radius_cm * params.success_radius_cm)
+    return EpisodeStatus::success;
+  // Written so that NaN counts as out of bounds.
+  if (!(x.x >= params.x_min_cm && x.x <= params.x_max_cm && x.y >= params.y_min_cm &&
+        x.y <= params.y_max_cm))
+    return EpisodeStatus::out_of_bounds;
+  if (!(std::abs(x.d) <= params.side_cm / 2)) return EpisodeStatus::contact_lost;
+  return std::nullopt;
 }
 
 }  // namespace prefpush::hw

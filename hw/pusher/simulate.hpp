@@ -1,8 +1,10 @@
 #pragma once
 // One simulated push (shared/design/pusher-slider.md §5 "Episode").
 #include <cstdint>
+#include <optional>
 
 #include "pusher/episode.hpp"
+#include "pusher/model.hpp"
 #include "pusher/params.hpp"
 
 namespace prefpush::hw {
@@ -14,5 +16,10 @@ namespace prefpush::hw {
 // or tau is not finite and positive; tau outside the seed's box is *not* refused here (see
 // SimBackend).
 Episode simulate_episode(const Tau& tau, const PusherParams& params, std::uint64_t seed);
+
+// How a push ends at state x, if it does: success (within success_radius_cm of the goal), out of
+// bounds (NaN included) or contact lost (|d| > side/2). The simulator and the robot backend judge
+// their pushes by this one test.
+std::optional<EpisodeStatus> episode_end(const PusherState& x, const PusherParams& params);
 
 }  // namespace prefpush::hw

@@ -7,6 +7,7 @@
 
 #include "pusher/controller.hpp"
 #include "pusher/cost.hpp"
+#include "pusher/simulate.hpp"
 #include "robot/rig_geometry.hpp"
 #include "robot/safety_monitor.hpp"
 
@@ -309,16 +310,6 @@ RobotRun RobotBackend::run_detailed(const Tau& tau) {
 
   std::optional<std::string> stop;
   Vec2 prev_cmd;
-  const double r2 = params_.success_radius_cm * params_.success_radius_cm;
-  const auto outcome = [&](const PusherState& x) -> std::optional<EpisodeStatus> {
-    const double gx = x.x - params_.goal_x_cm, gy = x.y - params_.goal_y_cm;
-    if (gx * gx + gy * gy <= r2) return EpisodeStatus::success;
-    if (!(x.x >= params_.x_min_cm && x.x <= params_.x_max_cm && x.y >= params_.y_min_cm &&
-          x.y <= params_.y_max_cm))
-      return EpisodeStatus::out_of_bounds;
-    if (!(std::abs(x.d) <= params_.side_cm / 2)) return EpisodeStatus::contact_lost;
-    return std::nullopt;
-  };
   for (int k = 1; k < params_.max_samples && !stop; ++k) {
     // Command for the next period.
     const PusherInput u = controller.command(x);
@@ -353,7 +344,7 @@ RobotRun RobotBackend::run_detailed(const Tau& tau) {
       std::this_thread::sleep_until(std::min(tick, now + std::chrono::milliseconds(10)));
     }
     if (stop) break;
-    std::optional<EpisodeStatus> end = outcome(s.slider->x);
+    std::optional<EpisodeStatus> end = episode_end(s.slider->x, params_);
     if (end) {
       // An end of the push is judged on a frame newer than the one that showed it: the pose may
       // be up to stale_pose_s old, and a frozen or lagging mocap must end as a safety stop, never
@@ -366,7 +357,7 @@ RobotRun RobotBackend::run_detailed(const Tau& tau) {
         if (const auto v = check_measurements(s.m, rig_); v.stop) stop = v.reason;
       }
       if (stop) break;
-      end = outcome(s.slider->x);
+      end = episode_end(s.slider->x, params_);
     }
     x = s.slider->x;
     ep.trajectory.push_back({k * params_.dt_s, x.x, x.y, x.theta, x.d, 0, 0});

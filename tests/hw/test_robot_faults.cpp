@@ -202,7 +202,7 @@ BodyPose block_jumped_sideways(const Cell& cell, const PusherState& x) {
   const double psi = x.theta + cell.params.theta_off_rad;
   const double s = 0.8 * cell.params.side_cm;
   const PlanarPose moved{{x.x - s * std::sin(psi), x.y + s * std::cos(psi)}, x.theta};
-  return body_pose_of(moved, cell_rig());
+  return body_pose_of(moved, cell.fake.client_config());
 }
 
 // Runs a push in which the block jumps sideways at the start of control period 5; with

@@ -2,7 +2,6 @@
 // with method, route template, status, milliseconds and expert id, and for every 4xx/5xx the
 // code and message the client got; never a token, also not one passed as ?access_token=.
 #include <signal.h>
-#include <sys/wait.h>
 
 #include <chrono>
 #include <filesystem>
@@ -43,8 +42,7 @@ TEST(HttpAccessLog, OneLinePerRequestWithRouteStatusExpertAndCauseButNoToken) {
     EXPECT_EQ(test::status_of(raw.read_response()), 400);
   }
   ::kill(s.pid, SIGTERM);
-  int status = 0;
-  ::waitpid(s.pid, &status, 0);
+  test::wait_exit(s.pid);
   const std::string text = slurp(log);
   std::vector<std::string> lines;
   std::istringstream in(text);
