@@ -11,6 +11,12 @@
 // 1.5 it climbed past 10 within 20 duels on branin, every lost duel saturated the probit, and the
 // Laplace posterior kept the loser's prior variance, so the acquisition proposed the same loser
 // again and again. 0.75 still lets a noisy expert's votes pull it to 0.45 or push it to 9 (two sd).
+// Issue 11 tried 1.5 with a lengthscale prior of mode 0.3: an exact voter's median after 15 duels
+// on branin rose to 4.4-6.7 (1.6-1.9 at 20 % oracle noise) and the regret over the tuning functions
+// was no lower, but la-ei (a Laplace posterior) fell behind random on branin in the knockout
+// protocol of tests/cli/test_regret_against_random.cpp (30 seeds: 0.908 against 0.575), so the
+// prior stays; the evidence, not the prior, deciding the scale needs a better approximation
+// than Laplace where the probits saturate.
 #include <Eigen/Dense>
 
 #include "kernel/kernel.hpp"

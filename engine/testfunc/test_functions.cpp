@@ -100,6 +100,36 @@ double griewank(const Eigen::VectorXd& x) {
   return s - p + 1;
 }
 
+double goldstein_price(const Eigen::VectorXd& x) {
+  const double a = x[0], b = x[1];
+  const double u = a + b + 1, v = 2 * a - 3 * b;
+  return (1 + u * u * (19 - 14 * a + 3 * a * a - 14 * b + 6 * a * b + 3 * b * b)) *
+         (30 + v * v * (18 - 32 * a + 12 * a * a + 48 * b - 36 * a * b + 27 * b * b));
+}
+
+// Shekel with its ten standard wells (m = 10).
+double shekel(const Eigen::VectorXd& x) {
+  static constexpr double c[10] = {0.1, 0.2, 0.2, 0.4, 0.4, 0.6, 0.3, 0.7, 0.5, 0.5};
+  static constexpr double a[10][4] = {{4, 4, 4, 4}, {1, 1, 1, 1},    {8, 8, 8, 8}, {6, 6, 6, 6},
+                                      {3, 7, 3, 7}, {2, 9, 2, 9},    {5, 5, 3, 3}, {8, 1, 8, 1},
+                                      {6, 2, 6, 2}, {7, 3.6, 7, 3.6}};
+  double s = 0;
+  for (int i = 0; i < 10; ++i) {
+    double r = c[i];
+    for (int j = 0; j < 4; ++j) r += (x[j] - a[i][j]) * (x[j] - a[i][j]);
+    s -= 1.0 / r;
+  }
+  return s;
+}
+
+// Michalewicz with steepness m = 10: narrow valleys on a flat plateau.
+double michalewicz(const Eigen::VectorXd& x) {
+  double s = 0;
+  for (Eigen::Index i = 0; i < x.size(); ++i)
+    s -= std::sin(x[i]) * std::pow(std::sin(static_cast<double>(i + 1) * x[i] * x[i] / pi), 20);
+  return s;
+}
+
 Space box(int d, double lo, double hi) {
   Space s;
   static const char* names[] = {"x1", "x2", "x3", "x4", "x5", "x6"};
@@ -159,6 +189,17 @@ const std::vector<TestFunction>& all() {
                  {vec({st, st, st, st, st, st})},
                  styblinski_tang});
     v.push_back({"griewank6", box(6, -10, 10), 0.0, {vec({0, 0, 0, 0, 0, 0})}, griewank});
+    v.push_back({"goldstein", box(2, -2, 2), 3.0, {vec({0, -1})}, goldstein_price});
+    v.push_back({"shekel4",
+                 box(4, 0, 10),
+                 -10.536409816692,
+                 {vec({4.000746531613, 4.000592933337, 3.999663399729, 3.999509799073})},
+                 shekel});
+    v.push_back({"michalewicz2",
+                 box(2, 0, pi),
+                 -1.801303410098554,
+                 {vec({2.202905519615, 1.570796323841})},
+                 michalewicz});
     return v;
   }();
   return fns;

@@ -17,7 +17,9 @@ struct TestFunction {
 };
 
 // forrester, branin, hartmann3, hartmann6, ackley4, levy4 (the tuning set), rosenbrock4, camel,
-// styblinski3, styblinski6, griewank6 (kept out of tuning). Throws std::invalid_argument otherwise.
+// styblinski3, styblinski6, griewank6, goldstein, shekel4, michalewicz2 (kept out of tuning;
+// the last three were added only to judge issue 11's defaults). Throws std::invalid_argument
+// otherwise.
 const TestFunction& test_function(const std::string& name);
 std::vector<std::string> test_function_names();
 

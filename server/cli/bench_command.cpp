@@ -152,7 +152,8 @@ Run add_bench(CLI::App& parent) {
   app->add_option(
          "--problem", opt->problem,
          "pusher, pusher-refined, forrester, branin, hartmann3, hartmann6, ackley4, levy4, "
-         "rosenbrock4, camel, styblinski3, styblinski6, griewank6, learned:FILE (a cost saved by "
+         "rosenbrock4, camel, styblinski3, styblinski6, griewank6, goldstein, shekel4, "
+         "michalewicz2, learned:FILE (a cost saved by "
          "learn-cost)")
       ->required()
       ->type_name("P");

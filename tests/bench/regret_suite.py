@@ -1,0 +1,131 @@
+#!/usr/bin/env python3
+"""Regret of methods over several test functions with `prefpush bench`, against issue 11's peers.
+
+Runs one bench per (function, method) into DIR (kept: a second call only reads) and prints, per
+function, each method's mean regret of the best push ± s.e., the recommendation's regret, the
+mean number of pushes and the median time of a next duel, and marks each row:
+  T / t   at or below / above the peer target (BoTorch's EUBO mean minus one s.e., or the
+          figure of Takeno et al.'s code; noise-free oracle only, shared/reference)
+  R / r   below / not below random's mean best regret (when random was run)
+With --against OTHER_DIR it also prints the geometric mean over common cells of this run's regret
+divided by OTHER_DIR's, for the best push and the recommendation, and how many cells got worse.
+
+  python3 tests/bench/regret_suite.py DIR [--methods a,b] [--functions f,g] [--iters 15]
+      [--seeds 30] [--noise 5%] [--options JSON] [--against OTHER_DIR]
+      [--bin build/release/server/prefpush]
+"""
+import argparse
+import concurrent.futures
+import json
+import math
+import os
+import subprocess
+import sys
+
+BOTORCH = {('branin', 15): (0.909, 0.14), ('hartmann6', 15): (0.749, 0.082),
+           ('ackley4', 15): (10.8, 0.69), ('levy4', 15): (1.47, 0.29),
+           ('hartmann6', 50): (0.205, 0.032), ('branin', 50): (0.41, 0.099)}
+TAKENO_FUNCTIONS = ('branin', 'hartmann6', 'levy4', 'ackley4')
+TAKENO = {'la-ei': (1.82, 2, 5.02, 17.2), 'ep-muc': (0.519, 0.776, 2.2, 7.76),
+          'duel-ts': (0.211, 2.18, 2.67, 15.3), 'duel-ucb': (0.356, 1.37, 2.04, 11),
+          'eiig': (0.342, 1.14, 3.14, 8.2), 'hb-ei': (0.191, 0.851, 1.59, 11.1),
+          'hb-ucb': (0.124, 1.15, 0.811, 11.6)}
+ALL = 'random,eubo,la-ei,ep-muc,duel-ts,duel-ucb,eiig,hb-ei,hb-ucb,bo-ei'
+
+
+def parse():
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument('dir')
+    p.add_argument('--methods', default=ALL)
+    p.add_argument('--functions', default=','.join(TAKENO_FUNCTIONS))
+    p.add_argument('--iters', type=int, default=15)
+    p.add_argument('--seeds', type=int, default=30)
+    p.add_argument('--noise', default=None)
+    p.add_argument('--options', default=None)
+    p.add_argument('--against', default=None)
+    p.add_argument('--bin', default='build/release/server/prefpush')
+    return p.parse_args()
+
+
+def result_path(d, fn, iters, method):
+    return os.path.join(d, f'{fn}-{iters}-{method}.json')
+
+
+def run(a, fn, method):
+    out = result_path(a.dir, fn, a.iters, method)
+    if not os.path.exists(out):
+        cmd = [a.bin, 'bench', '--problem', fn, '--methods', method, '--seeds', str(a.seeds),
+               '--init', '12', '--iters', str(a.iters), '--json', out + '.part']
+        if a.options:
+            cmd += ['--options', a.options]
+        if a.noise:
+            cmd += ['--oracle-noise', a.noise]
+        print(' '.join(cmd), file=sys.stderr, flush=True)
+        subprocess.run(cmd, check=True, stderr=subprocess.DEVNULL)
+        os.replace(out + '.part', out)
+    return regrets(out)
+
+
+def regrets(path):
+    d = json.load(open(path))
+    m = d['methods'][0]
+    f = d['minimum']
+    seconds = sorted(t for r in m['runs'] for t in r['suggest_seconds'])
+    return (m['mean_best_cost'][-1] - f, m['stderr_best_cost'][-1],
+            m['mean_recommended_cost'] - f, m['mean_experiments'],
+            1000 * seconds[len(seconds) // 2])
+
+
+def mark(a, fn, method, best, res):
+    s = ''
+    if not a.noise and method == 'eubo' and (fn, a.iters) in BOTORCH:
+        mean, se = BOTORCH[(fn, a.iters)]
+        s += 'T' if best <= mean - se else 't'
+    elif not a.noise and a.iters == 15 and method in TAKENO and fn in TAKENO_FUNCTIONS:
+        s += 'T' if best <= TAKENO[method][TAKENO_FUNCTIONS.index(fn)] else 't'
+    if method != 'random' and (fn, 'random') in res:
+        s += 'R' if best < res[(fn, 'random')][0] else 'r'
+    return s
+
+
+def compare(a, res):
+    logs, rec_logs = [], []
+    for (fn, method), (best, _, rec, _, _) in res.items():
+        other = result_path(a.against, fn, a.iters, method)
+        if method == 'random' or not os.path.exists(other):
+            continue
+        ob, _, orec, _, _ = regrets(other)
+        logs.append(math.log(best / ob))
+        rec_logs.append(math.log(rec / orec))
+    if logs:
+        print(f'against {a.against}: {len(logs)} cells, best regret x'
+              f'{math.exp(sum(logs) / len(logs)):.3f}, recommendation x'
+              f'{math.exp(sum(rec_logs) / len(rec_logs)):.3f}, {sum(x > 0 for x in logs)} worse')
+
+
+def main():
+    a = parse()
+    os.makedirs(a.dir, exist_ok=True)
+    functions, methods = a.functions.split(','), a.methods.split(',')
+    jobs = [(fn, m) for fn in functions for m in methods]
+    with concurrent.futures.ThreadPoolExecutor(2) as ex:
+        res = dict(zip(jobs, ex.map(lambda j: run(a, *j), jobs)))
+    print(f'# {a.iters} duels after 12 initial ones, {a.seeds} seeds, oracle noise '
+          f'{a.noise or "none"}, options {a.options or "default"}')
+    met = total = 0
+    for fn in functions:
+        print(f'\n{fn}\n\n| method | best regret | recommendation regret | pushes | '
+              'median ms/duel | |\n|---|---|---|---|---|---|')
+        for m in methods:
+            best, se, rec, pushes, ms = res[(fn, m)]
+            s = mark(a, fn, m, best, res)
+            total += 'T' in s or 't' in s
+            met += 'T' in s
+            print(f'| {m} | {best:.3g} ± {se:.2g} | {rec:.3g} | {pushes:.1f} | {ms:.2f} | {s} |')
+    print(f'\npeer targets met: {met} of {total} (T met, t not; R below random, r not)')
+    if a.against:
+        compare(a, res)
+
+
+if __name__ == '__main__':
+    main()
