@@ -41,8 +41,8 @@ struct MethodOptions {
   // EUBO's first point: "free" (default: both points new and chosen jointly, two pushes a duel,
   // BoTorch's tutorial protocol), "best" (the training point of highest posterior mean, a stored
   // push, so a duel costs one new push) or "winner" (the winner of the newest duel, BoTorch's
-  // previous-winner option). Per push "best" was ahead on the test functions but behind on the
-  // pusher, the campaigns' problem (README, "Benchmarks"), so the default stays "free".
+  // previous-winner option). At equal pushes on the pusher, the campaigns' problem, the three are
+  // within about one standard error (README, "Benchmarks"), so the default stays "free".
   std::string eubo_first_point = "free";
   // DuelUCB quantile of f(x) - f(x1); HB-UCB beta^(1/2); EIIG weight kappa of log p.
   double ucb_quantile = 0.95;

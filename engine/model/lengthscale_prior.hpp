@@ -1,7 +1,7 @@
 #pragma once
 // The lengthscale prior of every GP in the engine (preference GP and the cost regression of bo-ei),
 // on unit-box lengthscales: Gamma(shape 5, mode 0.175 sqrt(min(d, 4))), so mode 0.35 from 4-D up,
-// mean 0.44 and 95 % below 0.80 there; below 4-D the mode shrinks as sqrt(d) because typical
+// mean 0.44 and 95 % below 0.81 there; below 4-D the mode shrinks as sqrt(d) because typical
 // distances between points of the unit cube do (Hvarfner et al. 2024 scale theirs the same way).
 //
 // About 27 votes cannot pin the lengthscales, so the prior is what the fit mostly returns (on the

@@ -1,0 +1,79 @@
+// The priors of the hyperparameter fit (model/lengthscale_prior.hpp, model/hyperparameters.hpp):
+// the mode the comments promise, and gradients against finite differences.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "model/hyperparameters.hpp"
+#include "model/lengthscale_prior.hpp"
+
+namespace prefpush::engine {
+namespace {
+
+// log_density(theta) is the Gamma log density of the lengthscale l = exp(theta) itself (no
+// Jacobian), so the fit's MAP in theta lands on the Gamma's mode in l.
+double density(const LengthscalePrior& p, double l) {
+  return std::exp(p.log_density(std::log(l), nullptr));
+}
+
+// The lengthscale of highest density, by a fine scan.
+double scanned_mode(const LengthscalePrior& p) {
+  double best_l = 0, best = -1e300;
+  for (int i = 1; i <= 200000; ++i) {
+    const double l = i * 1e-5;
+    const double v = p.log_density(std::log(l), nullptr);
+    if (v > best) best = v, best_l = l;
+  }
+  return best_l;
+}
+
+TEST(LengthscalePrior, ModeIs035From4DUpAndShrinksAsSqrtDBelow) {
+  for (int d : {1, 2, 3, 4, 6, 10}) {
+    const LengthscalePrior p(d);
+    const double expected = 0.175 * std::sqrt(static_cast<double>(std::min(d, 4)));
+    EXPECT_NEAR(p.mode(), expected, 1e-12) << d;
+    EXPECT_NEAR(scanned_mode(p), expected, 2e-5) << d;
+  }
+}
+
+TEST(LengthscalePrior, IsTheGammaOfShape5And95PercentIsBelow081In4D) {
+  // Tail mass above x by midpoint quadrature of the density, against the closed form of a Gamma
+  // of integer shape 5: P(L > x) = exp(-r x) sum_{i<5} (r x)^i / i!.
+  const LengthscalePrior p(4);
+  const double x = 0.81, rx = p.rate * x;
+  double total = 0, above = 0;
+  for (int i = 0; i < 400000; ++i) {
+    const double l = (i + 0.5) * 1e-5;
+    total += density(p, l);
+    if (l > x) above += density(p, l);
+  }
+  const double closed =
+      std::exp(-rx) * (1 + rx + rx * rx / 2 + std::pow(rx, 3) / 6 + std::pow(rx, 4) / 24);
+  EXPECT_NEAR(above / total, closed, 1e-6);
+  EXPECT_LT(closed, 0.05);
+  EXPECT_GT(closed, 0.04);  // a soft bound, not a cap: longer lengthscales stay possible
+}
+
+TEST(Hyperprior, GradientMatchesFiniteDifferences) {
+  Eigen::VectorXd theta(4);
+  theta << std::log(0.2), std::log(0.7), std::log(1.5), std::log(5.0);
+  Eigen::VectorXd grad;
+  log_hyperprior(theta, &grad);
+  ASSERT_EQ(grad.size(), 4);
+  for (int j = 0; j < 4; ++j) {
+    const double h = 1e-6;
+    Eigen::VectorXd tp = theta, tm = theta;
+    tp[j] += h;
+    tm[j] -= h;
+    const double fd = (log_hyperprior(tp, nullptr) - log_hyperprior(tm, nullptr)) / (2 * h);
+    EXPECT_NEAR(grad[j], fd, 1e-6 * (1 + std::abs(fd))) << j;
+  }
+}
+
+TEST(Hyperprior, DefaultKernelSitsAtThePriorMode) {
+  const Kernel k = default_kernel(KernelType::se, 6);
+  for (int j = 0; j < 6; ++j) EXPECT_NEAR(k.lengthscales[j], 0.35, 1e-12);
+}
+
+}  // namespace
+}  // namespace prefpush::engine
