@@ -22,6 +22,7 @@ add_library(prefpush_engine STATIC
   optimise/maximise.cpp
   testfunc/test_functions.cpp
   model/hyperparameters.cpp
+  model/outputscale_selection.cpp
   model/truncated_normal.cpp
   model/duel_space.cpp
   model/tmvn_sampler.cpp

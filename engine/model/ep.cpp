@@ -86,6 +86,34 @@ EpResult ep_delta(const Eigen::MatrixXd& M, const std::vector<Outcome>& outcomes
     S = Eigen::MatrixXd::Zero(m, m);
   }
   r.S = S;
+  if (factored && m > 0) {
+    mu = Sigma * r.site_nu;
+    // GPML (3.65) in the stable form of its infEP: cavities from the final posterior.
+    const Eigen::VectorXd sw = r.site_tau.cwiseMax(0.0).cwiseSqrt();
+    Eigen::MatrixXd B = sw.asDiagonal() * M * sw.asDiagonal();
+    B.diagonal().array() += 1.0;
+    Eigen::LLT<Eigen::MatrixXd> llt;
+    robust_cholesky(B, llt);
+    const Eigen::VectorXd& tt = r.site_tau;
+    const Eigen::VectorXd& tn = r.site_nu;
+    Eigen::VectorXd tau_n(m), nu_n(m);
+    double lz = 0;
+    for (Eigen::Index k = 0; k < m; ++k) {
+      tau_n[k] = 1.0 / Sigma(k, k) - tt[k];
+      nu_n[k] = mu[k] / Sigma(k, k) - tn[k];
+      lz += comparison_log_lik(outcomes[k], nu_n[k] / tau_n[k], threshold,
+                               std::sqrt(2.0 + 1.0 / tau_n[k]))
+                .log_p;
+    }
+    const Eigen::VectorXd tsum = tt + tau_n;
+    double e = lz - llt.matrixLLT().diagonal().array().log().sum();
+    e += 0.5 * tn.dot(Sigma * tn);
+    e +=
+        0.5 * nu_n.dot(((tt.cwiseQuotient(tau_n)).cwiseProduct(nu_n) - 2 * tn).cwiseQuotient(tsum));
+    e -= 0.5 * tn.cwiseProduct(tn).cwiseQuotient(tsum).sum();
+    e += 0.5 * (tt.cwiseQuotient(tau_n).array() + 1.0).log().sum();
+    r.log_evidence = e;
+  }
   // mean of Delta = Sigma nu = M (nu - S M nu), so beta = nu - S M nu.
   r.beta = r.site_nu - S * (M * r.site_nu);
   return r;

@@ -29,6 +29,7 @@ struct EpResult {
   Eigen::VectorXd site_nu;   // site precision-times-mean
   Eigen::VectorXd beta;      // mean(x) = q(x)' beta
   Eigen::MatrixXd S;         // cov(x, y) = k(x, y) - q(x)' S q(y)
+  double log_evidence = 0;   // EP's approximation of log p(votes | kernel) (GPML eq. 3.65)
 };
 
 EpResult ep_delta(const Eigen::MatrixXd& M, const std::vector<Outcome>& outcomes, double threshold,

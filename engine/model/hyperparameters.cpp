@@ -7,6 +7,7 @@
 #include "model/delta_space.hpp"
 #include "model/laplace.hpp"
 #include "model/lengthscale_prior.hpp"
+#include "model/outputscale_selection.hpp"
 
 namespace prefpush::engine {
 namespace {
@@ -76,7 +77,8 @@ Kernel theta_to_kernel(KernelType type, const Eigen::VectorXd& theta) {
 
 HyperFitResult fit_preference_hyperparameters(const PreferenceData& data, const Kernel& current,
                                               double threshold, int starts, Rng& rng,
-                                              const Eigen::VectorXd& warm_beta) {
+                                              const Eigen::VectorXd& warm_beta,
+                                              OutputscaleEvidence evidence) {
   const int d = static_cast<int>(data.X.cols());
   const HyperBounds b;
   std::vector<double> lower(d + 1), upper(d + 1);
@@ -124,8 +126,14 @@ HyperFitResult fit_preference_hyperparameters(const PreferenceData& data, const 
       best.kernel = theta_to_kernel(current.type, Eigen::Map<Eigen::VectorXd>(x.data(), d + 1));
     }
   }
+  const bool has_current = current.lengthscales.size() == d && current.outputscale > 0;
   if (!std::isfinite(best.log_posterior))
-    best.kernel = current.lengthscales.size() == d ? current : default_kernel(current.type, d);
+    best.kernel = has_current ? current : default_kernel(current.type, d);
+  if (evidence == OutputscaleEvidence::laplace) return best;
+  // The outputscale by the EP evidence, climbing from the last choice on a warm refit.
+  Kernel k = best.kernel;
+  if (has_current && starts <= 1) k.outputscale = current.outputscale;
+  best.kernel.outputscale = select_outputscale(data, k, threshold, !has_current || starts > 1);
   return best;
 }
 

@@ -1,22 +1,20 @@
 #pragma once
-// Kernel hyperparameters of the preference GP by maximising the Laplace evidence plus log priors
-// over theta = (log lengthscales, log outputscale), with NLopt's L-BFGS and the analytic gradient,
-// from several starts (the current values, the prior mode, random draws from the priors).
+// Kernel hyperparameters of the preference GP in two steps.
+//  1. Lengthscales and outputscale maximise the Laplace evidence plus log priors over
+//     theta = (log lengthscales, log outputscale), with NLopt's L-BFGS and the analytic gradient,
+//     from several starts (the current values, the prior mode, random draws from the priors).
+//  2. The outputscale alone is then chosen again by the EP evidence under a wide prior
+//     (model/outputscale_selection.hpp), except for LA-EI, which keeps step 1's.
 //
 // Priors on the unit box: lengthscale as in model/lengthscale_prior.hpp; lengthscales below 5% of
 // the box are refused (the evidence otherwise overfits a cluster of near-duplicate points around
-// the incumbent). Outputscale ~ LogNormal(log 2, 0.75): with the probit noise fixed at sigma = 1 it
-// sets how sure the model is of each vote. Votes without contradictions can always be separated,
-// so their evidence keeps growing with the outputscale and only the prior stops it: at a log-sd of
-// 1.5 it climbed past 10 within 20 duels on branin, every lost duel saturated the probit, and the
-// Laplace posterior kept the loser's prior variance, so the acquisition proposed the same loser
-// again and again. 0.75 still lets a noisy expert's votes pull it to 0.45 or push it to 9 (two sd).
-// Issue 11 tried 1.5 with a lengthscale prior of mode 0.3: an exact voter's median after 15 duels
-// on branin rose to 4.4-6.7 (1.6-1.9 at 20 % oracle noise) and the regret over the tuning functions
-// was no lower, but la-ei (a Laplace posterior) fell behind random on branin in the knockout
-// protocol of tests/cli/test_regret_against_random.cpp (30 seeds: 0.908 against 0.575), so the
-// prior stays; the evidence, not the prior, deciding the scale needs a better approximation
-// than Laplace where the probits saturate.
+// the incumbent). In step 1 the outputscale ~ LogNormal(log 2, 0.75). With the probit noise fixed
+// at sigma = 1 the outputscale is how sure the model is of each vote. Votes without contradictions
+// can always be separated, so their Laplace evidence keeps growing with it while the Laplace
+// posterior degrades: every lost duel saturates the probit and keeps the loser's prior variance
+// (at a log-sd of 1.5 la-ei proposed the same loser again and again on branin). So in step 1 the
+// prior holds it near 2 whatever the voter, which is why step 2 exists: EP's evidence stays close
+// to the truth at any scale and lets the votes decide (issue 11).
 #include <Eigen/Dense>
 
 #include "kernel/kernel.hpp"
@@ -41,10 +39,17 @@ struct HyperFitResult {
   double log_posterior = 0;  // evidence + log prior at the optimum
 };
 
+// How the outputscale is chosen after the lengthscales are fitted.
+enum class OutputscaleEvidence {
+  ep,       // by the EP evidence (model/outputscale_selection.hpp): the votes decide
+  laplace,  // kept where the Laplace evidence put it, with its prior (LA-EI, see
+            // la_ei_strategy.hpp)
+};
+
 // `current` (may have empty lengthscales) is always one of the starts.
-HyperFitResult fit_preference_hyperparameters(const PreferenceData& data, const Kernel& current,
-                                              double threshold, int starts, Rng& rng,
-                                              const Eigen::VectorXd& warm_beta);
+HyperFitResult fit_preference_hyperparameters(
+    const PreferenceData& data, const Kernel& current, double threshold, int starts, Rng& rng,
+    const Eigen::VectorXd& warm_beta, OutputscaleEvidence evidence = OutputscaleEvidence::ep);
 
 Eigen::VectorXd kernel_to_theta(const Kernel& k);
 Kernel theta_to_kernel(KernelType type, const Eigen::VectorXd& theta);

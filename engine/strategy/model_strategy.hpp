@@ -6,6 +6,7 @@
 #include <optional>
 
 #include "kernel/kernel.hpp"
+#include "model/hyperparameters.hpp"
 #include "model/laplace.hpp"
 #include "model/preference_data.hpp"
 #include "optimise/maximise.hpp"
@@ -33,6 +34,8 @@ class ModelStrategy : public Strategy {
   Prediction predict(OptimizerState& state, const Eigen::MatrixXd& unit_points) override;
 
  protected:
+  // Which evidence chooses the outputscale (model/hyperparameters.hpp).
+  virtual OutputscaleEvidence outputscale_evidence() const { return OutputscaleEvidence::ep; }
   // Fits (or reuses) the model for the state's current data; updates the state's caches.
   const FittedModel& model(OptimizerState& state);
   // Acquisition optimisation settings: the options' values, or these method defaults.

@@ -5,6 +5,7 @@
 #include "model/ep.hpp"
 #include "model/laplace.hpp"
 #include "model/likelihood.hpp"
+#include "rng.hpp"
 
 namespace prefpush::engine {
 namespace {
@@ -107,5 +108,45 @@ TEST(PreferencePosterior, EpWithTiesConvergesAndRanksLikeLaplace) {
   EXPECT_EQ(best_la, 0);
 }
 
+// Monte Carlo evidence E_{Delta ~ N(0, M)} prod_k P(outcome_k | Delta_k).
+double mc_log_evidence(const Eigen::MatrixXd& M, const std::vector<Outcome>& o, double thr, int n) {
+  Eigen::LLT<Eigen::MatrixXd> llt(M);
+  const Eigen::MatrixXd L = llt.matrixL();
+  Rng rng(5);
+  double sum = 0;
+  for (int i = 0; i < n; ++i) {
+    Eigen::VectorXd z(M.rows());
+    for (Eigen::Index j = 0; j < z.size(); ++j) z[j] = rng.normal();
+    const Eigen::VectorXd d = L * z;
+    double lp = 0;
+    for (Eigen::Index k = 0; k < d.size(); ++k)
+      lp += comparison_log_lik(o[k], d[k], thr, kProbitScale).log_p;
+    sum += std::exp(lp);
+  }
+  return std::log(sum / n);
+}
+
+// EP's log evidence (GPML 3.65) chooses the outputscale (model/outputscale_selection.hpp). With one
+// comparison EP is exact; with three correlated ones it is within Monte Carlo error of the truth
+// at every scale, the confident ones included, where Laplace's is not.
+TEST(EpEvidence, OneComparisonIsExactAndSeveralAreCloseToMonteCarlo) {
+  Eigen::MatrixXd M1(1, 1);
+  M1 << 3.0;
+  const EpResult one = ep_delta(M1, {Outcome::a_better}, 0.5);
+  EXPECT_NEAR(one.log_evidence, normal_log_cdf(-0.5 / std::sqrt(2.0 + 3.0)), 1e-8);
+  for (double scale : {1.0, 10.0, 100.0}) {
+    Eigen::MatrixXd A(3, 3);
+    A << 1.0, 0.6, 0.3, 0.6, 1.0, 0.5, 0.3, 0.5, 1.0;
+    const Eigen::MatrixXd M = scale * A;
+    const std::vector<Outcome> o{Outcome::a_better, Outcome::b_better, Outcome::a_better};
+    const EpResult r = ep_delta(M, o, 0.0);
+    const double mc = mc_log_evidence(M, o, 0.0, 400000);
+    EXPECT_NEAR(r.log_evidence, mc, 0.02) << scale;
+    if (scale == 100.0) {
+      const double laplace = laplace_delta(M, o, 0.0, Eigen::VectorXd()).log_evidence;
+      EXPECT_GT(std::abs(laplace - mc), 10 * std::abs(r.log_evidence - mc));
+    }
+  }
+}
 }  // namespace
 }  // namespace prefpush::engine
