@@ -7,7 +7,8 @@
 // About 27 votes cannot pin the lengthscales, so the prior is what the fit mostly returns (on the
 // pusher the fitted ones sit at its mode), and a long one makes a smooth, confident model that
 // stops exploring. Issue 11's experiment (tests/bench/regret_suite.py --against; 30 seeds, 15 duels
-// after 12 initial ones; eubo, la-ei, ep-muc, duel-ts, hb-ei, hb-ucb), against BoTorch's
+// after 12 initial ones; eubo, la-ei, ep-muc, duel-ts, hb-ei, hb-ucb; run before the outputscale
+// was chosen by the EP evidence, model/outputscale_selection.hpp), against BoTorch's
 // Gamma(2.4, 2.7) (mode 0.52, mean 0.89, a long right tail), as the geometric mean of the ratio of
 // mean regrets of the best push / of the recommendation:
 //   mode (4-D)  tuned on (branin, hartmann6,  kept out (forrester, camel,   added to judge

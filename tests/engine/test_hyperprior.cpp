@@ -1,4 +1,5 @@
-// The priors of the hyperparameter fit (model/lengthscale_prior.hpp, model/hyperparameters.hpp):
+// The hyperparameter fit: its priors (model/lengthscale_prior.hpp, model/hyperparameters.hpp) and
+// the outputscale chosen by the EP evidence (model/outputscale_selection.hpp); for the priors
 // the mode the comments promise, and gradients against finite differences.
 #include <gtest/gtest.h>
 
@@ -6,6 +7,8 @@
 
 #include "model/hyperparameters.hpp"
 #include "model/lengthscale_prior.hpp"
+#include "model/outputscale_selection.hpp"
+#include "rng.hpp"
 
 namespace prefpush::engine {
 namespace {
@@ -73,6 +76,59 @@ TEST(Hyperprior, GradientMatchesFiniteDifferences) {
 TEST(Hyperprior, DefaultKernelSitsAtThePriorMode) {
   const Kernel k = default_kernel(KernelType::se, 6);
   for (int j = 0; j < 6; ++j) EXPECT_NEAR(k.lengthscales[j], 0.35, 1e-12);
+}
+
+// 40 comparisons of random pairs of 2-D points under a smooth utility; a share `flip` of the
+// votes reversed (a noisy voter).
+PreferenceData votes(double flip, std::uint64_t seed) {
+  Rng rng(seed);
+  PreferenceData data;
+  const int n = 40;
+  data.X.resize(2 * n, 2);
+  for (int k = 0; k < n; ++k) {
+    for (int i = 0; i < 2; ++i)
+      for (int j = 0; j < 2; ++j) data.X(2 * k + i, j) = rng.uniform();
+    auto u = [&](int r) {
+      return std::sin(6 * data.X(r, 0)) + std::cos(5 * data.X(r, 1)) + data.X(r, 0);
+    };
+    const bool a_wins = (u(2 * k) > u(2 * k + 1)) != (rng.uniform() < flip);
+    data.first.push_back(2 * k);
+    data.second.push_back(2 * k + 1);
+    data.outcome.push_back(a_wins ? Outcome::a_better : Outcome::b_better);
+  }
+  return data;
+}
+
+double fitted_outputscale(const PreferenceData& data, OutputscaleEvidence evidence) {
+  Rng rng(3);
+  return fit_preference_hyperparameters(data, default_kernel(KernelType::se, 2), 0.0, 4, rng, {},
+                                        evidence)
+      .kernel.outputscale;
+}
+
+TEST(OutputscaleEvidence, TheEpEvidenceLearnsAnExactVoterAsConfidentAndANoisyOneAsNoisy) {
+  for (std::uint64_t seed : {1, 2, 3}) {
+    const double exact_ep = fitted_outputscale(votes(0.0, seed), OutputscaleEvidence::ep);
+    const double noisy_ep = fitted_outputscale(votes(0.25, seed), OutputscaleEvidence::ep);
+    const double exact_la = fitted_outputscale(votes(0.0, seed), OutputscaleEvidence::laplace);
+    const double noisy_la = fitted_outputscale(votes(0.25, seed), OutputscaleEvidence::laplace);
+    // Seen: EP 36-51 against 0.6-1.6; Laplace 4.4 against 1.2-1.7, its prior holding both.
+    EXPECT_GT(exact_ep, 10 * noisy_ep) << seed;
+    EXPECT_LT(noisy_ep, 2.0) << seed;
+    EXPECT_GT(exact_ep / noisy_ep, 3 * exact_la / noisy_la) << seed;
+  }
+}
+
+TEST(OutputscaleEvidence, TheHillClimbOfAWarmRefitFindsTheFullSearchsChoice) {
+  for (double flip : {0.0, 0.25}) {
+    const PreferenceData data = votes(flip, 7);
+    Kernel k = default_kernel(KernelType::se, 2);
+    const double full = select_outputscale(data, k, 0.0, true);
+    for (double start : {0.05, 2.0, 290.0}) {
+      k.outputscale = start;
+      EXPECT_DOUBLE_EQ(select_outputscale(data, k, 0.0, false), full) << flip << " " << start;
+    }
+  }
 }
 
 }  // namespace
