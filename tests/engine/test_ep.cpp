@@ -143,7 +143,7 @@ TEST(EpEvidence, OneComparisonIsExactAndSeveralAreCloseToMonteCarlo) {
     const double mc = mc_log_evidence(M, o, 0.0, 400000);
     EXPECT_NEAR(r.log_evidence, mc, 0.02) << scale;
     if (scale == 100.0) {
-      const double laplace = laplace_delta(M, o, 0.0, Eigen::VectorXd()).log_evidence;
+      const double laplace = laplace_delta(M, o, 0.0, Eigen::VectorXd(), nullptr).log_evidence;
       EXPECT_GT(std::abs(laplace - mc), 10 * std::abs(r.log_evidence - mc));
     }
   }
