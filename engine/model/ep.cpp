@@ -8,14 +8,16 @@
 namespace prefpush::engine {
 namespace {
 
-// Posterior covariance of Delta from the sites: M - M T^1/2 B^-1 T^1/2 M, B = I + T^1/2 M T^1/2.
+// Posterior covariance of Delta from the sites: M - M T^1/2 B^-1 T^1/2 M, B = I + T^1/2 M T^1/2;
+// also log|B| / 2, a term of the evidence.
 bool posterior_from_sites(const Eigen::MatrixXd& M, const Eigen::VectorXd& tau,
-                          Eigen::MatrixXd& Sigma, Eigen::MatrixXd& S) {
+                          Eigen::MatrixXd& Sigma, Eigen::MatrixXd& S, double& half_logdet_B) {
   const Eigen::VectorXd sw = tau.cwiseMax(0.0).cwiseSqrt();
   Eigen::MatrixXd B = sw.asDiagonal() * M * sw.asDiagonal();
   B.diagonal().array() += 1.0;
   Eigen::LLT<Eigen::MatrixXd> llt;
   if (!robust_cholesky(B, llt)) return false;
+  half_logdet_B = llt.matrixLLT().diagonal().array().log().sum();
   S = sw.asDiagonal() * llt.solve(Eigen::MatrixXd(sw.asDiagonal()));
   S = 0.5 * (S + S.transpose());
   Sigma = M - M * S * M;
@@ -37,6 +39,7 @@ EpResult ep_delta(const Eigen::MatrixXd& M, const std::vector<Outcome>& outcomes
   // S and Sigma of the current sites, refreshed after every sweep; the last refresh is the result.
   Eigen::MatrixXd S;
   bool refreshed = false, factored = false;
+  double half_logdet_B = 0;
   for (int sweep = 0; sweep < options.max_sweeps && m > 0; ++sweep) {
     r.sweeps = sweep + 1;
     double change = 0;
@@ -68,7 +71,7 @@ EpResult ep_delta(const Eigen::MatrixXd& M, const std::vector<Outcome>& outcomes
       r.site_nu[k] = nu_k;
     }
     refreshed = true;
-    factored = posterior_from_sites(M, r.site_tau, Sigma, S);
+    factored = posterior_from_sites(M, r.site_tau, Sigma, S, half_logdet_B);
     if (!factored) break;
     mu = Sigma * r.site_nu;
     if (change < options.tolerance) {
@@ -80,7 +83,7 @@ EpResult ep_delta(const Eigen::MatrixXd& M, const std::vector<Outcome>& outcomes
     previous_change = change;
   }
   if (m == 0) r.converged = true;
-  if (!refreshed) factored = posterior_from_sites(M, r.site_tau, Sigma, S);
+  if (!refreshed) factored = posterior_from_sites(M, r.site_tau, Sigma, S, half_logdet_B);
   if (!factored) {
     r.converged = false;
     S = Eigen::MatrixXd::Zero(m, m);
@@ -89,11 +92,6 @@ EpResult ep_delta(const Eigen::MatrixXd& M, const std::vector<Outcome>& outcomes
   if (factored && m > 0) {
     mu = Sigma * r.site_nu;
     // GPML (3.65) in the stable form of its infEP: cavities from the final posterior.
-    const Eigen::VectorXd sw = r.site_tau.cwiseMax(0.0).cwiseSqrt();
-    Eigen::MatrixXd B = sw.asDiagonal() * M * sw.asDiagonal();
-    B.diagonal().array() += 1.0;
-    Eigen::LLT<Eigen::MatrixXd> llt;
-    robust_cholesky(B, llt);
     const Eigen::VectorXd& tt = r.site_tau;
     const Eigen::VectorXd& tn = r.site_nu;
     Eigen::VectorXd tau_n(m), nu_n(m);
@@ -106,7 +104,7 @@ EpResult ep_delta(const Eigen::MatrixXd& M, const std::vector<Outcome>& outcomes
                 .log_p;
     }
     const Eigen::VectorXd tsum = tt + tau_n;
-    double e = lz - llt.matrixLLT().diagonal().array().log().sum();
+    double e = lz - half_logdet_B;
     e += 0.5 * tn.dot(Sigma * tn);
     e +=
         0.5 * nu_n.dot(((tt.cwiseQuotient(tau_n)).cwiseProduct(nu_n) - 2 * tn).cwiseQuotient(tsum));

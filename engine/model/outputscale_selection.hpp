@@ -4,12 +4,13 @@
 //
 // The Laplace evidence cannot tell an exact voter from a noisy one: where the probits saturate
 // Laplace keeps the prior variance and its evidence flattens, so after 15 duels its choice stayed
-// at 2-3 for an exact voter and 1.7-1.9 at 20 % oracle noise (the LogNormal(log 2, 0.75) prior
+// at 1.9-3.2 for an exact voter and 1.3-2.1 at 20 % oracle noise (the LogNormal(log 2, 0.75) prior
 // deciding). EP's evidence is close to the true one (tests/engine/test_ep.cpp, against Monte
-// Carlo) and picks 9-26 for the exact voter and 1.1-4.5 for the noisy one (eubo, ep-muc, hb-ucb
-// on branin, hartmann6, levy4, ackley4; issue 11; README, "Engine"). The lengthscales are still
-// fitted with the Laplace evidence and its analytic gradient (model/hyperparameters.hpp); this is a
-// second, one-dimensional step.
+// Carlo) and picks 6.4-36 for the exact voter and 0.4-4.5 for the noisy one (medians of eubo,
+// ep-muc, hb-ucb on branin, hartmann6, levy4, ackley4: the outputscale column of
+// tests/bench/regret_suite.py; issue 11). The lengthscales are still fitted with the Laplace
+// evidence and its analytic gradient (model/hyperparameters.hpp); this is a second,
+// one-dimensional step.
 #include "kernel/kernel.hpp"
 #include "model/preference_data.hpp"
 

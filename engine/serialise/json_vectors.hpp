@@ -1,5 +1,5 @@
 #pragma once
-// Vectors as JSON arrays of numbers, for the serialisers of this folder.
+// Vectors as JSON arrays of numbers, for the serialisers of this folder and the bench JSON.
 #include <Eigen/Dense>
 #include <cmath>
 #include <nlohmann/json.hpp>

@@ -14,6 +14,7 @@
 #include "cli/numbers.hpp"
 #include "cli/output_files.hpp"
 #include "report/bench_report.hpp"
+#include "serialise/json_vectors.hpp"
 #include "serialise/optimizer_json.hpp"
 
 namespace prefpush::cli {
@@ -35,26 +36,22 @@ struct BenchOptions {
 };
 
 nlohmann::json to_json(const bench::BenchResult& r) {
+  using engine::json_vectors::array_of;
   nlohmann::json methods = nlohmann::json::array();
   for (const auto& m : r.methods) {
     nlohmann::json runs = nlohmann::json::array();
     for (const auto& run : m.runs) {
-      std::vector<double> rec(run.recommended.data(),
-                              run.recommended.data() + run.recommended.size());
-      std::vector<double> best(run.best_push.data(), run.best_push.data() + run.best_push.size());
-      runs.push_back(
-          {{"seed", run.seed},
-           {"best_cost", run.best_cost},
-           {"experiments", run.experiments},
-           {"best_cost_by_experiment", run.best_cost_by_experiment},
-           {"suggest_seconds", run.suggest_seconds},
-           {"recommended", rec},
-           {"recommended_cost", run.recommended_cost},
-           {"best_push", best},
-           {"best_push_cost", run.best_push_cost},
-           {"lengthscales", std::vector<double>(run.lengthscales.data(),
-                                                run.lengthscales.data() + run.lengthscales.size())},
-           {"outputscale", run.outputscale}});
+      runs.push_back({{"seed", run.seed},
+                      {"best_cost", run.best_cost},
+                      {"experiments", run.experiments},
+                      {"best_cost_by_experiment", run.best_cost_by_experiment},
+                      {"suggest_seconds", run.suggest_seconds},
+                      {"recommended", array_of(run.recommended)},
+                      {"recommended_cost", run.recommended_cost},
+                      {"best_push", array_of(run.best_push)},
+                      {"best_push_cost", run.best_push_cost},
+                      {"lengthscales", array_of(run.lengthscales)},
+                      {"outputscale", run.outputscale}});
     }
     methods.push_back({{"name", m.name},
                        {"runs", runs},

@@ -3,7 +3,8 @@
 
 Runs one bench per (function, method) into DIR (kept: a second call only reads) and prints, per
 function, each method's mean regret of the best push ± s.e., the recommendation's regret, the
-mean number of pushes and the median time of a next duel, and marks each row:
+mean number of pushes, the median time of a next duel and the median outputscale at the end (the
+model's confidence in a vote; bo-ei: its regression GP's), and marks each row:
   T / t   at or below / above the peer target (BoTorch's EUBO mean minus one s.e., or the
           figure of Takeno et al.'s code; noise-free oracle only, shared/reference)
   R / r   below / not below random's mean best regret (when random was run)
@@ -71,9 +72,10 @@ def regrets(path):
     m = d['methods'][0]
     f = d['minimum']
     seconds = sorted(t for r in m['runs'] for t in r['suggest_seconds'])
+    scales = sorted(r['outputscale'] for r in m['runs'])
     return (m['mean_best_cost'][-1] - f, m['stderr_best_cost'][-1],
             m['mean_recommended_cost'] - f, m['mean_experiments'],
-            1000 * seconds[len(seconds) // 2])
+            1000 * seconds[len(seconds) // 2], scales[len(scales) // 2])
 
 
 def mark(a, fn, method, best, res):
@@ -90,11 +92,11 @@ def mark(a, fn, method, best, res):
 
 def compare(a, res):
     logs, rec_logs = [], []
-    for (fn, method), (best, _, rec, _, _) in res.items():
+    for (fn, method), (best, _, rec, *_) in res.items():
         other = result_path(a.against, fn, a.iters, method)
         if method == 'random' or not os.path.exists(other):
             continue
-        ob, _, orec, _, _ = regrets(other)
+        ob, _, orec, *_ = regrets(other)
         logs.append(math.log(best / ob))
         rec_logs.append(math.log(rec / orec))
     if logs:
@@ -115,13 +117,14 @@ def main():
     met = total = 0
     for fn in functions:
         print(f'\n{fn}\n\n| method | best regret | recommendation regret | pushes | '
-              'median ms/duel | |\n|---|---|---|---|---|---|')
+              'median ms/duel | median outputscale | |\n|---|---|---|---|---|---|---|')
         for m in methods:
-            best, se, rec, pushes, ms = res[(fn, m)]
+            best, se, rec, pushes, ms, scale = res[(fn, m)]
             s = mark(a, fn, m, best, res)
             total += 'T' in s or 't' in s
             met += 'T' in s
-            print(f'| {m} | {best:.3g} ± {se:.2g} | {rec:.3g} | {pushes:.1f} | {ms:.2f} | {s} |')
+            print(f'| {m} | {best:.3g} ± {se:.2g} | {rec:.3g} | {pushes:.1f} | {ms:.2f} | '
+                  f'{scale:.3g} | {s} |')
     print(f'\npeer targets met: {met} of {total} (T met, t not; R below random, r not)')
     if a.against:
         compare(a, res)
