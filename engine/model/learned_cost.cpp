@@ -2,7 +2,9 @@
 
 #include <stdexcept>
 
+#include "model/ep.hpp"
 #include "model/hyperparameters.hpp"
+#include "model/laplace.hpp"
 #include "model/likelihood.hpp"
 #include "rng.hpp"
 
@@ -20,11 +22,19 @@ LearnedCost::LearnedCost(Space space, std::vector<Comparison> comparisons, Kerne
                                 " lengthscales for a space of " + std::to_string(space_.dim()));
   data_ = make_preference_data(comparisons_, space_);
   threshold_ = effective_threshold(data_.outcome, configured_threshold_);
-  fit_ = fit_laplace(data_, kernel_, threshold_);
+  EpFit ep = fit_ep(data_, kernel_, threshold_);
+  if (ep.result.converged) {
+    posterior_ = std::move(ep.posterior);
+    converged_ = true;
+    return;
+  }
+  LaplaceFit laplace = fit_laplace(data_, kernel_, threshold_);
+  posterior_ = std::move(laplace.posterior);
+  converged_ = laplace.result.converged;
 }
 
 double LearnedCost::cost(const Eigen::VectorXd& x) const {
-  return -fit_.posterior.mean(space_.to_unit(x));
+  return -posterior_.mean(space_.to_unit(x));
 }
 
 Prediction LearnedCost::predict(const Eigen::MatrixXd& X) const {
@@ -32,7 +42,7 @@ Prediction LearnedCost::predict(const Eigen::MatrixXd& X) const {
   for (Eigen::Index i = 0; i < X.rows(); ++i)
     U.row(i) = space_.to_unit(X.row(i).transpose()).transpose();
   Prediction p;
-  fit_.posterior.predict(U, p.mean, p.std);
+  posterior_.predict(U, p.mean, p.std);
   p.mean = -p.mean;
   return p;
 }

@@ -1,10 +1,12 @@
 #pragma once
-// A cost learned from duels: the Laplace preference GP fitted on a set of comparisons, with its
+// A cost learned from duels: the preference GP fitted on a set of comparisons, with its
 // hyperparameters then frozen, used as a scalar cost of the parameters (the reference paper's
 // "data-driven cost function"). cost(x) = -E[u(x) | duels], the posterior mean of the latent
 // utility with the sign turned, in probit-noise units: lower is better, only differences mean
-// something. Frozen means the data and hyperparameters are fixed; the same inputs give the same
-// cost bit for bit (the Laplace MAP is deterministic from a zero start).
+// something. The posterior is EP's, as the engine's methods read it where the outputscale came
+// from the EP evidence (strategy/model_strategy.hpp), Laplace's if EP does not converge. Frozen
+// means the data and hyperparameters are fixed; the same inputs give the same cost bit for bit
+// (the Laplace MAP from a zero start and EP's sweeps are deterministic).
 #include <Eigen/Dense>
 #include <cstdint>
 #include <string>
@@ -12,7 +14,7 @@
 
 #include "core/types.hpp"
 #include "kernel/kernel.hpp"
-#include "model/laplace.hpp"
+#include "model/latent_posterior.hpp"
 #include "model/preference_data.hpp"
 
 namespace prefpush::engine {
@@ -41,7 +43,7 @@ class LearnedCost {
   const Kernel& kernel() const { return kernel_; }
   double configured_threshold() const { return configured_threshold_; }
   double threshold() const { return threshold_; }  // the one in use (0 without ties)
-  bool converged() const { return fit_.result.converged; }
+  bool converged() const { return converged_; }
 
  private:
   Space space_;
@@ -49,7 +51,8 @@ class LearnedCost {
   Kernel kernel_;
   double configured_threshold_ = 0.5, threshold_ = 0;
   PreferenceData data_;
-  LaplaceFit fit_;
+  LatentPosterior posterior_;
+  bool converged_ = false;
 };
 
 // Fits the hyperparameters on the comparisons (maximum of the Laplace evidence with the priors of

@@ -1,15 +1,13 @@
 #include "strategy/ep_muc_strategy.hpp"
 
 #include "acquisition/chained_acquisitions.hpp"
-#include "model/ep.hpp"
 
 namespace prefpush::engine {
 
 Duel EpMucStrategy::propose(OptimizerState& state, Rng& rng,
                             const std::vector<Eigen::VectorXd>& pool) {
   const FittedModel& f = model(state);
-  const EpFit ep = fit_ep(f.data, f.kernel, f.threshold);
-  const LatentPosterior& post = ep.result.converged ? ep.posterior : f.laplace.posterior;
+  const LatentPosterior& post = f.posterior();
   const AcquisitionFn mean = [&](const Eigen::VectorXd& x, Eigen::VectorXd*) {
     return post.mean(x);
   };

@@ -1,9 +1,6 @@
 #include "strategy/eubo_strategy.hpp"
 
-#include <optional>
-
 #include "acquisition/chained_acquisitions.hpp"
-#include "model/ep.hpp"
 
 namespace prefpush::engine {
 namespace {
@@ -28,13 +25,12 @@ Eigen::VectorXd kept_first_point(const OptimizerState& state, const FittedModel&
 Duel EuboStrategy::propose(OptimizerState& state, Rng& rng,
                            const std::vector<Eigen::VectorXd>& pool) {
   const FittedModel& f = model(state);
-  // By default EUBO reads the EP posterior (hyperparameters still from the Laplace evidence):
-  // after a clear loss the probit saturates, Laplace keeps the loser's prior variance, and E[max]
+  // By default EUBO reads the EP posterior of the fitted model (model_strategy.hpp): after a clear
+  // loss the probit saturates, Laplace keeps the loser's prior variance, and E[max]
   // rewarded that variance by proposing the same far loser again and again (seen on branin). EP's
   // moment matching shrinks it. Laplace stays the fallback if EP does not converge.
-  std::optional<EpFit> ep;
-  if (state.options.eubo_posterior == "ep") ep = fit_ep(f.data, f.kernel, f.threshold);
-  const LatentPosterior& post = ep && ep->result.converged ? ep->posterior : f.laplace.posterior;
+  const LatentPosterior& post =
+      state.options.eubo_posterior == "ep" ? f.posterior() : f.laplace.posterior;
   const int d = state.space.dim();
   if (!pool.empty()) {
     // Both points are stored pushes already: the best pair, whatever eubo_first_point says.

@@ -38,9 +38,11 @@ const FittedModel& ModelStrategy::model(OptimizerState& state) {
   f.kernel = kernel;
   f.laplace = fit_laplace(f.data, kernel, f.threshold, state.latent_warm);
   if (f.laplace.result.converged) state.latent_warm = f.laplace.result.beta;
+  if (outputscale_evidence() == OutputscaleEvidence::ep && f.data.comparisons() > 0)
+    f.ep = fit_ep(f.data, kernel, f.threshold);
   double best = -std::numeric_limits<double>::infinity();
   for (int i = 0; i < f.data.points(); ++i) {
-    const double mu = f.laplace.posterior.mean(f.data.X.row(i).transpose());
+    const double mu = f.posterior().mean(f.data.X.row(i).transpose());
     if (mu > best) best = mu, f.best_index = i;
   }
   cache_ = std::move(f);
@@ -56,7 +58,7 @@ Eigen::VectorXd ModelStrategy::recommend(OptimizerState& state) {
 Prediction ModelStrategy::predict(OptimizerState& state, const Eigen::MatrixXd& unit_points) {
   const FittedModel& f = model(state);
   Prediction p;
-  f.laplace.posterior.predict(unit_points, p.mean, p.std);
+  f.posterior().predict(unit_points, p.mean, p.std);
   p.mean = -p.mean;  // utility -> cost
   return p;
 }

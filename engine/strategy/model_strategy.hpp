@@ -1,11 +1,13 @@
 #pragma once
-// Base of the preference methods: the Laplace preference GP fitted to the state's comparisons,
-// with hyperparameters refitted on the schedule of MethodOptions::refit_every, and recommend() /
-// predict() from its posterior mean (recommendation = best training point by posterior mean,
-// never the last query).
+// Base of the preference methods: the preference GP fitted to the state's comparisons, with
+// hyperparameters refitted on the schedule of MethodOptions::refit_every, and recommend() /
+// predict() from its posterior (recommendation = best training point by posterior mean, never the
+// last query). The posterior is EP's where the outputscale came from the EP evidence, Laplace's
+// otherwise.
 #include <optional>
 
 #include "kernel/kernel.hpp"
+#include "model/ep.hpp"
 #include "model/hyperparameters.hpp"
 #include "model/laplace.hpp"
 #include "model/preference_data.hpp"
@@ -19,6 +21,15 @@ struct FittedModel {
   Kernel kernel;
   double threshold = 0;  // indifference threshold in use (model/likelihood.hpp)
   LaplaceFit laplace;
+  // EP at the same kernel, fitted when the outputscale came from the EP evidence: at the
+  // confident scales it picks for a consistent voter the probits saturate and Laplace keeps the
+  // losers' prior variance and shrinks the winners' lead, so the Laplace mean ranked the training
+  // points worse (issue 11: the pusher's recommendation gap).
+  std::optional<EpFit> ep;
+  // EP's posterior when it was fitted and converged, else Laplace's.
+  const LatentPosterior& posterior() const {
+    return ep && ep->result.converged ? ep->posterior : laplace.posterior;
+  }
   // Index in data.X of the point with the highest posterior mean utility (-1 without data).
   int best_index = -1;
   // That point, or the centre of the box when there are no data yet (no initial duels).

@@ -52,7 +52,7 @@ Duel SkewStrategy::propose(OptimizerState& state, Rng& rng,
     for (const auto& p : pool) in_pool = in_pool || (p - ctx.x1).cwiseAbs().maxCoeff() == 0;
     if (!in_pool) {
       const AcquisitionFn mean = [&](const Eigen::VectorXd& x, Eigen::VectorXd*) {
-        return f.laplace.posterior.mean(x);
+        return f.posterior().mean(x);
       };
       ctx.x1 = pool[argmax_over(mean, pool)];
     }

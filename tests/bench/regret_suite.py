@@ -8,6 +8,8 @@ model's confidence in a vote; bo-ei: its regression GP's), and marks each row:
   T / t   at or below / above the peer target (BoTorch's EUBO mean minus one s.e., or the
           figure of Takeno et al.'s code; noise-free oracle only, shared/reference)
   R / r   below / not below random's mean best regret (when random was run)
+  P / p   below / not below random's mean best regret over as many pushes as the method made
+          (per seed: random's best of its first n pushes, n = the method's pushes in that run)
 With --against OTHER_DIR it also prints the geometric mean over common cells of this run's regret
 divided by OTHER_DIR's, for the best push and the recommendation, and how many cells got worse.
 
@@ -73,9 +75,19 @@ def regrets(path):
     f = d['minimum']
     seconds = sorted(t for r in m['runs'] for t in r['suggest_seconds'])
     scales = sorted(r['outputscale'] for r in m['runs'])
+    runs = {r['seed']: r for r in m['runs']}
     return (m['mean_best_cost'][-1] - f, m['stderr_best_cost'][-1],
             m['mean_recommended_cost'] - f, m['mean_experiments'],
-            1000 * seconds[len(seconds) // 2], scales[len(scales) // 2])
+            1000 * seconds[len(seconds) // 2], scales[len(scales) // 2], runs, f)
+
+
+def random_at_equal_pushes(cell, random_cell):
+    """Random's mean best regret over as many pushes as the method made, seed by seed."""
+    runs, f = cell[6], cell[7]
+    random_runs = random_cell[6]
+    vals = [random_runs[s]['best_cost_by_experiment'][r['experiments'][-1] - 1] - f
+            for s, r in runs.items() if s in random_runs]
+    return sum(vals) / len(vals)
 
 
 def mark(a, fn, method, best, res):
@@ -87,6 +99,7 @@ def mark(a, fn, method, best, res):
         s += 'T' if best <= TAKENO[method][TAKENO_FUNCTIONS.index(fn)] else 't'
     if method != 'random' and (fn, 'random') in res:
         s += 'R' if best < res[(fn, 'random')][0] else 'r'
+        s += 'P' if best < random_at_equal_pushes(res[(fn, method)], res[(fn, 'random')]) else 'p'
     return s
 
 
@@ -115,17 +128,27 @@ def main():
     print(f'# {a.iters} duels after 12 initial ones, {a.seeds} seeds, oracle noise '
           f'{a.noise or "none"}, options {a.options or "default"}')
     met = total = 0
+    below = {'R': 0, 'P': 0}
+    compared = 0
     for fn in functions:
         print(f'\n{fn}\n\n| method | best regret | recommendation regret | pushes | '
               'median ms/duel | median outputscale | |\n|---|---|---|---|---|---|---|')
         for m in methods:
-            best, se, rec, pushes, ms, scale = res[(fn, m)]
+            best, se, rec, pushes, ms, scale = res[(fn, m)][:6]
             s = mark(a, fn, m, best, res)
             total += 'T' in s or 't' in s
             met += 'T' in s
+            if m != 'bo-ei':  # the reference that reads costs is not counted
+                compared += 'R' in s or 'r' in s
+                below['R'] += 'R' in s
+                below['P'] += 'P' in s
             print(f'| {m} | {best:.3g} ± {se:.2g} | {rec:.3g} | {pushes:.1f} | {ms:.2f} | '
                   f'{scale:.3g} | {s} |')
-    print(f'\npeer targets met: {met} of {total} (T met, t not; R below random, r not)')
+    print(f'\npeer targets met: {met} of {total} (T met, t not; R below random, r not; P below '
+          'random at equal pushes, p not)')
+    if compared:
+        print(f'preference methods below random: {below["R"]} of {compared} cells by duel, '
+              f'{below["P"]} at equal pushes')
     if a.against:
         compare(a, res)
 

@@ -1,10 +1,13 @@
 // The frozen learned cost (issue 12, item 3): it ranks the points of a known cost from duels, it
-// is the Laplace posterior mean with the sign turned, and its JSON round trip is exact.
+// is the EP posterior mean with the sign turned, and its JSON round trip is exact.
 #include <gtest/gtest.h>
 
 #include <cmath>
 
+#include "model/ep.hpp"
+#include "model/laplace.hpp"
 #include "model/learned_cost.hpp"
+#include "model/preference_data.hpp"
 #include "rng.hpp"
 #include "serialise/learned_cost_json.hpp"
 
@@ -59,6 +62,22 @@ TEST(LearnedCost, PredictAgreesWithCostAndHasStd) {
     EXPECT_DOUBLE_EQ(p.mean[i], c.cost(X.row(i).transpose()));
     EXPECT_GT(p.std[i], 0.0);
   }
+}
+
+TEST(LearnedCost, IsTheEpPosteriorMeanWithTheSignTurned) {
+  const LearnedCost c = fit_learned_cost(box2(), duels(30, 3, true));
+  ASSERT_TRUE(c.converged());
+  const PreferenceData data = make_preference_data(c.comparisons(), c.space());
+  const EpFit ep = fit_ep(data, c.kernel(), c.threshold());
+  const LaplaceFit laplace = fit_laplace(data, c.kernel(), c.threshold());
+  double largest_laplace_gap = 0;
+  for (const Eigen::Vector2d& x : {Eigen::Vector2d(1, 0), Eigen::Vector2d(3.5, 0.9)}) {
+    const Eigen::VectorXd u = c.space().to_unit(x);
+    EXPECT_DOUBLE_EQ(c.cost(x), -ep.posterior.mean(u));
+    largest_laplace_gap =
+        std::max(largest_laplace_gap, std::abs(c.cost(x) + laplace.posterior.mean(u)));
+  }
+  EXPECT_GT(largest_laplace_gap, 1e-3);  // the check tells the two posteriors apart
 }
 
 TEST(LearnedCost, JsonRoundTripGivesTheSameCosts) {

@@ -4,10 +4,15 @@
 
 #include <algorithm>
 
+#include "model/duel_space.hpp"
 #include "model/ep.hpp"
+#include "model/laplace.hpp"
 #include "model/likelihood.hpp"
 #include "model/preference_data.hpp"
+#include "model/skew_posterior.hpp"
+#include "model/tmvn_sampler.hpp"
 #include "optimizer.hpp"
+#include "random/rng.hpp"
 #include "serialise/optimizer_json.hpp"
 #include "testfunc/test_functions.hpp"
 
@@ -160,6 +165,66 @@ TEST(EpMuc, FirstPointMaximisesTheEpMeanOverTheBox) {
   EXPECT_GE(at_x1, grid_best - 1e-9);
   EXPECT_NEAR(d.a[0], grid_argmax, 2e-3);
   EXPECT_NE(d.a[0], 0.30);  // not restricted to the training points
+}
+
+// The recommendation ranks the training points by EP's posterior mean where the outputscale came
+// from the EP evidence. The exact posterior of the same model (skew-GP, by Gibbs draws of the
+// duel-space latents) is the judge: at the confident scale an exact voter is learned as, EP picks
+// its best training point more often than the Laplace mean at the same kernel would.
+TEST(Recommendation, RanksTheTrainingPointsLikeTheExactPosterior) {
+  Space plane;
+  plane.params = {{"x", 0, 1, ""}, {"y", 0, 1, ""}};
+  const auto utility = [](const Eigen::VectorXd& x) {
+    return -(x - Eigen::Vector2d(0.3, 0.6)).squaredNorm();
+  };
+  int ep_agrees = 0, laplace_agrees = 0;
+  double min_outputscale = 1e300;
+  const int sets = 24;
+  for (int set = 0; set < sets; ++set) {
+    Rng rng(1000 + set);
+    std::vector<Eigen::VectorXd> points;
+    for (int i = 0; i < 14; ++i) points.push_back(Eigen::Vector2d(rng.uniform(), rng.uniform()));
+    Optimizer opt(plane, "ep-muc", MethodOptions{}, 3);
+    for (int k = 0; k < 18; ++k) {
+      const auto a = static_cast<std::size_t>(rng.uniform() * 14);
+      const auto b = (a + 1 + static_cast<std::size_t>(rng.uniform() * 13)) % 14;
+      opt.tell(points[a], points[b],
+               utility(points[a]) > utility(points[b]) ? Outcome::a_better : Outcome::b_better);
+    }
+    const Eigen::VectorXd recommended = opt.recommend();
+    const OptimizerState& s = opt.state();
+    min_outputscale = std::min(min_outputscale, s.outputscale);
+    const PreferenceData data = make_preference_data(s.comparisons, s.space);
+    const Kernel k{kernel_type_from_string(s.options.kernel), s.lengthscales, s.outputscale};
+    const double threshold = effective_threshold(data.outcome, s.options.tie_threshold);
+    const LaplaceFit laplace = fit_laplace(data, k, threshold);
+    Eigen::MatrixXd first(data.comparisons(), 2), second(data.comparisons(), 2);
+    for (int i = 0; i < data.comparisons(); ++i) {
+      first.row(i) = data.X.row(data.first[static_cast<std::size_t>(i)]);
+      second.row(i) = data.X.row(data.second[static_cast<std::size_t>(i)]);
+    }
+    const DuelSpace space(k, first, second, data.outcome, threshold);
+    const TruncatedMvn target(space.covariance_llt(), space.lower(), space.upper());
+    TmvnSamplerOptions o;
+    o.burnin = 1000;
+    o.samples = 10000;
+    const Eigen::MatrixXd v = sample_tmvn(target, Eigen::VectorXd(), o, rng).samples;
+    const Eigen::VectorXd exact = ConditionalPosterior(space, v).mean(data.X).rowwise().mean();
+    Eigen::Index exact_best = 0, laplace_best = 0;
+    for (Eigen::Index i = 0; i < data.X.rows(); ++i) {
+      if (exact[i] > exact[exact_best]) exact_best = i;
+      if (laplace.posterior.mean(data.X.row(i).transpose()) >
+          laplace.posterior.mean(data.X.row(laplace_best).transpose()))
+        laplace_best = i;
+    }
+    ep_agrees += (s.space.to_unit(recommended) - data.X.row(exact_best).transpose()).norm() < 1e-12;
+    laplace_agrees += laplace_best == exact_best;
+  }
+  std::printf("exact posterior's best point picked: EP %d, Laplace %d of %d; outputscale >= %.1f\n",
+              ep_agrees, laplace_agrees, sets, min_outputscale);
+  EXPECT_GT(min_outputscale, 5.0);  // the confident regime this is about
+  EXPECT_GE(ep_agrees, sets - 2);
+  EXPECT_LT(laplace_agrees, ep_agrees);
 }
 
 }  // namespace
