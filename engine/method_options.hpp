@@ -38,12 +38,13 @@ struct MethodOptions {
   int restarts = 0;
   // Posterior EUBO reads: "ep" (default, see eubo_strategy.cpp) or "laplace" (BoTorch's).
   std::string eubo_posterior = "ep";
-  // EUBO's first point: "free" (default: both points new and chosen jointly, two pushes a duel,
-  // BoTorch's tutorial protocol), "best" (the training point of highest posterior mean, a stored
-  // push, so a duel costs one new push) or "winner" (the winner of the newest duel, BoTorch's
-  // previous-winner option). At equal pushes on the pusher, the campaigns' problem, the three are
-  // within about one standard error (README, "Benchmarks"), so the default stays "free".
-  std::string eubo_first_point = "free";
+  // EUBO's first point: "winner" (default: the winner of the newest duel, a stored push, against a
+  // new point, so a duel costs one push; BoTorch's previous-winner option), "best" (the training
+  // point of highest posterior mean) or "free" (both points new and chosen jointly, two pushes a
+  // duel, BoTorch's tutorial protocol, which the bench's contract keeps). At equal pushes the
+  // winner form was ahead of the free one on four test functions, in best push and in
+  // recommendation, and on the pusher with the campaigns' knockout design (README, "Benchmarks").
+  std::string eubo_first_point = "winner";
   // DuelUCB quantile of f(x) - f(x1); HB-UCB beta^(1/2); EIIG weight kappa of log p.
   double ucb_quantile = 0.95;
   double ucb_beta_sqrt = 2.0;
