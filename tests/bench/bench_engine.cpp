@@ -66,15 +66,18 @@ PREFPUSH_NEXT_DUEL(LaEi6D, "la-ei", 6, 1);
 PREFPUSH_NEXT_DUEL(EpMuc6D, "ep-muc", 6, 1);
 PREFPUSH_NEXT_DUEL(Eubo4DRefit, "eubo", 4, 10);
 
-// EUBO keeping the best training point (one new push a duel): a d-dimensional search.
-void Eubo4DBest(benchmark::State& s) {
-  NextDuel(s, "eubo", 4, 1, "best");
-}
-BENCHMARK(Eubo4DBest)->Arg(15)->Arg(25)->Arg(30)->Arg(60)->Unit(benchmark::kMillisecond);
-void Eubo6DBest(benchmark::State& s) {
-  NextDuel(s, "eubo", 6, 1, "best");
-}
-BENCHMARK(Eubo6DBest)->Arg(15)->Arg(25)->Arg(30)->Arg(60)->Unit(benchmark::kMillisecond);
+// EUBO's other first points: keeping the best training point (a d-dimensional search, like the
+// default winner form) and the free form of the bench's contract (a joint 2d-dimensional search).
+#define PREFPUSH_NEXT_DUEL_EUBO(name, dim, first_point) \
+  void name(benchmark::State& s) {                      \
+    NextDuel(s, "eubo", dim, 1, first_point);           \
+  }                                                     \
+  BENCHMARK(name)->Arg(15)->Arg(25)->Arg(30)->Arg(60)->Unit(benchmark::kMillisecond)
+
+PREFPUSH_NEXT_DUEL_EUBO(Eubo4DBest, 4, "best");
+PREFPUSH_NEXT_DUEL_EUBO(Eubo6DBest, 6, "best");
+PREFPUSH_NEXT_DUEL_EUBO(Eubo4DFree, 4, "free");
+PREFPUSH_NEXT_DUEL_EUBO(Eubo6DFree, 6, "free");
 
 // Skew-GP methods. Targets of issue 11 at 15-30 comparisons: duel-ucb and eiig <= 0.2 s (the
 // Gaussian-approximation methods and eubo above: <= 5 ms).
