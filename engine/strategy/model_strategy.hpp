@@ -22,9 +22,10 @@ struct FittedModel {
   double threshold = 0;  // indifference threshold in use (model/likelihood.hpp)
   LaplaceFit laplace;
   // EP at the same kernel, fitted when the outputscale came from the EP evidence: at the
-  // confident scales it picks for a consistent voter the probits saturate and Laplace keeps the
-  // losers' prior variance and shrinks the winners' lead, so the Laplace mean ranked the training
-  // points worse (issue 11: the pusher's recommendation gap).
+  // confident scales it picks for a consistent voter the probits saturate, Laplace keeps the
+  // losers' prior variance and its mode understates the winners' lead, and its mean ranked the
+  // training points unlike the exact posterior more often than EP's (test_method_behaviour.cpp,
+  // Recommendation.RanksTheTrainingPointsLikeTheExactPosterior).
   std::optional<EpFit> ep;
   // EP's posterior when it was fitted and converged, else Laplace's.
   const LatentPosterior& posterior() const {

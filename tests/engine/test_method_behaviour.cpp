@@ -12,7 +12,7 @@
 #include "model/skew_posterior.hpp"
 #include "model/tmvn_sampler.hpp"
 #include "optimizer.hpp"
-#include "random/rng.hpp"
+#include "rng.hpp"
 #include "serialise/optimizer_json.hpp"
 #include "testfunc/test_functions.hpp"
 
