@@ -18,6 +18,7 @@ divided by OTHER_DIR's, for the best push and the recommendation, and how many c
       [--bin build/release/server/prefpush]
 """
 import argparse
+import collections
 import concurrent.futures
 import json
 import math
@@ -69,6 +70,10 @@ def run(a, fn, method):
     return regrets(out)
 
 
+# One bench result: regrets, pushes, median ms and outputscale, the runs by seed, f*.
+Cell = collections.namedtuple('Cell', 'best se rec pushes ms scale runs minimum')
+
+
 def regrets(path):
     d = json.load(open(path))
     m = d['methods'][0]
@@ -76,17 +81,15 @@ def regrets(path):
     seconds = sorted(t for r in m['runs'] for t in r['suggest_seconds'])
     scales = sorted(r['outputscale'] for r in m['runs'])
     runs = {r['seed']: r for r in m['runs']}
-    return (m['mean_best_cost'][-1] - f, m['stderr_best_cost'][-1],
-            m['mean_recommended_cost'] - f, m['mean_experiments'],
-            1000 * seconds[len(seconds) // 2], scales[len(scales) // 2], runs, f)
+    return Cell(m['mean_best_cost'][-1] - f, m['stderr_best_cost'][-1],
+                m['mean_recommended_cost'] - f, m['mean_experiments'],
+                1000 * seconds[len(seconds) // 2], scales[len(scales) // 2], runs, f)
 
 
 def random_at_equal_pushes(cell, random_cell):
     """Random's mean best regret over as many pushes as the method made, seed by seed."""
-    runs, f = cell[6], cell[7]
-    random_runs = random_cell[6]
-    vals = [random_runs[s]['best_cost_by_experiment'][r['experiments'][-1] - 1] - f
-            for s, r in runs.items() if s in random_runs]
+    vals = [random_cell.runs[s]['best_cost_by_experiment'][r['experiments'][-1] - 1] - cell.minimum
+            for s, r in cell.runs.items() if s in random_cell.runs]
     return sum(vals) / len(vals)
 
 
@@ -98,20 +101,20 @@ def mark(a, fn, method, best, res):
     elif not a.noise and a.iters == 15 and method in TAKENO and fn in TAKENO_FUNCTIONS:
         s += 'T' if best <= TAKENO[method][TAKENO_FUNCTIONS.index(fn)] else 't'
     if method != 'random' and (fn, 'random') in res:
-        s += 'R' if best < res[(fn, 'random')][0] else 'r'
+        s += 'R' if best < res[(fn, 'random')].best else 'r'
         s += 'P' if best < random_at_equal_pushes(res[(fn, method)], res[(fn, 'random')]) else 'p'
     return s
 
 
 def compare(a, res):
     logs, rec_logs = [], []
-    for (fn, method), (best, _, rec, *_) in res.items():
+    for (fn, method), cell in res.items():
         other = result_path(a.against, fn, a.iters, method)
         if method == 'random' or not os.path.exists(other):
             continue
-        ob, _, orec, *_ = regrets(other)
-        logs.append(math.log(best / ob))
-        rec_logs.append(math.log(rec / orec))
+        o = regrets(other)
+        logs.append(math.log(cell.best / o.best))
+        rec_logs.append(math.log(cell.rec / o.rec))
     if logs:
         print(f'against {a.against}: {len(logs)} cells, best regret x'
               f'{math.exp(sum(logs) / len(logs)):.3f}, recommendation x'
@@ -134,16 +137,16 @@ def main():
         print(f'\n{fn}\n\n| method | best regret | recommendation regret | pushes | '
               'median ms/duel | median outputscale | |\n|---|---|---|---|---|---|---|')
         for m in methods:
-            best, se, rec, pushes, ms, scale = res[(fn, m)][:6]
-            s = mark(a, fn, m, best, res)
+            c = res[(fn, m)]
+            s = mark(a, fn, m, c.best, res)
             total += 'T' in s or 't' in s
             met += 'T' in s
             if m != 'bo-ei':  # the reference that reads costs is not counted
                 compared += 'R' in s or 'r' in s
                 below['R'] += 'R' in s
                 below['P'] += 'P' in s
-            print(f'| {m} | {best:.3g} ± {se:.2g} | {rec:.3g} | {pushes:.1f} | {ms:.2f} | '
-                  f'{scale:.3g} | {s} |')
+            print(f'| {m} | {c.best:.3g} ± {c.se:.2g} | {c.rec:.3g} | {c.pushes:.1f} | '
+                  f'{c.ms:.2f} | {c.scale:.3g} | {s} |')
     print(f'\npeer targets met: {met} of {total} (T met, t not; R below random, r not; P below '
           'random at equal pushes, p not)')
     if compared:
