@@ -11,11 +11,11 @@
 namespace prefpush::engine {
 namespace {
 
-constexpr int kGridPoints = 26;
+constexpr int kGridPoints = 37;
 constexpr double kGridLow = 0.05;
 const double kGridStep = std::sqrt(2.0);
 const double kPriorLogMean = std::log(2.0);
-constexpr double kPriorLogSd = 3.0;
+constexpr double kPriorLogSd = 5.0;
 
 double grid_value(int g) {
   return kGridLow * std::pow(kGridStep, g);

@@ -1,22 +1,38 @@
 #pragma once
 // The outputscale of the preference GP, its confidence in a vote (the probit noise being 1),
-// chosen by the EP evidence under a wide prior, LogNormal(log 2, 3), on a log grid.
+// chosen by the EP evidence under a wide prior, LogNormal(log 2, 5), on a log grid from 0.05 to
+// 13,107 (a signal-to-noise ratio of 114 at the top, about the fixed 100 of Takeno et al.'s code).
 //
 // The Laplace evidence cannot tell an exact voter from a noisy one: where the probits saturate
 // Laplace keeps the prior variance and its evidence flattens, so after 15 duels its choice stayed
-// at 1.9-3.2 for an exact voter and 1.3-2.1 at 20 % oracle noise (the LogNormal(log 2, 0.75) prior
-// deciding). EP's evidence is close to the true one (tests/engine/test_ep.cpp, against Monte
-// Carlo) and picks 6.4-36 for the exact voter and 0.4-4.5 for the noisy one (medians of eubo,
-// ep-muc, hb-ucb on branin, hartmann6, levy4, ackley4: the outputscale column of
-// tests/bench/regret_suite.py; issue 11). The lengthscales are still fitted with the Laplace
-// evidence and its analytic gradient (model/hyperparameters.hpp); this is a second,
-// one-dimensional step.
+// at 1.9-3.2 for an exact voter and 1.3-2.1 at 20 % oracle noise. EP's evidence is close to the
+// true one (tests/engine/test_ep.cpp, against Monte Carlo up to outputscale 10^4). Votes without
+// contradictions raise it with the outputscale until it flattens; votes that contradict the smooth
+// model hold it low. Where about 27 votes cannot tell (in 6-D few duels share a neighbourhood, so
+// a contradiction rarely shows), the prior decides.
+//
+// Issue 11's suite (tests/bench/regret_suite.py: 30 seeds, 15 duels after 12 initial ones; eubo,
+// ep-muc, duel-ts, duel-ucb, eiig, hb-ei, hb-ucb), geometric mean of the ratio of mean best
+// regrets against the former LogNormal(log 2, 3) on a grid up to 290, and the same for a
+// log-uniform prior on this grid:
+//                                              LogNormal(log 2, 5)  log-uniform
+//   exact voter, tuning functions (4)          x0.954               x0.881
+//   exact voter, ten kept out (5 methods)      x0.897 (rec x0.791)  x0.865 (rec x0.773)
+//   20 % oracle noise, tuning functions        x1.036               x1.059
+//   pusher, cost of the best push seen         x1.015               x1.033
+// The log-uniform prior took every exact voter to the top of the grid and was the best on the
+// test functions, but worse on the pusher, whose pushes are noisy (eiig 6.53 -> 7.32, duel-ucb
+// 6.64 -> 6.96, 30 seeds): a vote there is on an observed cost, not the cost of the setting. The
+// wide LogNormal keeps most of the gain and is level on the pusher. The lengthscales are still
+// fitted with the Laplace evidence and its analytic gradient (model/hyperparameters.hpp): choosing
+// a common multiplier of them (0.5 to 2) together with the outputscale by the EP evidence, under
+// the former prior, changed the best push in 4 of the suite's 840 runs.
 #include "kernel/kernel.hpp"
 #include "model/preference_data.hpp"
 
 namespace prefpush::engine {
 
-// Grid 0.05 * sqrt(2)^g, g = 0..25 (0.05 to 290). With `full_search` every point is tried;
+// Grid 0.05 * sqrt(2)^g, g = 0..36 (0.05 to 13,107). With `full_search` every point is tried;
 // otherwise a hill climb from the grid point nearest kernel.outputscale (one to three EP fits per
 // vote, as the evidence moves little between votes). Returns kernel.outputscale when no EP fit
 // converges.

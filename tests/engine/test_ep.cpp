@@ -134,7 +134,7 @@ TEST(EpEvidence, OneComparisonIsExactAndSeveralAreCloseToMonteCarlo) {
   M1 << 3.0;
   const EpResult one = ep_delta(M1, {Outcome::a_better}, 0.5);
   EXPECT_NEAR(one.log_evidence, normal_log_cdf(-0.5 / std::sqrt(2.0 + 3.0)), 1e-8);
-  for (double scale : {1.0, 10.0, 100.0}) {
+  for (double scale : {1.0, 10.0, 100.0, 1e4}) {  // 1e4: near the top of the outputscale grid
     Eigen::MatrixXd A(3, 3);
     A << 1.0, 0.6, 0.3, 0.6, 1.0, 0.5, 0.3, 0.5, 1.0;
     const Eigen::MatrixXd M = scale * A;

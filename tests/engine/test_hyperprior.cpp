@@ -112,7 +112,7 @@ TEST(OutputscaleEvidence, TheEpEvidenceLearnsAnExactVoterAsConfidentAndANoisyOne
     const double noisy_ep = fitted_outputscale(votes(0.25, seed), OutputscaleEvidence::ep);
     const double exact_la = fitted_outputscale(votes(0.0, seed), OutputscaleEvidence::laplace);
     const double noisy_la = fitted_outputscale(votes(0.25, seed), OutputscaleEvidence::laplace);
-    // Seen: EP 36-51 against 0.6-1.6; Laplace 4.4 against 1.2-1.7, its prior holding both.
+    // Seen: EP 72-290 against 0.57-1.6; Laplace 4.4 against 1.2-1.7, its prior holding both.
     EXPECT_GT(exact_ep, 10 * noisy_ep) << seed;
     EXPECT_LT(noisy_ep, 2.0) << seed;
     EXPECT_GT(exact_ep / noisy_ep, 3 * exact_la / noisy_la) << seed;
@@ -124,7 +124,7 @@ TEST(OutputscaleEvidence, TheHillClimbOfAWarmRefitFindsTheFullSearchsChoice) {
     const PreferenceData data = votes(flip, 7);
     Kernel k = default_kernel(KernelType::se, 2);
     const double full = select_outputscale(data, k, 0.0, true);
-    for (double start : {0.05, 2.0, 290.0}) {
+    for (double start : {0.05, 2.0, 290.0, 13000.0}) {
       k.outputscale = start;
       EXPECT_DOUBLE_EQ(select_outputscale(data, k, 0.0, false), full) << flip << " " << start;
     }
