@@ -18,9 +18,11 @@
 //                                              LogNormal(log 2, 5)  log-uniform
 //   exact voter, tuning functions (4)          x0.954               x0.881
 //   exact voter, ten kept out (5 methods)      x0.897 (rec x0.791)  x0.865 (rec x0.773)
+//   5 % oracle noise, tuning functions         x0.953               x1.015
 //   20 % oracle noise, tuning functions        x1.036               x1.059
-//   pusher, cost of the best push seen         x1.015               x1.033
-// The log-uniform prior took every exact voter to the top of the grid and was the best on the
+//   pusher (7 methods, uniform pairs), best    x1.015               x1.033
+//   pusher, noise-free best push / rec         x0.996 / x1.003      x1.021 / x1.032
+// The log-uniform prior took most exact voters to the top of the grid and was the best on the
 // test functions, but worse on the pusher, whose pushes are noisy (eiig 6.53 -> 7.32, duel-ucb
 // 6.64 -> 6.96, 30 seeds): a vote there is on an observed cost, not the cost of the setting. The
 // wide LogNormal keeps most of the gain and is level on the pusher. The lengthscales are still
