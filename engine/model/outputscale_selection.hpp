@@ -14,7 +14,8 @@
 // Issue 11's suite (tests/bench/regret_suite.py: 30 seeds, 15 duels after 12 initial ones; eubo,
 // ep-muc, duel-ts, duel-ucb, eiig, hb-ei, hb-ucb), geometric mean of the ratio of mean best
 // regrets against the former LogNormal(log 2, 3) on a grid up to 290, and the same for a
-// log-uniform prior on this grid:
+// log-uniform prior on this grid (each a rerun of the suite with kGridPoints and kPriorLogSd of
+// outputscale_selection.cpp set; log-uniform: the prior term left out):
 //                                              LogNormal(log 2, 5)  log-uniform
 //   exact voter, tuning functions (4)          x0.954               x0.881
 //   exact voter, ten kept out (5 methods)      x0.897 (rec x0.791)  x0.865 (rec x0.773)

@@ -36,8 +36,9 @@ OptimizerState state_with(const std::string& method, int m, int dim, int since,
   return st;
 }
 
+// eubo_first_point is read by eubo only.
 void NextDuel(benchmark::State& bm, const std::string& method, int dim, int since,
-              const std::string& eubo_first_point = MethodOptions{}.eubo_first_point) {
+              const std::string& eubo_first_point) {
   const int m = static_cast<int>(bm.range(0));
   MethodOptions options;
   options.eubo_first_point = eubo_first_point;
@@ -51,47 +52,48 @@ void NextDuel(benchmark::State& bm, const std::string& method, int dim, int sinc
               (since > 1 ? " with hyperparameter refit" : ""));
 }
 
-#define PREFPUSH_NEXT_DUEL(name, method, dim, since)                             \
-  void name(benchmark::State& s) {                                               \
-    NextDuel(s, method, dim, since);                                             \
-  }                                                                              \
-  BENCHMARK(name)->Arg(15)->Arg(25)->Arg(30)->Arg(60)->Arg(120)->Arg(240)->Unit( \
-      benchmark::kMillisecond)
+// The numbers of comparisons a row is timed at: the Gaussian-approximation methods up to 240, the
+// other EUBO forms up to 60, the skew-GP methods (seconds at large m) up to 120.
+void UpTo240(benchmark::internal::Benchmark* b) {
+  for (int m : {15, 25, 30, 60, 120, 240}) b->Arg(m);
+}
+void UpTo60(benchmark::internal::Benchmark* b) {
+  for (int m : {15, 25, 30, 60}) b->Arg(m);
+}
+void SkewCounts(benchmark::internal::Benchmark* b) {
+  for (int m : {15, 25, 30, 120}) b->Arg(m);
+}
 
-PREFPUSH_NEXT_DUEL(Eubo4D, "eubo", 4, 1);
-PREFPUSH_NEXT_DUEL(LaEi4D, "la-ei", 4, 1);
-PREFPUSH_NEXT_DUEL(EpMuc4D, "ep-muc", 4, 1);
-PREFPUSH_NEXT_DUEL(Eubo6D, "eubo", 6, 1);
-PREFPUSH_NEXT_DUEL(LaEi6D, "la-ei", 6, 1);
-PREFPUSH_NEXT_DUEL(EpMuc6D, "ep-muc", 6, 1);
-PREFPUSH_NEXT_DUEL(Eubo4DRefit, "eubo", 4, 10);
+#define PREFPUSH_NEXT_DUEL(name, counts, method, dim, since, first_point) \
+  void name(benchmark::State& s) {                                        \
+    NextDuel(s, method, dim, since, first_point);                         \
+  }                                                                       \
+  BENCHMARK(name)->Apply(counts)->Unit(benchmark::kMillisecond)
+
+const std::string kEuboDefault = MethodOptions{}.eubo_first_point;
+
+PREFPUSH_NEXT_DUEL(Eubo4D, UpTo240, "eubo", 4, 1, kEuboDefault);
+PREFPUSH_NEXT_DUEL(LaEi4D, UpTo240, "la-ei", 4, 1, kEuboDefault);
+PREFPUSH_NEXT_DUEL(EpMuc4D, UpTo240, "ep-muc", 4, 1, kEuboDefault);
+PREFPUSH_NEXT_DUEL(Eubo6D, UpTo240, "eubo", 6, 1, kEuboDefault);
+PREFPUSH_NEXT_DUEL(LaEi6D, UpTo240, "la-ei", 6, 1, kEuboDefault);
+PREFPUSH_NEXT_DUEL(EpMuc6D, UpTo240, "ep-muc", 6, 1, kEuboDefault);
+PREFPUSH_NEXT_DUEL(Eubo4DRefit, UpTo240, "eubo", 4, 10, kEuboDefault);
 
 // EUBO's other first points: keeping the best training point (a d-dimensional search, like the
 // default winner form) and the free form of the bench's contract (a joint 2d-dimensional search).
-#define PREFPUSH_NEXT_DUEL_EUBO(name, dim, first_point) \
-  void name(benchmark::State& s) {                      \
-    NextDuel(s, "eubo", dim, 1, first_point);           \
-  }                                                     \
-  BENCHMARK(name)->Arg(15)->Arg(25)->Arg(30)->Arg(60)->Unit(benchmark::kMillisecond)
-
-PREFPUSH_NEXT_DUEL_EUBO(Eubo4DBest, 4, "best");
-PREFPUSH_NEXT_DUEL_EUBO(Eubo6DBest, 6, "best");
-PREFPUSH_NEXT_DUEL_EUBO(Eubo4DFree, 4, "free");
-PREFPUSH_NEXT_DUEL_EUBO(Eubo6DFree, 6, "free");
+PREFPUSH_NEXT_DUEL(Eubo4DBest, UpTo60, "eubo", 4, 1, "best");
+PREFPUSH_NEXT_DUEL(Eubo6DBest, UpTo60, "eubo", 6, 1, "best");
+PREFPUSH_NEXT_DUEL(Eubo4DFree, UpTo60, "eubo", 4, 1, "free");
+PREFPUSH_NEXT_DUEL(Eubo6DFree, UpTo60, "eubo", 6, 1, "free");
 
 // Skew-GP methods. Targets of issue 11 at 15-30 comparisons: duel-ucb and eiig <= 0.2 s (the
 // Gaussian-approximation methods and eubo above: <= 5 ms).
-#define PREFPUSH_NEXT_DUEL_SKEW(name, method) \
-  void name(benchmark::State& s) {            \
-    NextDuel(s, method, 4, 1);                \
-  }                                           \
-  BENCHMARK(name)->Arg(15)->Arg(25)->Arg(30)->Arg(120)->Unit(benchmark::kMillisecond)
-
-PREFPUSH_NEXT_DUEL_SKEW(DuelTs4D, "duel-ts");
-PREFPUSH_NEXT_DUEL_SKEW(DuelUcb4D, "duel-ucb");
-PREFPUSH_NEXT_DUEL_SKEW(Eiig4D, "eiig");
-PREFPUSH_NEXT_DUEL_SKEW(HbEi4D, "hb-ei");
-PREFPUSH_NEXT_DUEL_SKEW(HbUcb4D, "hb-ucb");
+PREFPUSH_NEXT_DUEL(DuelTs4D, SkewCounts, "duel-ts", 4, 1, kEuboDefault);
+PREFPUSH_NEXT_DUEL(DuelUcb4D, SkewCounts, "duel-ucb", 4, 1, kEuboDefault);
+PREFPUSH_NEXT_DUEL(Eiig4D, SkewCounts, "eiig", 4, 1, kEuboDefault);
+PREFPUSH_NEXT_DUEL(HbEi4D, SkewCounts, "hb-ei", 4, 1, kEuboDefault);
+PREFPUSH_NEXT_DUEL(HbUcb4D, SkewCounts, "hb-ucb", 4, 1, kEuboDefault);
 
 }  // namespace
 

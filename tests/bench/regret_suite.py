@@ -93,7 +93,9 @@ def random_at_equal_pushes(cell, random_cell):
     return sum(vals) / len(vals)
 
 
-def mark(a, fn, method, best, res):
+def mark(a, fn, method, res):
+    cell = res[(fn, method)]
+    best = cell.best
     s = ''
     if not a.noise and method == 'eubo' and (fn, a.iters) in BOTORCH:
         mean, se = BOTORCH[(fn, a.iters)]
@@ -102,7 +104,7 @@ def mark(a, fn, method, best, res):
         s += 'T' if best <= TAKENO[method][TAKENO_FUNCTIONS.index(fn)] else 't'
     if method != 'random' and (fn, 'random') in res:
         s += 'R' if best < res[(fn, 'random')].best else 'r'
-        s += 'P' if best < random_at_equal_pushes(res[(fn, method)], res[(fn, 'random')]) else 'p'
+        s += 'P' if best < random_at_equal_pushes(cell, res[(fn, 'random')]) else 'p'
     return s
 
 
@@ -138,7 +140,7 @@ def main():
               'median ms/duel | median outputscale | |\n|---|---|---|---|---|---|---|')
         for m in methods:
             c = res[(fn, m)]
-            s = mark(a, fn, m, c.best, res)
+            s = mark(a, fn, m, res)
             total += 'T' in s or 't' in s
             met += 'T' in s
             if m != 'bo-ei':  # the reference that reads costs is not counted
