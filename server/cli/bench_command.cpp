@@ -51,7 +51,9 @@ nlohmann::json to_json(const bench::BenchResult& r) {
                       {"best_push", array_of(run.best_push)},
                       {"best_push_cost", run.best_push_cost},
                       {"lengthscales", array_of(run.lengthscales)},
-                      {"outputscale", run.outputscale}});
+                      {"outputscale", run.outputscale},
+                      {"method_pushes", run.method_pushes},
+                      {"pushes_on_a_face", run.pushes_on_a_face}});
     }
     methods.push_back({{"name", m.name},
                        {"runs", runs},
@@ -63,7 +65,8 @@ nlohmann::json to_json(const bench::BenchResult& r) {
                        {"stderr_recommended_cost", m.recommended_cost.stderr_of_mean},
                        {"mean_best_push_cost", m.best_push_cost.mean},
                        {"stderr_best_push_cost", m.best_push_cost.stderr_of_mean},
-                       {"mean_experiments", m.pushes.mean}});
+                       {"mean_experiments", m.pushes.mean},
+                       {"share_on_a_face", m.share_on_a_face}});
   }
   std::vector<int> seeds;
   for (int s = 0; s < r.config.seeds; ++s) seeds.push_back(s);
@@ -99,8 +102,9 @@ void print_summary(const bench::BenchResult& r) {
   std::fprintf(stderr, "%-10s", "method");
   for (int k = 0; k <= r.config.iters; k += 5)
     std::fprintf(stderr, "  %19s", ("iter " + std::to_string(k)).c_str());
-  std::fprintf(stderr, "  %19s  %19s  %7s  %12s\n", (std::string("best push ") + what).c_str(),
-               (std::string("recommended ") + what).c_str(), "pushes", "median s/duel");
+  std::fprintf(stderr, "  %19s  %19s  %7s  %12s  %9s\n", (std::string("best push ") + what).c_str(),
+               (std::string("recommended ") + what).c_str(), "pushes", "median s/duel",
+               "on a face");
   for (const auto& m : r.methods) {
     std::fprintf(stderr, "%-10s", m.name.c_str());
     for (int k = 0; k <= r.config.iters; k += 5)
@@ -111,7 +115,8 @@ void print_summary(const bench::BenchResult& r) {
     for (const auto& run : m.runs)
       t.insert(t.end(), run.suggest_seconds.begin(), run.suggest_seconds.end());
     std::sort(t.begin(), t.end());
-    std::fprintf(stderr, "  %7.1f  %12.4f\n", m.pushes.mean, t.empty() ? 0.0 : t[t.size() / 2]);
+    std::fprintf(stderr, "  %7.1f  %12.4f  %8.0f%%\n", m.pushes.mean,
+                 t.empty() ? 0.0 : t[t.size() / 2], 100 * m.share_on_a_face);
   }
   // Pushes at the end of the initial duels (the same for every method) and the common reach.
   std::size_t first = std::numeric_limits<std::size_t>::max(), last = first;

@@ -3,8 +3,9 @@
 
 Runs one bench per (function, method) into DIR (kept: a second call only reads) and prints, per
 function, each method's mean regret of the best push ± s.e., the recommendation's regret, the
-mean number of pushes, the median time of a next duel and the median outputscale at the end (the
-model's confidence in a vote; bo-ei: its regression GP's), and marks each row:
+mean number of pushes, the median time of a next duel, the median outputscale at the end (the
+model's confidence in a vote; bo-ei: its regression GP's) and the share of the method's new pushes
+that lie on a face of the box (a parameter at its bound), and marks each row:
   T / t   at or below / above the peer target (BoTorch's EUBO mean minus one s.e., or the
           figure of Takeno et al.'s code; noise-free oracle only, shared/reference)
   R / r   below / not below random's mean best regret (when random was run)
@@ -70,8 +71,10 @@ def run(a, fn, method):
     return regrets(out)
 
 
-# One bench result: regrets, pushes, median ms and outputscale, the runs by seed, f*.
-Cell = collections.namedtuple('Cell', 'best se rec pushes ms scale runs minimum')
+# One bench result: regrets, pushes, median ms and outputscale, the share of the method's pushes
+# on a face of the box (None in results written before the bench counted it), the runs by seed,
+# f*.
+Cell = collections.namedtuple('Cell', 'best se rec pushes ms scale face runs minimum')
 
 
 def regrets(path):
@@ -83,7 +86,8 @@ def regrets(path):
     runs = {r['seed']: r for r in m['runs']}
     return Cell(m['mean_best_cost'][-1] - f, m['stderr_best_cost'][-1],
                 m['mean_recommended_cost'] - f, m['mean_experiments'],
-                1000 * seconds[len(seconds) // 2], scales[len(scales) // 2], runs, f)
+                1000 * seconds[len(seconds) // 2], scales[len(scales) // 2],
+                m.get('share_on_a_face'), runs, f)
 
 
 def random_at_equal_pushes(cell, random_cell):
@@ -137,7 +141,7 @@ def main():
     compared = 0
     for fn in functions:
         print(f'\n{fn}\n\n| method | best regret | recommendation regret | pushes | '
-              'median ms/duel | median outputscale | |\n|---|---|---|---|---|---|---|')
+              'median ms/duel | median outputscale | on a face | |\n|---|---|---|---|---|---|---|---|')
         for m in methods:
             c = res[(fn, m)]
             s = mark(a, fn, m, res)
@@ -147,8 +151,9 @@ def main():
                 compared += 'R' in s or 'r' in s
                 below['R'] += 'R' in s
                 below['P'] += 'P' in s
+            face = '–' if c.face is None else f'{100 * c.face:.0f} %'
             print(f'| {m} | {c.best:.3g} ± {c.se:.2g} | {c.rec:.3g} | {c.pushes:.1f} | '
-                  f'{c.ms:.2f} | {c.scale:.3g} | {s} |')
+                  f'{c.ms:.2f} | {c.scale:.3g} | {face} | {s} |')
     print(f'\npeer targets met: {met} of {total} (T met, t not; R below random, r not; P below '
           'random at equal pushes, p not)')
     if compared:

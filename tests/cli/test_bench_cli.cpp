@@ -51,6 +51,14 @@ TEST(BenchCli, JsonFollowsTheContractAndDoesNotDependOnJobs) {
       // Noise-free problem: the best push's noise-free cost is the best cost seen.
       EXPECT_EQ(r["best_push"].size(), 1u);
       EXPECT_EQ(r["best_push_cost"], r["best_cost"][3]);
+      // The method's new pushes after the initial duels (the free EUBO reuses a stored point now
+      // and then), and those on a face of the box; random's uniform points never are.
+      const int method_pushes = r["method_pushes"];
+      EXPECT_EQ(method_pushes, r["experiments"][3].get<int>() - r["experiments"][0].get<int>());
+      EXPECT_LE(r["pushes_on_a_face"].get<int>(), method_pushes);
+      if (m == 0) {
+        EXPECT_EQ(r["pushes_on_a_face"], 0);
+      }
       // The model's kernel at the end: one unit-box lengthscale a parameter, a positive scale.
       EXPECT_EQ(r["lengthscales"].size(), 1u);
       EXPECT_GT(r["outputscale"].get<double>(), 0);
@@ -66,6 +74,11 @@ TEST(BenchCli, JsonFollowsTheContractAndDoesNotDependOnJobs) {
     EXPECT_EQ(ja["methods"][m]["mean_best_cost_by_experiment"].size(),
               runs[0]["best_cost_by_experiment"].size());
     EXPECT_TRUE(ja["methods"][m]["mean_recommended_cost"].is_number());
+    int proposed = 0, on_face = 0;
+    for (const auto& r : runs)
+      proposed += r["method_pushes"].get<int>(), on_face += r["pushes_on_a_face"].get<int>();
+    EXPECT_DOUBLE_EQ(ja["methods"][m]["share_on_a_face"].get<double>(),
+                     static_cast<double>(on_face) / proposed);
     EXPECT_EQ(ja["methods"][m]["mean_best_cost"].size(), 4u);
     // Everything but the timings is identical with one or two threads.
     for (std::size_t s = 0; s < 2; ++s) {

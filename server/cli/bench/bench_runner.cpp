@@ -100,6 +100,7 @@ RunResult run_one(const BenchConfig& cfg, const Problem& problem, const std::str
   const bool lexicographic = cfg.oracle == "lexicographic";
   analysis::LexicographicExpert expert;
   expert.flip = cfg.oracle_flip;
+  bool method_turn = false;  // the method, not the initial design, proposed the duel
   auto evaluate = [&](const Eigen::VectorXd& x, bool known) -> const Experiment& {
     if (known)
       for (const auto& e : experiments)
@@ -109,6 +110,10 @@ RunResult run_one(const BenchConfig& cfg, const Problem& problem, const std::str
     // The same push (same noise seed) gives the terms the lexicographic expert looks at.
     const analysis::SeenPush t = lexicographic ? problem.seen(x, noise_seed) : analysis::SeenPush{};
     experiments.push_back({x, c, t});
+    if (method_turn) {
+      ++r.method_pushes;
+      if (on_a_face(problem.space, x)) ++r.pushes_on_a_face;
+    }
     r.best_cost_by_experiment.push_back(
         r.best_cost_by_experiment.empty() ? c : std::min(r.best_cost_by_experiment.back(), c));
     if (engine::uses_costs(method)) opt.tell_cost(x, c);
@@ -120,6 +125,7 @@ RunResult run_one(const BenchConfig& cfg, const Problem& problem, const std::str
   for (int k = 0; k < total; ++k) {
     const auto t0 = std::chrono::steady_clock::now();
     const engine::Duel d = opt.next_duel();
+    method_turn = k >= cfg.init;
     const double secs =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     const Experiment ea = evaluate(d.a, d.a_is_known);
@@ -174,6 +180,13 @@ double cost_range(const Problem& problem) {
 }
 
 }  // namespace
+
+bool on_a_face(const engine::Space& space, const Eigen::VectorXd& x) {
+  const Eigen::VectorXd u = space.to_unit(x);
+  for (Eigen::Index i = 0; i < u.size(); ++i)
+    if (u[i] <= 1e-9 || u[i] >= 1 - 1e-9) return true;
+  return false;
+}
 
 MeanAndError mean_and_error(const std::vector<double>& values) {
   MeanAndError out;
@@ -299,6 +312,9 @@ BenchResult run_bench(const BenchConfig& config,
     mr.recommended_cost = mean_and_error(rec);
     mr.best_push_cost = mean_and_error(best_push);
     mr.pushes = mean_and_error(count);
+    int proposed = 0, on_face = 0;
+    for (const auto& r : mr.runs) proposed += r.method_pushes, on_face += r.pushes_on_a_face;
+    mr.share_on_a_face = proposed > 0 ? static_cast<double>(on_face) / proposed : 0.0;
     out.methods.push_back(std::move(mr));
   }
   return out;

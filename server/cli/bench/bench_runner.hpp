@@ -62,6 +62,11 @@ struct RunResult {
   // vote (the probit noise is 1), so what the evidence made of the voter.
   Eigen::VectorXd lengthscales;
   double outputscale = 0;
+  // New pushes the method proposed after the initial duels, and how many of them lie on a face of
+  // the box (a parameter at its bound): acquisitions maximised over the box end on a face where
+  // the posterior variance is largest (Siivola et al. 2018), though few optima lie there.
+  int method_pushes = 0;
+  int pushes_on_a_face = 0;
 };
 
 struct MeanAndError {
@@ -79,6 +84,7 @@ struct MethodResult {
   MeanAndError recommended_cost;  // noise-free cost of the final recommendation
   MeanAndError best_push_cost;    // noise-free cost of the push with the lowest observed cost
   MeanAndError pushes;            // pushes executed by the end of the run
+  double share_on_a_face = 0;     // pushes_on_a_face over method_pushes, all runs pooled
 };
 
 struct BenchResult {
@@ -92,6 +98,9 @@ struct BenchResult {
   double cost_range = 0;
   std::vector<MethodResult> methods;
 };
+
+// Whether a point of the space has a parameter at one of its bounds (to 1e-9 of the range).
+bool on_a_face(const engine::Space& space, const Eigen::VectorXd& x);
 
 // Progress lines ("eubo seed 1: iteration 7/15") go to `progress` (may be empty).
 BenchResult run_bench(const BenchConfig& config,
