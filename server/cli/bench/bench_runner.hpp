@@ -63,8 +63,8 @@ struct RunResult {
   Eigen::VectorXd lengthscales;
   double outputscale = 0;
   // New pushes the method proposed after the initial duels, and how many of them lie on a face of
-  // the box (a parameter at its bound): acquisitions maximised over the box end on a face where
-  // the posterior variance is largest (Siivola et al. 2018), though few optima lie there.
+  // the box (a parameter at its bound): an acquisition maximised over the box often ends on a face,
+  // where the posterior variance is largest (Siivola et al. 2018), whether or not an optimum is.
   int method_pushes = 0;
   int pushes_on_a_face = 0;
 };
