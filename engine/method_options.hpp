@@ -17,7 +17,12 @@ struct MethodOptions {
   //   "uniform": disjoint pairs of independent uniform points (Takeno et al.'s protocol).
   int initial_random_duels = 0;
   std::string initial_design = "knockout";
-  // "se" (squared exponential, ARD) or "matern52" (Matérn 5/2, ARD).
+  // "se" (squared exponential, ARD) or "matern52" (Matérn 5/2, ARD). Issue 11's suite with
+  // matern52 (tests/bench/regret_suite.py DIR --options '{"kernel": "matern52"}' --against SE_DIR):
+  // best regret x0.979 over 36 cells, better for 7 of 8 preference methods on branin and worse for
+  // 6 on hartmann6, 13 of 32 peer targets against 15; on the pusher (`prefpush bench --problem
+  // pusher ... --seeds 30 --init 12 --iters 15`) the noise-free best push was worse for 7 of the 8
+  // (eubo 6.64 -> 7.20, duel-ucb 6.57 -> 7.02; ep-muc 6.92 -> 6.56 better), so SE stays.
   std::string kernel = "se";
   // Indifference threshold delta of the ordinal probit tie model, in probit units: the expert
   // says "tie" when |u_a - u_b + noise| < delta. Used once the data hold a tie; before that the
