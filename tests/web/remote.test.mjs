@@ -95,6 +95,34 @@ test('agreement between experts, as a number and a table', async (t) => {
   await u.context.close();
 });
 
+test('a press on Tokens while the vote counts arrive still opens the tokens', async () => {
+  // The experts table is drawn, then its vote counts arrive. When that redrew the whole table
+  // between the press and the release of a tap, the click was lost (seen once in CI, as a timeout
+  // of the next test). Hold the counts back, press, let them arrive, then release.
+  const u = await openPage(browser, server, { token: server.admin });
+  let release;
+  const held = new Promise((r) => (release = r));
+  await u.page.route('**/campaigns/*/votes', async (route) => {
+    await held;
+    await route.continue();
+  });
+  await u.page.goto(`${server.url}/#/experts`);
+  const row = `#experts-table tr[data-expert-id="${state.id}"]`;
+  const button = u.page.locator(`${row} button:text("Tokens")`);
+  await button.waitFor();
+  assert.equal((await u.page.textContent(`${row} td:nth-child(4)`)).trim(), '0'); // counts not in yet
+  const box = await button.boundingBox();
+  await u.page.mouse.move(box.x + box.width / 2, box.y + box.height / 2);
+  await u.page.mouse.down();
+  release();
+  await u.page.waitForFunction((sel) => document.querySelector(sel)?.textContent.trim() === '3', `${row} td:nth-child(4)`);
+  await u.page.mouse.up();
+  await u.page.waitForSelector('#tokens-table', { timeout: 5000 });
+  assert.match(await u.page.textContent('#token-box h2'), /Tokens of rita/);
+  u.check();
+  await u.context.close();
+});
+
 test('a revoked token is refused', async (t) => {
   if (!(await hasRoute(server, 'POST', '/tokens/999999:revoke'))) return t.skip('POST /tokens/{id}:revoke is not on this server yet');
   const admin = await openPage(browser, server, { token: server.admin });

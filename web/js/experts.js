@@ -120,8 +120,19 @@ export async function mount(root, _params, session) {
   }
 
   let voteCounts = {};
+  let shownExperts = ''; // the rendered rows (ids, names, roles), so a reload that changes none of them keeps them
   async function loadExperts() {
     const list = (await get('/experts')).experts || [];
+    const key = JSON.stringify(list.map((ex) => [ex.id, ex.name, ex.role, ex.kind]));
+    if (key === shownExperts) {
+      // Only the vote counts change: rewriting the cells keeps the rows, so a tap on a button
+      // while the counts arrive is not lost to a replaced table.
+      for (const ex of list) {
+        const cell = listBox.querySelector(`tr[data-expert-id="${ex.id}"] td.votes`);
+        if (cell) cell.textContent = String(voteCounts[ex.id] ?? 0);
+      }
+      return;
+    }
     const rows = list.map((ex) =>
       h(
         'tr',
@@ -129,11 +140,12 @@ export async function mount(root, _params, session) {
         h('td', h('b', ex.name), h('div.muted.small', `#${ex.id} · ${when(ex.created_at)}`)),
         h('td', { 'data-label': 'role' }, ex.role),
         h('td', { 'data-label': 'kind' }, ex.kind),
-        h('td.num', { 'data-label': 'votes' }, String(voteCounts[ex.id] ?? 0)),
+        h('td.num.votes', { 'data-label': 'votes' }, String(voteCounts[ex.id] ?? 0)),
         h('td.actions', h('button.btn.small', { onclick: () => showTokens(ex) }, 'Tokens'), h('button.btn.small.ghost', { onclick: () => issueToken(ex) }, 'New token')),
       ),
     );
     clear(listBox, h('div.table-wrap', h('table.list.stack#experts-table', h('thead', h('tr', h('th', 'expert'), h('th', 'role'), h('th', 'kind'), h('th', 'votes (campaign)'), h('th', ''))), h('tbody', rows))));
+    shownExperts = key;
   }
 
   let campaigns = [];
