@@ -119,6 +119,10 @@ test('a press on Tokens while the vote counts arrive still opens the tokens', as
   await u.page.mouse.up();
   await u.page.waitForSelector('#tokens-table', { timeout: 5000 });
   assert.match(await u.page.textContent('#token-box h2'), /Tokens of rita/);
+  // At tablet width the row is one line: the count beside the buttons, not above them.
+  const count = await u.page.locator(`${row} td:nth-child(4)`).boundingBox();
+  const actions = await u.page.locator(`${row} td:nth-child(5)`).boundingBox();
+  assert.ok(Math.abs(count.y - actions.y) < 1 && count.x + count.width <= actions.x + 1, JSON.stringify({ count, actions }));
   u.check();
   await u.context.close();
 });

@@ -128,7 +128,7 @@ export async function mount(root, _params, session) {
       // Only the vote counts change: rewriting the cells keeps the rows, so a tap on a button
       // while the counts arrive is not lost to a replaced table.
       for (const ex of list) {
-        const cell = listBox.querySelector(`tr[data-expert-id="${ex.id}"] td.votes`);
+        const cell = listBox.querySelector(`tr[data-expert-id="${ex.id}"] td.vote-count`);
         if (cell) cell.textContent = String(voteCounts[ex.id] ?? 0);
       }
       return;
@@ -140,7 +140,7 @@ export async function mount(root, _params, session) {
         h('td', h('b', ex.name), h('div.muted.small', `#${ex.id} · ${when(ex.created_at)}`)),
         h('td', { 'data-label': 'role' }, ex.role),
         h('td', { 'data-label': 'kind' }, ex.kind),
-        h('td.num.votes', { 'data-label': 'votes' }, String(voteCounts[ex.id] ?? 0)),
+        h('td.num.vote-count', { 'data-label': 'votes' }, String(voteCounts[ex.id] ?? 0)),
         h('td.actions', h('button.btn.small', { onclick: () => showTokens(ex) }, 'Tokens'), h('button.btn.small.ghost', { onclick: () => issueToken(ex) }, 'New token')),
       ),
     );
