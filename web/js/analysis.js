@@ -466,7 +466,9 @@ export async function mount(root, params) {
     clearTimeout(timer);
     timer = setTimeout(load, 400);
   };
-  const events = campaignEvents(cid, { 'vote-recorded': later, 'vote-undone': later, 'vote-restored': later });
+  // Events sent while the stream was down (refused at first, dropped) are missed: catch up when it
+  // (re)opens.
+  const events = campaignEvents(cid, { 'vote-recorded': later, 'vote-undone': later, 'vote-restored': later }, (state) => state === 'open' && later());
   await load();
 
   return () => {

@@ -50,6 +50,13 @@ export async function mount(root, params) {
   let scene = null;
   const modelPath = (vary, n, at) => `/campaigns/${cid}/model?vary=${vary.map(encodeURIComponent).join(',')}&n=${n}` + (at ? `&at=${at.join(',')}` : '');
 
+  // The button and its note stay in place across refreshes (only the table is redrawn), so a press
+  // on Play while a vote's refresh lands still clicks.
+  let recTable = h('table.kv#rec-table');
+  const playBtn = h('button.btn.primary#play-rec', { disabled: true, onclick: playRecommended }, '▶ Play its push');
+  const simOnly = h('p.muted.small', { hidden: true }, 'Playing needs the sim backend.');
+  clear(recBox, h('h2', 'Recommendation'), recTable, playBtn, simOnly);
+
   function renderRec() {
     const rec = campaign.recommended;
     const p = campaign.progress || {};
@@ -58,8 +65,11 @@ export async function mount(root, params) {
     const rows = rec
       ? campaign.space.map((s) => h('tr', h('th', s.name), h('td', fmt(rec[s.name], 4) + (s.unit ? ' ' + s.unit : '')), h('td.muted.small', `[${s.low}, ${s.high}]`)))
       : [h('tr', h('td', 'no recommendation yet (it comes with the first proposal)'))];
-    const playBtn = h('button.btn.primary#play-rec', { disabled: !rec || campaign.backend !== 'sim', onclick: playRecommended }, '▶ Play its push');
-    clear(recBox, h('h2', 'Recommendation'), h('table.kv#rec-table', rows), playBtn, campaign.backend !== 'sim' ? h('p.muted.small', 'Playing needs the sim backend.') : null);
+    const table = h('table.kv#rec-table', rows);
+    recTable.replaceWith(table);
+    recTable = table;
+    playBtn.disabled = !rec || campaign.backend !== 'sim';
+    simOnly.hidden = campaign.backend === 'sim';
   }
 
   async function playRecommended() {
@@ -305,7 +315,9 @@ export async function mount(root, params) {
     clearTimeout(timer);
     timer = setTimeout(refresh, 300);
   };
-  const events = campaignEvents(cid, { 'duel-ready': later, 'vote-recorded': later, 'vote-undone': later, 'vote-restored': later, 'campaign-status': later });
+  // Events sent while the stream was down (refused at first, dropped) are missed: catch up when it
+  // (re)opens.
+  const events = campaignEvents(cid, { 'duel-ready': later, 'vote-recorded': later, 'vote-undone': later, 'vote-restored': later, 'campaign-status': later }, (state) => state === 'open' && later());
   await refresh();
 
   return () => {
