@@ -5,7 +5,7 @@
 // each term's share, new weights recompute, and BO on the learned cost runs with progress shown.
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
-import { startServer, launch, openPage, api, simCampaign, PHONE, hasRoute } from './harness.mjs';
+import { startServer, launch, openPage, api, simCampaign, PHONE, hasRoute, holdEventStream, voteNext } from './harness.mjs';
 
 let server;
 let browser;
@@ -120,27 +120,14 @@ test('the analysis page shows what the API computes', async () => {
 test('the analysis page catches up with a vote cast before its event stream opened', async () => {
   // Events sent while the stream is not open are not replayed, so the page reloads when it opens.
   const c = await simCampaign(server, server.admin, { name: 'analysis catch-up', method: 'random', init_duels: 2, budget: 4, seed: 6 });
-  const vote = async () => {
-    const n = await api(server, server.admin, 'POST', `/campaigns/${c.id}/duels:next?wait=60&trajectories=false`);
-    assert.equal(n.status, 200, JSON.stringify(n.body));
-    const v = await api(server, server.admin, 'POST', `/duels/${n.body.duel.id}/vote`, { outcome: 'a', vote_id: `cu-${n.body.duel.id}` });
-    assert.equal(v.status, 201, JSON.stringify(v.body));
-  };
-  await vote();
-  await vote();
+  await voteNext(server, c.id, 'a', 'cu');
+  await voteNext(server, c.id, 'a', 'cu');
   const u = await openPage(browser, server, { token: server.admin });
-  let release;
-  const held = new Promise((r) => (release = r));
-  await u.page.route(`**/campaigns/${c.id}/events*`, async (route) => {
-    await held;
-    await route.continue();
-  });
+  const openStream = await holdEventStream(u.page, c.id);
   await u.page.goto(`${server.url}/#/analysis/${c.id}`);
   await u.page.waitForFunction(() => document.getElementById('view').dataset.analysisDuels === '2');
-  await vote();
-  const listening = u.page.waitForResponse((r) => r.url().includes(`/campaigns/${c.id}/events`) && r.status() === 200);
-  release();
-  await listening;
+  await voteNext(server, c.id, 'a', 'cu');
+  await openStream();
   await u.page.waitForFunction(() => document.getElementById('view').dataset.analysisDuels === '3', null, { timeout: 5000 });
   u.check();
   await u.context.close();

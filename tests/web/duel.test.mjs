@@ -2,7 +2,7 @@
 // changes after votes. Each result is checked on the page and through the API.
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
-import { startServer, launch, openPage, simCampaign, nextDuel, activeVotes, api, hasRoute } from './harness.mjs';
+import { startServer, launch, openPage, simCampaign, nextDuel, activeVotes, api, hasRoute, eventStreamOpen, holdEventStream, voteNext } from './harness.mjs';
 
 let server, browser;
 before(async () => {
@@ -150,22 +150,12 @@ test('the model view plays the push of the recommendation', async (t) => {
 test('the model view catches up with a vote cast before its event stream opened', async () => {
   // Events sent while the stream is not open are not replayed, so the view refreshes when it opens.
   const c = await simCampaign(server, server.admin, { name: 'catch up' });
-  const n = await api(server, server.admin, 'POST', `/campaigns/${c.id}/duels:next?wait=30&trajectories=false`);
-  assert.equal(n.status, 200, JSON.stringify(n.body));
   const u = await openPage(browser, server, { token: server.admin });
-  let release;
-  const held = new Promise((r) => (release = r));
-  await u.page.route(`**/campaigns/${c.id}/events*`, async (route) => {
-    await held;
-    await route.continue();
-  });
+  const openStream = await holdEventStream(u.page, c.id);
   await u.page.goto(`${server.url}/#/model/${c.id}`);
   await u.page.waitForFunction(() => document.getElementById('view').dataset.votes === '0');
-  const v = await api(server, server.admin, 'POST', `/duels/${n.body.duel.id}/vote`, { outcome: 'b', vote_id: 'catch-' + n.body.duel.id });
-  assert.equal(v.status, 201);
-  const listening = u.page.waitForResponse((r) => r.url().includes(`/campaigns/${c.id}/events`) && r.status() === 200);
-  release();
-  await listening;
+  await voteNext(server, c.id, 'b', 'catch');
+  await openStream();
   await u.page.waitForFunction(() => document.getElementById('view').dataset.votes === '1', null, { timeout: 5000 });
   assert.match(await u.page.textContent('#model-summary'), /1 votes/);
   u.check();
@@ -178,20 +168,18 @@ test('a press on Play while a vote refreshes the model view still plays the push
   // the redraw, release.
   const c = await simCampaign(server, server.admin, { name: 'play during refresh' });
   const n = await api(server, server.admin, 'POST', `/campaigns/${c.id}/duels:next?wait=30&trajectories=false`);
-  assert.equal(n.status, 200, JSON.stringify(n.body));
+  assert.equal(n.status, 200, JSON.stringify(n.body)); // a proposal, so there is a recommendation
   const u = await openPage(browser, server, { token: server.admin });
-  // The stream may be refused at first (429: the admin's other pages hold streams) and reopen.
-  const listening = u.page.waitForResponse((r) => r.url().includes(`/campaigns/${c.id}/events`) && r.status() === 200);
+  const listening = eventStreamOpen(u.page, c.id);
   await u.page.goto(`${server.url}/#/model/${c.id}`);
-  await listening; // the event stream is open, so the vote below reaches the page
+  await listening; // the vote below reaches the page
   const play = u.page.locator('#play-rec:not([disabled])');
   await play.waitFor();
   await u.page.waitForFunction(() => document.getElementById('view').dataset.votes === '0');
   const box = await play.boundingBox();
   await u.page.mouse.move(box.x + box.width / 2, box.y + box.height / 2);
   await u.page.mouse.down();
-  const v = await api(server, server.admin, 'POST', `/duels/${n.body.duel.id}/vote`, { outcome: 'a', vote_id: 'play-' + n.body.duel.id });
-  assert.equal(v.status, 201);
+  await voteNext(server, c.id, 'a', 'play');
   await u.page.waitForFunction(() => document.getElementById('view').dataset.votes === '1');
   await u.page.mouse.up();
   await u.page.waitForSelector('#rec-canvas', { timeout: 5000 });

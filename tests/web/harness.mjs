@@ -143,6 +143,36 @@ export async function nextDuel(page, prevId = null, timeout = 30000) {
   return Number(await page.evaluate(() => document.querySelector('#view').dataset.duelId));
 }
 
+// Resolves once the page's event stream of the campaign is open (200). It may be refused at first
+// (429: one expert holds at most 4 streams, and a test file's earlier pages may hold theirs).
+export function eventStreamOpen(page, cid) {
+  return page.waitForResponse((r) => r.url().includes(`/campaigns/${cid}/events`) && r.status() === 200);
+}
+
+// Holds back the page's event stream of the campaign until the returned function is called; that
+// lets it through and resolves once it is open. Events sent meanwhile never reach the page.
+export async function holdEventStream(page, cid) {
+  let release;
+  const held = new Promise((r) => (release = r));
+  await page.route(`**/campaigns/${cid}/events*`, async (route) => {
+    await held;
+    await route.continue();
+  });
+  return async () => {
+    const open = eventStreamOpen(page, cid);
+    release();
+    await open;
+  };
+}
+
+// Votes `outcome` on the campaign's next duel through the API (the duel is proposed if need be).
+export async function voteNext(server, cid, outcome, tag) {
+  const n = await api(server, server.admin, 'POST', `/campaigns/${cid}/duels:next?wait=60&trajectories=false`);
+  assert.equal(n.status, 200, JSON.stringify(n.body));
+  const v = await api(server, server.admin, 'POST', `/duels/${n.body.duel.id}/vote`, { outcome, vote_id: `${tag}-${n.body.duel.id}` });
+  assert.equal(v.status, 201, JSON.stringify(v.body));
+}
+
 // Active votes of the campaign, from the API.
 export async function activeVotes(server, cid) {
   const r = await api(server, server.admin, 'GET', `/campaigns/${cid}/votes`);
