@@ -33,6 +33,7 @@ add_library(prefpush_engine STATIC
   registry.cpp
   strategy/strategy.cpp
   strategy/model_strategy.cpp
+  strategy/face_margin.cpp
   strategy/random_strategy.cpp
   strategy/la_ei_strategy.cpp
   strategy/ep_muc_strategy.cpp

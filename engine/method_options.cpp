@@ -26,6 +26,8 @@ void MethodOptions::check() const {
   require(refit_late_after >= 0, "refit_late_after", str(refit_late_after), "must be >= 0");
   require(hyper_starts >= 1 && hyper_starts <= 64, "hyper_starts", str(hyper_starts),
           "must be in [1, 64]");
+  require(std::isfinite(face_margin) && face_margin >= 0 && face_margin <= 0.25, "face_margin",
+          str(face_margin), "must be in [0, 0.25]");
   require(raw_samples >= 0 && raw_samples <= 100000, "raw_samples", str(raw_samples),
           "must be in [0, 100000]");
   require(restarts >= 0 && restarts <= 256, "restarts", str(restarts), "must be in [0, 256]");

@@ -38,6 +38,10 @@ struct MethodOptions {
   // Starts of the hyperparameter optimisation at the first fit and every tenth comparison (the
   // current values are always one of them); other refits start from the current values only.
   int hyper_starts = 4;
+  // A new point's coordinate on a face of the box moves face_margin (a share of the range) inside
+  // unless the posterior mean is higher on the face (strategy/face_margin.hpp); 0 keeps every
+  // acquisition's maximum as found. Not applied by random and bo-ei.
+  double face_margin = 0.02;
   // Acquisition optimisation: quasi-random raw samples and local restarts (0 = method default).
   int raw_samples = 0;
   int restarts = 0;

@@ -78,23 +78,33 @@ MaximiseResult maximise_on_box(const AcquisitionFn& f, int dim,
     weight[pick] = 0.0;
   }
 
-  Wrapped w{&f, raw.row(best_raw).transpose(), values[best_raw]};
+  MaximiseResult best{raw.row(best_raw).transpose(), values[best_raw]};
+  const Eigen::VectorXd lower = Eigen::VectorXd::Zero(dim), upper = Eigen::VectorXd::Ones(dim);
   for (const auto& s : starts) {
-    nlopt::opt opt(nlopt::LD_LBFGS, static_cast<unsigned>(dim));
-    opt.set_lower_bounds(std::vector<double>(dim, 0.0));
-    opt.set_upper_bounds(std::vector<double>(dim, 1.0));
-    opt.set_min_objective(negated, &w);
-    opt.set_maxeval(options.max_evaluations);
-    opt.set_ftol_rel(1e-9);
-    opt.set_xtol_rel(1e-7);
-    std::vector<double> x(dim);
-    for (int j = 0; j < dim; ++j) x[j] = std::clamp(s[j], 0.0, 1.0);
-    double value = 0;
-    try {
-      opt.optimize(x, value);
-    } catch (const std::exception&) {
-      // Roundoff-limited line searches end here; the best point seen is kept by the wrapper.
-    }
+    MaximiseResult r = maximise_locally(f, s, lower, upper, options.max_evaluations);
+    if (r.value > best.value) best = std::move(r);
+  }
+  return best;
+}
+
+MaximiseResult maximise_locally(const AcquisitionFn& f, const Eigen::VectorXd& start,
+                                const Eigen::VectorXd& lower, const Eigen::VectorXd& upper,
+                                int max_evaluations) {
+  const int dim = static_cast<int>(start.size());
+  Wrapped w{&f, start.cwiseMax(lower).cwiseMin(upper), -std::numeric_limits<double>::infinity()};
+  nlopt::opt opt(nlopt::LD_LBFGS, static_cast<unsigned>(dim));
+  opt.set_lower_bounds(std::vector<double>(lower.data(), lower.data() + dim));
+  opt.set_upper_bounds(std::vector<double>(upper.data(), upper.data() + dim));
+  opt.set_min_objective(negated, &w);
+  opt.set_maxeval(max_evaluations);
+  opt.set_ftol_rel(1e-9);
+  opt.set_xtol_rel(1e-7);
+  std::vector<double> x(w.best_x.data(), w.best_x.data() + dim);
+  double value = 0;
+  try {
+    opt.optimize(x, value);
+  } catch (const std::exception&) {
+    // Roundoff-limited line searches end here; the best point seen is kept by the wrapper.
   }
   return MaximiseResult{w.best_x, w.best};
 }

@@ -31,6 +31,11 @@ MaximiseResult maximise_on_box(const AcquisitionFn& f, int dim,
                                const std::vector<Eigen::VectorXd>& must_starts,
                                const MaximiseOptions& options, Rng& rng);
 
+// One local L-BFGS run from start within [lower, upper] (a coordinate with lower = upper is held).
+MaximiseResult maximise_locally(const AcquisitionFn& f, const Eigen::VectorXd& start,
+                                const Eigen::VectorXd& lower, const Eigen::VectorXd& upper,
+                                int max_evaluations);
+
 // Best of a finite candidate set (pool mode); returns the index.
 int argmax_over(const AcquisitionFn& f, const std::vector<Eigen::VectorXd>& candidates);
 

@@ -38,7 +38,8 @@ Duel EpMucStrategy::propose(OptimizerState& state, Rng& rng,
   }
   const MaximiseResult r =
       maximise_on_box(muc, state.space.dim(), {}, maximise_options(state, 512, 6), rng);
-  return Duel{x1, r.x, false, false};  // x1 is snapped to a seen point if it is one
+  // x1 is snapped to a seen point if it is one.
+  return Duel{x1, off_unfavoured_faces(state, f, muc, r.x), false, false};
 }
 
 }  // namespace prefpush::engine

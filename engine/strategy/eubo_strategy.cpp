@@ -47,9 +47,9 @@ Duel EuboStrategy::propose(OptimizerState& state, Rng& rng,
   if (state.options.eubo_first_point != "free") {
     // One side stays at a stored push, so each duel costs one new push instead of two.
     const Eigen::VectorXd x1 = kept_first_point(state, f, post);
-    const MaximiseResult r =
-        maximise_on_box(eubo_against(post, x1), d, {}, maximise_options(state, 512, 6), rng);
-    return Duel{x1, r.x, !state.comparisons.empty(), false};
+    const AcquisitionFn eubo = eubo_against(post, x1);
+    const MaximiseResult r = maximise_on_box(eubo, d, {}, maximise_options(state, 512, 6), rng);
+    return Duel{x1, off_unfavoured_faces(state, f, eubo, r.x), !state.comparisons.empty(), false};
   }
   // Always start one local run from the incumbent paired with a random point.
   std::vector<Eigen::VectorXd> must;
@@ -59,9 +59,11 @@ Duel EuboStrategy::propose(OptimizerState& state, Rng& rng,
     for (int j = 0; j < d; ++j) z[d + j] = rng.uniform();
     must.push_back(z);
   }
+  const AcquisitionFn joint = eubo_joint(post, d);
   const MaximiseResult r =
-      maximise_on_box(eubo_joint(post, d), 2 * d, must, maximise_options(state, 512, 6), rng);
-  return Duel{r.x.head(d), r.x.tail(d), false, false};
+      maximise_on_box(joint, 2 * d, must, maximise_options(state, 512, 6), rng);
+  const Eigen::VectorXd pair = off_unfavoured_faces(state, f, joint, r.x);
+  return Duel{pair.head(d), pair.tail(d), false, false};
 }
 
 }  // namespace prefpush::engine

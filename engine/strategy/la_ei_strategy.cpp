@@ -23,7 +23,7 @@ Duel LaEiStrategy::propose(OptimizerState& state, Rng& rng,
   }
   const MaximiseResult r =
       maximise_on_box(ei, state.space.dim(), {}, maximise_options(state, 512, 6), rng);
-  return Duel{x1, r.x, true, false};
+  return Duel{x1, off_unfavoured_faces(state, f, ei, r.x), true, false};
 }
 
 }  // namespace prefpush::engine

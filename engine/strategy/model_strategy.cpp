@@ -4,6 +4,7 @@
 
 #include "model/hyperparameters.hpp"
 #include "model/likelihood.hpp"
+#include "strategy/face_margin.hpp"
 
 namespace prefpush::engine {
 
@@ -61,6 +62,14 @@ Prediction ModelStrategy::predict(OptimizerState& state, const Eigen::MatrixXd& 
   f.posterior().predict(unit_points, p.mean, p.std);
   p.mean = -p.mean;  // utility -> cost
   return p;
+}
+
+Eigen::VectorXd ModelStrategy::off_unfavoured_faces(const OptimizerState& state,
+                                                    const FittedModel& f,
+                                                    const AcquisitionFn& acquisition,
+                                                    const Eigen::VectorXd& x) {
+  return engine::off_unfavoured_faces(f.posterior(), acquisition, x, state.space.dim(),
+                                      state.options.face_margin);
 }
 
 MaximiseOptions ModelStrategy::maximise_options(const OptimizerState& state, int default_raw,

@@ -50,6 +50,12 @@ class ModelStrategy : public Strategy {
   virtual OutputscaleEvidence outputscale_evidence() const { return OutputscaleEvidence::ep; }
   // Fits (or reuses) the model for the state's current data; updates the state's caches.
   const FittedModel& model(OptimizerState& state);
+  // The maximum x of an acquisition over the box (one point, or both of a joint acquisition),
+  // moved off the faces the model's posterior mean does not favour (options.face_margin,
+  // strategy/face_margin.hpp).
+  static Eigen::VectorXd off_unfavoured_faces(const OptimizerState& state, const FittedModel& f,
+                                              const AcquisitionFn& acquisition,
+                                              const Eigen::VectorXd& x);
   // Acquisition optimisation settings: the options' values, or these method defaults.
   static MaximiseOptions maximise_options(const OptimizerState& state, int default_raw,
                                           int default_restarts);

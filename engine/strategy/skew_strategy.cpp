@@ -64,7 +64,7 @@ Duel SkewStrategy::propose(OptimizerState& state, Rng& rng,
     return Duel{ctx.x1, others[argmax_over(acq, others)], true, true};
   }
   const MaximiseResult r = maximise_on_box(acq, d, {}, optimiser(state), rng);
-  return Duel{ctx.x1, r.x, true, false};
+  return Duel{ctx.x1, off_unfavoured_faces(state, f, acq, r.x), true, false};
 }
 
 }  // namespace prefpush::engine
