@@ -38,10 +38,18 @@ struct MethodOptions {
   // Starts of the hyperparameter optimisation at the first fit and every tenth comparison (the
   // current values are always one of them); other refits start from the current values only.
   int hyper_starts = 4;
-  // A new point's coordinate on a face of the box moves face_margin (a share of the range) inside
-  // unless the posterior mean is higher on the face (strategy/face_margin.hpp); 0 keeps every
-  // acquisition's maximum as found. Not applied by random and bo-ei.
-  double face_margin = 0.02;
+  // When > 0, a new point's coordinate on a face of the box moves face_margin (a share of the
+  // range) inside unless the posterior mean is higher on the face, and the acquisition is maximised
+  // again locally (strategy/face_margin.hpp; not applied by random and bo-ei). Off by default: with
+  // 0.02, issue 11's suite gained (best regret x0.955 over 36 cells, every preference cell below
+  // random against 30 of 32; branin la-ei 1.09 -> 0.92, ep-muc 0.73 -> 0.49), eight functions not
+  // tuned on were level (x0.987), and so was the pusher with uniform pairs, but the pusher with the
+  // campaigns' knockout design lost: eubo with a kept winner (what campaigns run, 60 seeds) best
+  // push 6.91 -> 7.09, median recommendation 6.74 -> 7.08, one seed's recommendation (tau_d at
+  // 0.1) failing without noise. The pusher's best settings lie on faces (README, "Regret against
+  // the reference implementations"). Requiring P(inside better) >= 0.9 instead of the mean
+  // comparison left the rule inert on the pusher.
+  double face_margin = 0;
   // Acquisition optimisation: quasi-random raw samples and local restarts (0 = method default).
   int raw_samples = 0;
   int restarts = 0;
