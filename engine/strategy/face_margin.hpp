@@ -7,7 +7,9 @@
 // best pushes mostly do: tau_x or tau_y at 1, tau_theta at 2). This rule lets the data decide: a
 // coordinate of a new point on a face stays there only if the posterior mean is higher on the face
 // than `margin` inside; otherwise it moves that far inside, and the acquisition is maximised again
-// locally with that coordinate kept at least `margin` inside.
+// locally with that coordinate kept at least `margin` inside. Off by default
+// (MethodOptions::face_margin has the runs): it gained on test functions whose optima lie inside
+// and lost on the pusher with the campaigns' initial design.
 #include <Eigen/Dense>
 
 #include "model/latent_posterior.hpp"

@@ -3,8 +3,11 @@
 // face is then the acquisition's local maximum with that coordinate inside.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include "model/ep.hpp"
+
 #include "optimizer.hpp"
+#include "serialise/optimizer_json.hpp"
 #include "strategy/face_margin.hpp"
 #include "testfunc/test_functions.hpp"
 
@@ -152,6 +155,20 @@ int points_on_faces_the_mean_does_not_favour(double face_margin) {
     }
   }
   return unfavoured;
+}
+
+TEST(FaceMargin, TheOptionIsOffByDefaultRoundTripsAndRejectsOddValues) {
+  EXPECT_EQ(MethodOptions{}.face_margin, 0.0);
+  EXPECT_EQ(options_from_json(nlohmann::json{{"face_margin", 0.02}}).face_margin, 0.02);
+  EXPECT_EQ(
+      options_from_json(options_to_json(options_from_json({{"face_margin", 0.1}}))).face_margin,
+      0.1);
+  for (const double bad : {-0.01, 0.3, 1e308, std::nan("")}) {
+    MethodOptions o;
+    o.face_margin = bad;
+    EXPECT_THROW(o.check(), std::invalid_argument) << bad;
+  }
+  EXPECT_THROW(options_from_json(nlohmann::json{{"face_margin", "wide"}}), std::invalid_argument);
 }
 
 TEST(FaceMargin, NoMethodProposesAFaceItsMeanDoesNotFavour) {
