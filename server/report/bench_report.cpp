@@ -37,6 +37,13 @@ std::string pm(double mean, double se) {
   return label(mean) + " ± " + (std::isfinite(se) ? label(se, 3) : std::string("-"));
 }
 
+// A share in [0, 1] as a whole percentage; "-" where the JSON has none (results written before
+// the bench counted the pushes on a face).
+std::string percent(double v) {
+  if (!std::isfinite(v)) return "-";
+  return std::to_string(static_cast<int>(std::lround(100 * std::clamp(v, 0.0, 1.0)))) + " %";
+}
+
 }  // namespace
 
 std::string bench_report_html(const nlohmann::json& j) {
@@ -71,7 +78,7 @@ std::string bench_report_html(const nlohmann::json& j) {
                     pm(d.mean.back(), d.se.empty() ? NAN : d.se.back()),
                     p.mean.empty() ? "-" : std::to_string(p.mean.size()),
                     p.mean.empty() ? "-" : pm(p.mean.back(), p.se.empty() ? NAN : p.se.back()),
-                    pm(rec, rec_se)});
+                    pm(rec, rec_se), percent(f.number_or(mj, "share_on_a_face", NAN))});
   }
 
   HtmlPage page("prefpush bench: " + problem);
@@ -146,9 +153,13 @@ std::string bench_report_html(const nlohmann::json& j) {
   page.figure(render_svg(rec), "");
 
   page.heading("Summary");
-  page.table({"method", "runs", "pushes (mean)", "best after " + std::to_string(iters) + " duels",
-              "pushes reached by all runs", "best after them", "recommended cost"},
-             rows, "mean ± standard error over seeds", {false, true, true, true, true, true, true});
+  page.table(
+      {"method", "runs", "pushes (mean)", "best after " + std::to_string(iters) + " duels",
+       "pushes reached by all runs", "best after them", "recommended cost", "new pushes on a face"},
+      rows,
+      "mean ± standard error over seeds; on a face: a parameter at its bound (README, "
+      "\"Regret against the reference implementations\")",
+      {false, true, true, true, true, true, true, true});
   return page.str();
 }
 

@@ -16,14 +16,18 @@ const char* kStyle = R"css(
   figcaption { font-size: 0.85rem; color: #444; margin-top: 0.2rem; }
   table { border-collapse: collapse; margin: 0.5rem 0 1rem; font-size: 0.9rem;
           break-inside: avoid; page-break-inside: avoid; }
-  caption { text-align: left; font-size: 0.85rem; color: #444; padding-bottom: 0.3rem; }
+  .table-caption { font-size: 0.85rem; color: #444; margin: 0.5rem 0 0.3rem; }
   th, td { border-bottom: 1px solid #ddd; padding: 3px 10px; text-align: left; }
   td.num, th.num { text-align: right; font-variant-numeric: tabular-nums; }
+  td.num { white-space: nowrap; }
+  /* A wide table scrolls on a narrow screen instead of widening the page. */
+  .table-wrap { overflow-x: auto; }
   .meta { color: #555; font-size: 0.9rem; }
   .cols { display: flex; flex-wrap: wrap; gap: 0 24px; }
   @media print {
     body { max-width: none; padding: 0; }
     h2 { break-after: avoid; page-break-after: avoid; }
+    .table-wrap { overflow: visible; }
   }
 )css";
 
@@ -58,8 +62,9 @@ void HtmlPage::table(const std::vector<std::string>& header,
   auto cls = [&](std::size_t i) {
     return i < numeric.size() && numeric[i] ? std::string(" class=\"num\"") : std::string();
   };
-  body_ += "<table>\n";
-  if (!caption.empty()) body_ += "<caption>" + escape(caption) + "</caption>\n";
+  // The caption sits above the scrolling wrapper so that it wraps to the page, not to the table.
+  if (!caption.empty()) body_ += "<p class=\"table-caption\">" + escape(caption) + "</p>\n";
+  body_ += "<div class=\"table-wrap\"><table>\n";
   body_ += "<thead><tr>";
   for (std::size_t i = 0; i < header.size(); ++i)
     body_ += "<th" + cls(i) + ">" + escape(header[i]) + "</th>";
@@ -70,7 +75,7 @@ void HtmlPage::table(const std::vector<std::string>& header,
       body_ += "<td" + cls(i) + ">" + escape(row[i]) + "</td>";
     body_ += "</tr>\n";
   }
-  body_ += "</tbody>\n</table>\n";
+  body_ += "</tbody>\n</table></div>\n";
 }
 
 std::string HtmlPage::str() const {

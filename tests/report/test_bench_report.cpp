@@ -55,6 +55,16 @@ TEST(BenchReportJson, HugeCostsDrawFinitePixels) {
   EXPECT_EQ(html.find("inf"), std::string::npos);
 }
 
+TEST(BenchReportJson, TheSummaryGivesTheShareOfPushesOnAFace) {
+  nlohmann::json j = bench_json();
+  EXPECT_NE(bench_report_html(j).find("<td class=\"num\">-</td></tr>"),
+            std::string::npos);  // no field: "-"
+  j["methods"][0]["share_on_a_face"] = 0.254;
+  const std::string html = bench_report_html(j);
+  EXPECT_NE(html.find("new pushes on a face"), std::string::npos);
+  EXPECT_NE(html.find("<td class=\"num\">25 %</td></tr>"), std::string::npos);
+}
+
 TEST(BenchReportJson, MalformedDocumentsNameTheField) {
   auto j = bench_json();
   j["methods"][0].erase("mean_best_cost");
