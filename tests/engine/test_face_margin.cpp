@@ -30,6 +30,18 @@ LatentPosterior posterior_of_wins(const std::vector<double>& x,
   return fit.posterior;
 }
 
+// In the unit square, one duel that `winner` won against `loser`.
+LatentPosterior posterior_of_a_win(const Eigen::Vector2d& winner, const Eigen::Vector2d& loser) {
+  PreferenceData data;
+  data.X.resize(2, 2);
+  data.X.row(0) = winner.transpose();
+  data.X.row(1) = loser.transpose();
+  data.first = {0};
+  data.second = {1};
+  data.outcome = {Outcome::a_better};
+  return fit_ep(data, Kernel{KernelType::se, Eigen::Vector2d(0.3, 0.3), 4.0}, 0).posterior;
+}
+
 Eigen::VectorXd at(double x) {
   return Eigen::VectorXd::Constant(1, x);
 }
@@ -54,14 +66,7 @@ TEST(FaceMargin, APointMovesInsideWhereTheMeanFallsToTheFace) {
 
 TEST(FaceMargin, OnlyTheCoordinatesOnAFaceMove) {
   // In 2-D the utility falls towards x1 = 0 and does not depend on x2 beyond its lengthscale.
-  PreferenceData data;
-  data.X.resize(2, 2);
-  data.X << 0.6, 0.5, 0.0, 0.5;
-  data.first = {0};
-  data.second = {1};
-  data.outcome = {Outcome::a_better};
-  const Kernel k{KernelType::se, Eigen::Vector2d(0.3, 0.3), 4.0};
-  const LatentPosterior post = fit_ep(data, k, 0).posterior;
+  const LatentPosterior post = posterior_of_a_win({0.6, 0.5}, {0.0, 0.5});
   const Eigen::VectorXd moved =
       off_faces_the_mean_does_not_favour(post, Eigen::Vector2d(0.0, 0.37), 0.02);
   EXPECT_DOUBLE_EQ(moved[0], 0.02);
@@ -82,14 +87,7 @@ TEST(FaceMargin, TheLocalRunHoldsACoordinateWhoseBoundsMeet) {
 
 TEST(FaceMargin, TheAcquisitionIsMaximisedAgainWithTheMovedCoordinateInside) {
   // (0.6, 0.3) beat (1, 0.3): the mean falls towards the face x1 = 1.
-  PreferenceData data;
-  data.X.resize(2, 2);
-  data.X << 0.6, 0.3, 1.0, 0.3;
-  data.first = {0};
-  data.second = {1};
-  data.outcome = {Outcome::a_better};
-  const Kernel k{KernelType::se, Eigen::Vector2d(0.3, 0.3), 4.0};
-  const LatentPosterior post = fit_ep(data, k, 0).posterior;
+  const LatentPosterior post = posterior_of_a_win({0.6, 0.3}, {1.0, 0.3});
   // An acquisition rising to x1 = 1 along the ridge x2 = 0.3 + 0.5 (1 - x1): its maximum is the
   // face's (1, 0.3), and with x1 at most 0.98 it is (0.98, 0.31).
   const AcquisitionFn ridge = [](const Eigen::VectorXd& x, Eigen::VectorXd* grad) {
