@@ -31,6 +31,12 @@ struct Space {
   void check_point(const Eigen::VectorXd& x, const std::string& what) const;
 };
 
+// Whether a unit-box coordinate lies on a face of the box: within 1e-9 of 0 or 1, the roundoff of
+// the map from the declared bounds.
+inline bool on_a_face(double unit_coordinate) {
+  return unit_coordinate <= 1e-9 || unit_coordinate >= 1 - 1e-9;
+}
+
 enum class Outcome { a_better, b_better, tie };
 const char* to_string(Outcome o);
 Outcome outcome_from_string(const std::string& s);  // "a_better"|"b_better"|"tie"

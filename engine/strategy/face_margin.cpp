@@ -1,13 +1,9 @@
 #include "strategy/face_margin.hpp"
 
+#include "core/types.hpp"
+
 namespace prefpush::engine {
 namespace {
-
-constexpr double kOnFace = 1e-9;
-
-bool on_a_face(double v) {
-  return v <= kOnFace || v >= 1 - kOnFace;
-}
 
 Eigen::VectorXd each_point_off_faces(const LatentPosterior& posterior, Eigen::VectorXd x,
                                      int point_dim, double margin) {
@@ -30,7 +26,7 @@ Eigen::VectorXd off_faces_the_mean_does_not_favour(const LatentPosterior& poster
     for (Eigen::Index j = 0; j < x.size(); ++j) {
       if (!on_a_face(x[j])) continue;
       Eigen::VectorXd inside = x;
-      inside[j] = x[j] <= kOnFace ? margin : 1 - margin;
+      inside[j] = x[j] < 0.5 ? margin : 1 - margin;
       if (posterior.mean(inside) >= posterior.mean(x)) x = std::move(inside), moved = true;
     }
   }

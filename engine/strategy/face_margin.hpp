@@ -18,7 +18,7 @@
 namespace prefpush::engine {
 
 // x in the unit box; margin a share of the range in [0, 0.25] (0 leaves x as it is). Coordinates
-// within 1e-9 of a bound count as on the face; the others are not touched.
+// on a face are those of on_a_face (core/types.hpp); the others are not touched.
 Eigen::VectorXd off_faces_the_mean_does_not_favour(const LatentPosterior& posterior,
                                                    Eigen::VectorXd x, double margin);
 

@@ -184,7 +184,7 @@ double cost_range(const Problem& problem) {
 bool on_a_face(const engine::Space& space, const Eigen::VectorXd& x) {
   const Eigen::VectorXd u = space.to_unit(x);
   for (Eigen::Index i = 0; i < u.size(); ++i)
-    if (u[i] <= 1e-9 || u[i] >= 1 - 1e-9) return true;
+    if (engine::on_a_face(u[i])) return true;
   return false;
 }
 
