@@ -41,7 +41,18 @@ nlohmann::json to_json(const bench::BenchResult& r) {
   for (const auto& m : r.methods) {
     nlohmann::json runs = nlohmann::json::array();
     for (const auto& run : m.runs) {
+      nlohmann::json duels = nlohmann::json::array();
+      for (const auto& d : run.duels)
+        duels.push_back({{"a", array_of(d.a)},
+                         {"b", array_of(d.b)},
+                         {"cost_a", d.cost_a},
+                         {"cost_b", d.cost_b},
+                         {"a_is_new", d.a_is_new},
+                         {"b_is_new", d.b_is_new},
+                         {"outcome", engine::to_string(d.outcome)},
+                         {"by_method", d.by_method}});
       runs.push_back({{"seed", run.seed},
+                      {"duels", duels},
                       {"best_cost", run.best_cost},
                       {"experiments", run.experiments},
                       {"best_cost_by_experiment", run.best_cost_by_experiment},

@@ -100,6 +100,49 @@ TEST(BenchCli, JsonFollowsTheContractAndDoesNotDependOnJobs) {
             ja["methods"][1]["runs"][1]["best_cost"][0]);
 }
 
+// Each run's duel log replays the run: its new pushes give the best cost by push, a stored push
+// comes back with the cost it had, the exact oracle's vote goes to the lower cost, and a
+// winner-stays method's first point is the winner of the duel before.
+TEST(BenchCli, TheDuelLogReplaysEachRun) {
+  const Result r = bench({"--problem", "branin", "--methods", "random,hb-ucb", "--seeds", "2",
+                          "--init", "3", "--iters", "4"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  for (const auto& m : j["methods"])
+    for (const auto& run : m["runs"]) {
+      const auto& duels = run["duels"];
+      ASSERT_EQ(duels.size(), 7u);
+      std::vector<std::pair<nlohmann::json, double>> pushes;  // setting, observed cost
+      std::vector<double> best_by_push;
+      for (std::size_t k = 0; k < duels.size(); ++k) {
+        const auto& d = duels[k];
+        EXPECT_EQ(d["by_method"].get<bool>(), k >= 3);
+        for (const char* side : {"a", "b"}) {
+          const std::string s(side);
+          const double cost = d["cost_" + s];
+          if (d[s + "_is_new"].get<bool>()) {
+            pushes.emplace_back(d[s], cost);
+            best_by_push.push_back(best_by_push.empty() ? cost
+                                                        : std::min(best_by_push.back(), cost));
+          } else {
+            const auto seen = std::find_if(pushes.begin(), pushes.end(),
+                                           [&](const auto& p) { return p.first == d[s]; });
+            ASSERT_NE(seen, pushes.end()) << "a reused push was never made";
+            EXPECT_EQ(seen->second, cost);
+          }
+        }
+        EXPECT_EQ(d["outcome"],
+                  d["cost_a"].get<double>() < d["cost_b"].get<double>() ? "a_better" : "b_better");
+        if (m["name"] == "hb-ucb" && k > 3) {
+          const auto& before = duels[k - 1];
+          EXPECT_EQ(d["a"], before["outcome"] == "a_better" ? before["a"] : before["b"]);
+          EXPECT_FALSE(d["a_is_new"].get<bool>());
+        }
+      }
+      EXPECT_EQ(run["best_cost_by_experiment"], nlohmann::json(best_by_push));
+    }
+}
+
 // On the noisy pusher the lowest observed cost is one noisy draw; the best push's noise-free cost
 // is that push run again without noise, the measure the recommendation's cost is given in.
 TEST(BenchCli, TheBestPushOfANoisyProblemIsScoredWithoutNoiseLikeTheRecommendation) {

@@ -128,8 +128,11 @@ RunResult run_one(const BenchConfig& cfg, const Problem& problem, const std::str
     method_turn = k >= cfg.init;
     const double secs =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const std::size_t pushes_before = experiments.size();
     const Experiment ea = evaluate(d.a, d.a_is_known);
+    const bool new_a = experiments.size() > pushes_before;
     const Experiment eb = evaluate(d.b, d.b_is_known);
+    const bool new_b = experiments.size() > pushes_before + (new_a ? 1 : 0);
     const double ca = ea.cost, cb = eb.cost;
     best = std::min({best, ca, cb});
     // The oracle prefers the lower cost; with noise S it prefers a with probability Phi((cb -
@@ -139,10 +142,11 @@ RunResult run_one(const BenchConfig& cfg, const Problem& problem, const std::str
       a_wins = oracle.uniform() < engine::normal_cdf((cb - ca) / cfg.oracle_noise);
     else if (ca == cb)
       a_wins = oracle.uniform() < 0.5;
-    if (lexicographic)
-      opt.tell(d.a, d.b, expert.prefer(ea.seen, eb.seen, oracle));
-    else
-      opt.tell(d.a, d.b, a_wins ? engine::Outcome::a_better : engine::Outcome::b_better);
+    const engine::Outcome vote =
+        lexicographic ? expert.prefer(ea.seen, eb.seen, oracle)
+                      : (a_wins ? engine::Outcome::a_better : engine::Outcome::b_better);
+    opt.tell(d.a, d.b, vote);
+    r.duels.push_back({d.a, d.b, ca, cb, new_a, new_b, vote, method_turn});
     const int iteration = k - cfg.init + 1;  // 0 = end of the initial duels
     if (iteration >= 1) r.suggest_seconds.push_back(secs);
     if (iteration >= 0) {

@@ -42,8 +42,20 @@ struct BenchConfig {
   void check() const;  // throws std::invalid_argument naming the field
 };
 
+// One duel of a run as the oracle saw it: the two settings, their observed costs, whether each
+// was a new push (a stored one is reused), and the vote. With it a run can be read duel by duel:
+// which incumbent a winner-stays method kept and how far its challengers went.
+struct DuelRecord {
+  Eigen::VectorXd a, b;
+  double cost_a = 0, cost_b = 0;
+  bool a_is_new = true, b_is_new = true;
+  engine::Outcome outcome = engine::Outcome::a_better;
+  bool by_method = false;  // false for the initial design's duels
+};
+
 struct RunResult {
   std::uint64_t seed = 0;
+  std::vector<DuelRecord> duels;  // in the order they were voted on
   std::vector<double> best_cost;  // index k = after k iterations (0..T)
   std::vector<int> experiments;   // new pushes executed so far (0..T)
   // Index n - 1: the best cost over the first n pushes, initial ones included (pushes cost more
