@@ -17,7 +17,7 @@
 #include <thread>
 #include <vector>
 
-#include <nlohmann/json.hpp>
+#include "http/errors.hpp"
 
 namespace prefpush::http {
 namespace {
@@ -192,7 +192,7 @@ class GuardedStream final : public httplib::Stream {
 // The error answer for a request that could not be read, when httplib wrote none itself.
 std::string raw_error(int status, const char* reason, const std::string& code,
                       const std::string& message) {
-  const std::string body = nlohmann::json{{"error", {{"code", code}, {"message", message}}}}.dump();
+  const std::string body = error_body(code, message);
   return "HTTP/1.1 " + std::to_string(status) + " " + reason +
          "\r\nContent-Type: application/json\r\nConnection: close\r\nContent-Length: " +
          std::to_string(body.size()) + "\r\n\r\n" + body;

@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include "http/access_log.hpp"
+#include "http/errors.hpp"
 #include "http/guarded_server.hpp"
 
 namespace prefpush::http {
@@ -132,8 +133,7 @@ std::string allowed_methods(const RouteTable& routes, const std::string& tmpl) {
 void send_json_error(httplib::Response& res, int status, const std::string& code,
                      const std::string& message) {
   res.status = status;
-  res.set_content(nlohmann::json{{"error", {{"code", code}, {"message", message}}}}.dump(),
-                  "application/json");
+  res.set_content(error_body(code, message), "application/json");
 }
 
 void install_protocol_handlers(httplib::Server& server, RouteTable routes) {

@@ -60,12 +60,13 @@ bool allowed(Access access, const std::string& role) {
 
 void send_json(httplib::Response& res, int status, const json& body) {
   res.status = status;
-  res.set_content(body.dump(), kJsonType);
+  res.set_content(json_text(body), kJsonType);
 }
 
 void send_error(httplib::Response& res, int status, const std::string& code,
                 const std::string& message) {
-  send_json(res, status, json{{"error", {{"code", code}, {"message", message}}}});
+  res.status = status;
+  res.set_content(error_body(code, message), kJsonType);
 }
 
 std::string code_for_status(int status) {

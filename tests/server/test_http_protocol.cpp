@@ -142,6 +142,27 @@ TEST_F(HttpProtocol, PostWithoutBodyOrContentLengthIsAnsweredAtOnce) {
   EXPECT_EQ(test::status_of(s.read_response()), 200);
 }
 
+// Bytes that are not UTF-8, echoed in an error message (a query value, the JSON parser's "last
+// read"), once made the answer's serialisation throw: a 500 "internal error" for a bad request.
+TEST_F(HttpProtocol, BytesThatAreNotUtf8GetA400WithAJsonMessage) {
+  const std::int64_t id = none_campaign();
+  const std::string auth = "Authorization: Bearer " + srv.admin + "\r\n";
+  const std::string base = "/api/v1/campaigns/" + std::to_string(id);
+  for (const std::string& target : {base + "/export?format=%ff", base + "/model?vary=%ff"}) {
+    const std::string r =
+        exchange("GET " + target + " HTTP/1.1\r\nHost: x\r\n" + auth + "Connection: close\r\n\r\n");
+    EXPECT_EQ(test::status_of(r), 400) << target << "\n" << r;
+    EXPECT_EQ(error_body(r).value("code", ""), "invalid_argument") << target;
+  }
+  const std::string body = "{\"name\": \"\xff\"}";
+  const std::string r =
+      exchange("POST /api/v1/campaigns HTTP/1.1\r\nHost: x\r\n" + auth +
+               "Content-Type: application/json\r\nContent-Length: " + std::to_string(body.size()) +
+               "\r\nConnection: close\r\n\r\n" + body);
+  EXPECT_EQ(test::status_of(r), 400) << r;
+  EXPECT_FALSE(error_body(r).value("message", "").empty());
+}
+
 TEST(Bearer, SchemeInAnyCaseSpacesAroundOneWordToken) {
   EXPECT_EQ(http::bearer_token("Bearer abc"), "abc");
   EXPECT_EQ(http::bearer_token("bEaReR abc"), "abc");
