@@ -11,6 +11,9 @@ void require(bool ok, const std::string& field, const std::string& value, const 
 std::string str(double v) {
   return std::to_string(v);
 }
+std::string str(int v) {  // integers print as integers ("= 0", not "= 0.000000")
+  return std::to_string(v);
+}
 }  // namespace
 
 void MethodOptions::check() const {

@@ -1,5 +1,7 @@
 #include "serialise/optimizer_json.hpp"
 
+#include <cstdint>
+#include <limits>
 #include <stdexcept>
 
 #include "serialise/json_vectors.hpp"
@@ -31,6 +33,14 @@ void read_opt(const json& j, const char* key, T& out) {
   } else if constexpr (std::is_integral_v<T>) {
     if (!v.is_number_integer())
       throw std::invalid_argument(std::string("options.") + key + ": must be an integer");
+    // get<int> of a larger integer wraps modulo 2^32 (4294967298 became 2): refuse it.
+    const bool fits = v.is_number_unsigned()
+                          ? v.get<std::uint64_t>() <= std::uint64_t(std::numeric_limits<T>::max())
+                          : v.get<std::int64_t>() >= std::numeric_limits<T>::min() &&
+                                v.get<std::int64_t>() <= std::numeric_limits<T>::max();
+    if (!fits)
+      throw std::invalid_argument(std::string("options.") + key + " = " + v.dump() +
+                                  ": out of range");
   } else {
     if (!v.is_number())
       throw std::invalid_argument(std::string("options.") + key + ": must be a number");

@@ -123,6 +123,30 @@ TEST(OptimizerInput, BadInputRaisesClearErrors) {
   EXPECT_THROW(options_from_json(nlohmann::json{{"no_such_option", 1}}), std::invalid_argument);
 }
 
+// An integer option beyond the range of int is refused: read as int it wrapped modulo 2^32
+// (4294967298 initial duels became 2, 4294967297 samples became 1), and the refusal of an integer
+// option prints it as one.
+TEST(OptimizerOptions, IntegersBeyondTheRangeOfIntAreRefusedNotWrapped) {
+  for (const char* key : {"initial_random_duels", "mcmc_samples", "restarts", "refit_every"})
+    for (const nlohmann::json& v :
+         {nlohmann::json(4294967298LL), nlohmann::json(4294967297ULL),
+          nlohmann::json(-4294967295LL), nlohmann::json(std::uint64_t{1} << 63)}) {
+      try {
+        options_from_json(nlohmann::json{{key, v}});
+        ADD_FAILURE() << key << " = " << v.dump() << " was accepted";
+      } catch (const std::invalid_argument& e) {
+        EXPECT_NE(std::string(e.what()).find("out of range"), std::string::npos) << e.what();
+      }
+    }
+  try {
+    options_from_json(nlohmann::json{{"refit_every", 0}});
+    ADD_FAILURE() << "refit_every = 0 was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("refit_every = 0:"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(options_from_json(nlohmann::json{{"mcmc_samples", 2000}}).mcmc_samples, 2000);
+}
+
 TEST(AcquisitionOptimiser, ReachesAMaximumOnTheBoundExactlyAndAnInteriorOneNearIt) {
   Rng rng(1);
   // Maximum outside the box: the optimum is the face x0 = 1.
