@@ -45,7 +45,8 @@ CellState Cell::abort(const store::ExpertRow& caller, std::int64_t campaign_id) 
     throw conflict("the robot is not on a push of campaign " + std::to_string(campaign_id) +
                    " (phase " + before.live.phase + ")");
   f.backend->abort("by expert " + std::to_string(caller.id));
-  ctx_.events.publish(campaign_id, "robot-abort", nlohmann::json{{"expert_id", caller.id}});
+  ctx_.events.publish(campaign_id, "robot-abort", nlohmann::json{{"expert_id", caller.id}},
+                      caller.id);
   return make_state(f);
 }
 
@@ -64,7 +65,8 @@ CellState Cell::confirm_reset(const store::ExpertRow& caller, std::int64_t campa
     throw conflict("the robot is on a push of campaign " +
                    std::to_string(before.live.campaign_id.value_or(0)));
   f.backend->confirm_reset();
-  ctx_.events.publish(campaign_id, "robot-reset", nlohmann::json{{"expert_id", caller.id}});
+  ctx_.events.publish(campaign_id, "robot-reset", nlohmann::json{{"expert_id", caller.id}},
+                      caller.id);
   // A duel whose push could not start (or stopped for safety too often) runs again now.
   ctx_.trigger(campaign_id);
   return make_state(f);

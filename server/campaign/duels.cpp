@@ -180,13 +180,17 @@ void Duels::skip(const store::ExpertRow& caller, std::int64_t duel_id) {
     campaign_id = c->id;
     if (!r.is_assigned(duel_id, caller.id))
       throw forbidden("duel " + std::to_string(duel_id) + " was not given to you");
+    // A skip changes what the campaign proposes next, as a vote does: only while it is active.
+    if (c->status != "active")
+      throw conflict("campaign " + std::to_string(c->id) + " is " + c->status +
+                     "; its duels are not skipped");
     if (r.active_vote(duel_id, caller.id))
       throw conflict("you voted on duel " + std::to_string(duel_id) + "; undo the vote first");
     if (d->source == "method" && d->assigned_expert_id == caller.id) r.skip_duel(duel_id);
     r.skip_assignment(duel_id, caller.id);
   });
   ctx_.events.publish(campaign_id, "duel-skipped",
-                      nlohmann::json{{"duel_id", duel_id}, {"expert_id", caller.id}});
+                      nlohmann::json{{"duel_id", duel_id}, {"expert_id", caller.id}}, caller.id);
   ctx_.trigger(campaign_id);
 }
 

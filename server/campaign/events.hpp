@@ -19,7 +19,13 @@ struct Event {
   std::uint64_t id = 0;
   std::string type;  // duel-ready | vote-recorded | vote-undone | vote-restored | progress | error
   std::string data;  // JSON text
-  std::int64_t expert = 0;  // the one expert the event concerns (a pool duel); 0: everyone
+  // The expert the event is about (their vote, skip or pool duel); 0: the campaign as a whole.
+  std::int64_t expert = 0;
+  // Lab experts see every event; a remote expert only those about the campaign or about them,
+  // as /votes and /duels show them only their own.
+  bool visible_to(std::int64_t viewer, bool viewer_is_remote) const {
+    return !viewer_is_remote || expert == 0 || expert == viewer;
+  }
 };
 
 class EventHub {

@@ -96,7 +96,9 @@ ModelSlice Insight::model(const store::ExpertRow& caller, std::int64_t campaign_
     const int idx[2] = {r % q.n, r / q.n};
     for (std::size_t k = 0; k < s.dims.size(); ++k) {
       const auto& p = c.space.params[s.dims[k]];
-      x[s.dims[k]] = p.low + (p.high - p.low) * idx[k] / (q.n - 1);
+      // The share first: width * idx overflowed for a width near the largest double.
+      const double share = static_cast<double>(idx[k]) / (q.n - 1);
+      x[s.dims[k]] = p.low + (p.high - p.low) * share;
       s.points(r, static_cast<Eigen::Index>(k)) = x[s.dims[k]];
     }
     X.row(r) = x.transpose();
@@ -142,8 +144,11 @@ ExportData Insight::export_all(const store::ExpertRow& caller, std::int64_t camp
       if (trajectories && e.has_trajectory) d.trajectory = r.trajectory_json(e.id);
       out.experiments.push_back(std::move(d));
     }
-    out.duels = r.duels(campaign_id);
-    out.votes = r.votes_of_campaign(campaign_id);
+    // A remote expert exports what /duels and /votes show them: their duels and their votes.
+    for (auto& d : r.duels(campaign_id))
+      if (!is_remote(caller) || r.is_assigned(d.id, caller.id)) out.duels.push_back(std::move(d));
+    for (auto& v : r.votes_of_campaign(campaign_id))
+      if (!is_remote(caller) || v.expert_id == caller.id) out.votes.push_back(std::move(v));
     return out;
   });
 }

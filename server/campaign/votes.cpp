@@ -72,7 +72,7 @@ std::pair<store::VoteRow, bool> Votes::vote(const store::ExpertRow& caller, std:
     out = *r.vote(v.id);
   });
   if (retry) return {out, false};
-  ctx_.events.publish(campaign_id, "vote-recorded", vote_event(out));
+  ctx_.events.publish(campaign_id, "vote-recorded", vote_event(out), out.expert_id);
   // A remote expert's next pool duel is prepared while they look at the answer.
   if (is_remote(caller)) ctx_.demand.want_pool(campaign_id, caller.id);
   if (feeds_model) ctx_.trigger(campaign_id);
@@ -101,6 +101,7 @@ store::VoteRow Votes::mark(const store::ExpertRow& caller, std::int64_t vote_id,
                     " record, not a vote");
     const auto c = r.campaign(r.duel(v->duel_id)->campaign_id);
     campaign_id = c->id;
+    check_visible(caller, *c);  // a remote expert changes nothing once remote voting is closed
     if (c->status == "closed")
       throw conflict("campaign " + std::to_string(c->id) + " is closed; its votes are final");
     if (v->active == undo) {  // undo an active vote, restore an undone one; else nothing to do
@@ -118,7 +119,8 @@ store::VoteRow Votes::mark(const store::ExpertRow& caller, std::int64_t vote_id,
     return *r.vote(vote_id);
   });
   if (changed) {
-    ctx_.events.publish(campaign_id, undo ? "vote-undone" : "vote-restored", vote_event(out));
+    ctx_.events.publish(campaign_id, undo ? "vote-undone" : "vote-restored", vote_event(out),
+                        out.expert_id);
     ctx_.trigger(campaign_id);
   }
   return out;

@@ -5,6 +5,7 @@
 
 #include <memory>
 
+#include "campaign/access.hpp"
 #include "http/errors.hpp"
 
 namespace prefpush::http {
@@ -21,10 +22,13 @@ void stream_events(Call& call, campaign::EventHub& hub, std::int64_t campaign_id
     }
   }
   campaign::EventHub* h = &hub;
+  const std::int64_t viewer = call.caller.id;
+  const bool remote = campaign::is_remote(call.caller);
   call.res.set_header("Cache-Control", "no-cache");
   call.res.set_header("X-Accel-Buffering", "no");  // nginx: do not buffer the stream
   call.res.set_chunked_content_provider(
-      "text/event-stream", [h, campaign_id, last, lease](size_t offset, httplib::DataSink& sink) {
+      "text/event-stream",
+      [h, campaign_id, last, lease, viewer, remote](size_t offset, httplib::DataSink& sink) {
         if (offset == 0) {
           const std::string hello = "retry: 2000\n: connected\n\n";
           if (!sink.write(hello.data(), hello.size())) return false;
@@ -37,10 +41,12 @@ void stream_events(Call& call, campaign::EventHub& hub, std::int64_t campaign_id
         }
         std::string out = events.empty() ? std::string(": keep-alive\n\n") : std::string();
         for (const auto& e : events) {
+          *last = e.id;
+          if (!e.visible_to(viewer, remote)) continue;
           out +=
               "id: " + std::to_string(e.id) + "\nevent: " + e.type + "\ndata: " + e.data + "\n\n";
-          *last = e.id;
         }
+        if (out.empty()) out = ": keep-alive\n\n";
         return sink.write(out.data(), out.size());
       });
 }

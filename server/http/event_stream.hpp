@@ -9,7 +9,8 @@
 
 namespace prefpush::http {
 
-// `lease` (a place among the open streams) is held until the stream ends.
+// `lease` (a place among the open streams) is held until the stream ends. The caller gets the
+// events visible to them (campaign::Event::visible_to).
 void stream_events(Call& call, campaign::EventHub& hub, std::int64_t campaign_id,
                    std::shared_ptr<void> lease);
 

@@ -295,20 +295,21 @@ std::string export_csv(const campaign::ExportData& e) {
   const auto& space = e.campaign.data.space;
   std::ostringstream out;
   out.precision(17);
-  out << "vote_row,kind,created_at,expert_id,expert,outcome,active,target_vote_id,duel_id,seq,"
-         "source,a_experiment_id,b_experiment_id";
-  for (const auto& p : space.params) out << ",a_" << p.name;
-  for (const auto& p : space.params) out << ",b_" << p.name;
-  out << ",a_cost,b_cost\n";
-  std::map<std::int64_t, const store::DuelRow*> duels;
-  for (const auto& d : e.duels) duels[d.id] = &d;
-  std::map<std::int64_t, const store::ExperimentRow*> exps;
-  for (const auto& x : e.experiments) exps[x.row.id] = &x.row;
   auto csv = [](const std::string& s) {
     std::string q = "\"";
     for (char ch : s) q += ch == '"' ? std::string("\"\"") : std::string(1, ch);
     return q + "\"";
   };
+  out << "vote_row,kind,created_at,expert_id,expert,outcome,active,target_vote_id,duel_id,seq,"
+         "source,a_experiment_id,b_experiment_id";
+  // Parameter names are the user's: quoted, so a comma or quote in one keeps the columns.
+  for (const auto& p : space.params) out << ',' << csv("a_" + p.name);
+  for (const auto& p : space.params) out << ',' << csv("b_" + p.name);
+  out << ",a_cost,b_cost\n";
+  std::map<std::int64_t, const store::DuelRow*> duels;
+  for (const auto& d : e.duels) duels[d.id] = &d;
+  std::map<std::int64_t, const store::ExperimentRow*> exps;
+  for (const auto& x : e.experiments) exps[x.row.id] = &x.row;
   for (const auto& v : e.votes) {
     const auto& d = *duels.at(v.duel_id);
     const auto& a = *exps.at(d.a_experiment_id);

@@ -2,6 +2,8 @@
 // unchanged), vote idempotency, undo/restore, the worker, remote pool voting, SSE, resume.
 #include <gtest/gtest.h>
 
+#include <sstream>
+
 #include <atomic>
 #include <set>
 #include <thread>
@@ -461,6 +463,69 @@ TEST_F(Api, ModelSliceAndExport) {
   expect_error(c.get(base + "/export?format=xml", srv.admin), 400);
 }
 
+// Parameter names are the user's: a control character is refused, and a comma or quote in one
+// keeps the CSV export's columns (its header wrote names unquoted, so "x,y" split a column).
+TEST_F(Api, ParameterNamesArePrintableAndQuotedInTheCsvExport) {
+  auto named = [](const std::string& name) {
+    json body = none_campaign(2, 1);
+    body["space"][0]["name"] = name;
+    return body;
+  };
+  for (const std::string& bad : {std::string("x\ny"), std::string("x\ty"), std::string(65, 'x')})
+    expect_error(c.post("/api/v1/campaigns", srv.admin, named(bad)), 400);
+  const auto id = make_campaign(named("x,\"y\""));
+  const auto d = next(id, srv.admin)["duel"]["id"].get<std::int64_t>();
+  ASSERT_EQ(vote(d, srv.admin, "a", "q1").status, 201);
+  const auto csv =
+      c.get("/api/v1/campaigns/" + std::to_string(id) + "/export?format=csv", srv.admin);
+  ASSERT_EQ(csv.status, 200) << csv.text;
+  // Fields of each line, quotes understood.
+  auto fields = [](const std::string& line) {
+    std::vector<std::string> out(1);
+    bool quoted = false;
+    for (std::size_t i = 0; i < line.size(); ++i) {
+      const char ch = line[i];
+      if (quoted && ch == '"' && i + 1 < line.size() && line[i + 1] == '"') {
+        out.back() += '"';
+        ++i;
+      } else if (ch == '"') {
+        quoted = !quoted;
+      } else if (ch == ',' && !quoted) {
+        out.emplace_back();
+      } else {
+        out.back() += ch;
+      }
+    }
+    return out;
+  };
+  std::istringstream lines(csv.text);
+  std::string header, row;
+  ASSERT_TRUE(std::getline(lines, header));
+  ASSERT_TRUE(std::getline(lines, row));
+  const auto h = fields(header);
+  EXPECT_EQ(h.size(), 13u + 2 * 2 + 2) << header;
+  EXPECT_EQ(fields(row).size(), h.size()) << row;
+  EXPECT_NE(std::find(h.begin(), h.end(), "a_x,\"y\""), h.end()) << header;
+}
+
+// A model slice over the widest space the server takes: width * index overflowed to inf, and
+// the slice was refused ("row 2 has a NaN").
+TEST_F(Api, AModelSliceOfTheWidestSpaceIsFinite) {
+  for (const auto& [low, high] : {std::pair{0.0, 1e308}, std::pair{-8e307, 8e307}}) {
+    json body = none_campaign(3, 1);
+    body["space"] = json::array({{{"name", "x"}, {"low", low}, {"high", high}}});
+    const auto id = make_campaign(body);  // no vote: a cost x^2 of such x is not finite
+    srv.idle();
+    const auto m =
+        c.get("/api/v1/campaigns/" + std::to_string(id) + "/model?vary=x&n=5", srv.admin);
+    ASSERT_EQ(m.status, 200) << m.text;
+    ASSERT_EQ(m.body["points"].size(), 5u);
+    EXPECT_DOUBLE_EQ(m.body["points"][0][0].get<double>(), low);
+    EXPECT_DOUBLE_EQ(m.body["points"][4][0].get<double>(), high);
+    for (const auto& v : m.body["mean"]) EXPECT_TRUE(v.is_number()) << m.text;
+  }
+}
+
 // ------------------------------------------------------------------ remote experts, pool
 TEST_F(Api, RemoteExpertsReplayExistingDuelsThenGetPoolDuels) {
   const auto id = make_campaign(none_campaign(3, 1));
@@ -514,6 +579,62 @@ TEST_F(Api, RemoteExpertsReplayExistingDuelsThenGetPoolDuels) {
   const auto pool_duel = duels[4]["id"].get<std::int64_t>();
   expect_error(vote(pool_duel, srv.admin, "a", "steal"), 403);
   EXPECT_EQ(c.get(base + "/votes", remote).body["votes"].size(), 5u);
+}
+
+// A remote expert sees only their own votes: in /votes, and also in the export (JSON and CSV)
+// and the event stream, which showed the lab's votes; once remote voting is closed they can no
+// longer undo theirs.
+TEST_F(Api, ARemoteExpertSeesNoOtherExpertsVotesAnywhere) {
+  const auto id = make_campaign(none_campaign(3, 1));
+  std::vector<std::int64_t> lab;
+  for (int i = 0; i < 2; ++i) {
+    lab.push_back(next(id, srv.admin)["duel"]["id"].get<std::int64_t>());
+    ASSERT_EQ(vote(lab.back(), srv.admin, "tie", "lab" + std::to_string(i)).status, 201);
+  }
+  const auto last_lab = next(id, srv.admin)["duel"]["id"].get<std::int64_t>();
+  srv.idle();
+  const std::string base = "/api/v1/campaigns/" + std::to_string(id);
+  ASSERT_EQ(c.post(base + ":remote", srv.admin, {{"open", true}, {"budget", 2}}).status, 200);
+  const auto rita = make_expert("rita", "remote");
+  const auto mine = next(id, rita)["duel"]["id"].get<std::int64_t>();
+
+  std::atomic<bool> connected{false};
+  std::string received;
+  std::thread listener([&] {
+    httplib::Client sse("127.0.0.1", srv.port);
+    sse.set_read_timeout(60, 0);
+    httplib::Headers h{{"Authorization", "Bearer " + rita}};
+    sse.Get((base + "/events").c_str(), h, [&](const char* data, size_t n) {
+      received.append(data, n);
+      connected = true;
+      return received.find("event: vote-recorded") == std::string::npos;
+    });
+  });
+  while (!connected) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  ASSERT_EQ(vote(last_lab, srv.admin, "a", "lab-live").status, 201);  // not for rita's eyes
+  const auto v = vote(mine, rita, "b", "rita-1");
+  ASSERT_EQ(v.status, 201) << v.text;
+  listener.join();
+  const auto at = received.find("event: vote-recorded");
+  ASSERT_NE(at, std::string::npos) << received;
+  const auto data = received.find("data: ", at);
+  const json first = json::parse(received.substr(data + 6, received.find('\n', data) - data - 6));
+  EXPECT_EQ(first["expert"], "rita") << received;
+
+  const auto ex = c.get(base + "/export", rita);
+  ASSERT_EQ(ex.status, 200) << ex.text;
+  ASSERT_EQ(ex.body["votes"].size(), 1u) << ex.text;
+  EXPECT_EQ(ex.body["votes"][0]["expert"], "rita");
+  for (const auto& d : ex.body["duels"]) EXPECT_EQ(d["id"], mine);
+  const auto csv = c.get(base + "/export?format=csv", rita);
+  ASSERT_EQ(csv.status, 200);
+  EXPECT_EQ(std::count(csv.text.begin(), csv.text.end(), '\n'), 2) << csv.text;  // header, one
+  EXPECT_EQ(csv.text.find("\"admin\""), std::string::npos) << csv.text;          // the lab expert
+  EXPECT_EQ(c.get(base + "/export", srv.admin).body["votes"].size(), 4u);        // the lab sees all
+
+  ASSERT_EQ(c.post(base + ":remote", srv.admin, {{"open", false}}).status, 200);
+  expect_error(c.call("DELETE", "/api/v1/votes/" + std::to_string(v.body["id"].get<int>()), rita),
+               403);
 }
 
 // ------------------------------------------------------------------ events

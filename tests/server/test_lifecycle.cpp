@@ -205,19 +205,28 @@ TEST_F(Lifecycle, OnlyTheExpertADuelWasHandedToVotesOnIt) {
 TEST_F(Lifecycle, PausedAndClosedCampaignsTakeNoVotes) {
   const auto id = make_campaign(none_campaign(6, 2));
   const auto duel = next(id, srv.admin)["duel"]["id"].get<std::int64_t>();
+  const std::string skip = "/api/v1/duels/" + std::to_string(duel) + ":skip";
   auto p = c.post(path(id, ":pause"), srv.admin, json::object());
   ASSERT_EQ(p.status, 200) << p.text;
   EXPECT_EQ(p.body["status"], "paused");
   EXPECT_EQ(next(id, srv.admin)["status"], "paused");
   expect_error(vote(duel, srv.admin, "a", "p1"), 409);
+  expect_error(c.post(skip, srv.admin, json::object()), 409);  // nor skips
   const auto remote = make_expert("rex", "remote");
   expect_error(c.post(path(id, ":pause"), remote, json::object()), 403);
   ASSERT_EQ(c.post(path(id, ":resume"), srv.admin, json::object()).body["status"], "active");
   EXPECT_EQ(next(id, srv.admin)["duel"]["id"], duel);
   const auto v = vote(duel, srv.admin, "a", "p2");
   ASSERT_EQ(v.status, 201) << v.text;
+  const auto open_duel = next(id, srv.admin)["duel"]["id"].get<std::int64_t>();
   ASSERT_EQ(c.post(path(id, ":close"), srv.admin, json::object()).body["status"], "closed");
   EXPECT_EQ(next(id, srv.admin)["status"], "closed");
+  // A closed campaign is final: skipping a duel it had given out changed its progress.
+  const auto progress = c.get(path(id), srv.admin).body["progress"];
+  expect_error(
+      c.post("/api/v1/duels/" + std::to_string(open_duel) + ":skip", srv.admin, json::object()),
+      409);
+  EXPECT_EQ(c.get(path(id), srv.admin).body["progress"], progress);
   expect_error(
       c.call("DELETE", "/api/v1/votes/" + std::to_string(v.body["id"].get<int>()), srv.admin), 409);
   expect_error(c.post(path(id, ":resume"), srv.admin, json::object()), 409);  // final
