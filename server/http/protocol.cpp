@@ -51,9 +51,14 @@ bool takes_body(const std::string& method) {
   return method == "POST" || method == "PUT" || method == "PATCH" || method == "DELETE";
 }
 
+// The connection closes once this response is written, and the response says so.
+void close_after(httplib::Response& res) {
+  if (ConnectionState* c = current_connection()) c->close_after = true;
+  res.set_header("Connection", "close");
+}
+
 bool has_body(const httplib::Request& req) {
-  return req.has_header("Transfer-Encoding") ||
-         (req.has_header("Content-Length") && req.get_header_value("Content-Length") != "0");
+  return req.has_header("Content-Length") && req.get_header_value("Content-Length") != "0";
 }
 
 std::string code_for_status(int status) {
@@ -66,6 +71,8 @@ std::string code_for_status(int status) {
       return "method_not_allowed";
     case 408:
       return "request_timeout";
+    case 411:
+      return "length_required";
     case 413:
       return "payload_too_large";
     case 414:
@@ -86,7 +93,7 @@ void describe_error(const httplib::Request& req, httplib::Response& res) {
   int status = res.status;
   std::string message;
   const bool head_failed = status == 400 && (req.path.empty() || (c && !c->head_complete));
-  if (head_failed && c) c->close_after = true;  // the rest of the stream is not a request
+  if (head_failed) close_after(res);  // the rest of the stream is not a request
   if (head_failed && c &&
       (c->head_error == HeadError::too_large || c->longest_line > kHttplibHeaderLine)) {
     status = 431;
@@ -99,12 +106,14 @@ void describe_error(const httplib::Request& req, httplib::Response& res) {
   } else if (head_failed) {
     message = "malformed request headers";
   } else if (status == 400) {
+    close_after(res);  // what is left of a body that failed is not a request
     message =
         "bad request: the body is shorter than its Content-Length, arrived too slowly, or "
         "the method is not supported";
   } else if (status == 404) {
     message = "no such resource";
   } else if (status == 413) {
+    close_after(res);  // the body is left unread
     message = "request body too large";
   } else if (status == 414) {
     message = "request URI too long";
@@ -142,8 +151,28 @@ void install_protocol_handlers(httplib::Server& server, RouteTable routes) {
     // httplib passes its own (mutable) request as const; the missing length is filled in here,
     // before it would read a body that never comes.
     auto& req = const_cast<httplib::Request&>(creq);
-    if (takes_body(req.method) && !req.has_header("Content-Length") &&
-        !req.has_header("Transfer-Encoding"))
+    if (req.has_header("Transfer-Encoding")) {
+      // httplib buffers a chunked body whole, past the body limit and before any token is
+      // checked (300 MiB from a client without one), and a bad chunk left the rest of the stream
+      // to be read as the next request. The API's bodies are small JSON documents with a length.
+      close_after(res);
+      send_json_error(res, 411, "length_required",
+                      "a request body needs a Content-Length (chunked transfer is not taken)");
+      return httplib::Server::HandlerResponse::Handled;
+    }
+    const std::string type = req.get_header_value("Content-Type");
+    if (type.rfind("multipart/", 0) == 0) {
+      close_after(res);  // the body is left unread
+      send_json_error(res, 415, "unsupported_media_type", "request bodies are JSON");
+      return httplib::Server::HandlerResponse::Handled;
+    }
+    if (type.rfind("application/x-www-form-urlencoded", 0) == 0) {
+      // curl -d's default type: httplib would parse such a body as a form and refuse one over
+      // 8 KiB; the body is read as the JSON it is.
+      req.headers.erase("Content-Type");
+      req.headers.emplace("Content-Type", "application/json");
+    }
+    if (takes_body(req.method) && !req.has_header("Content-Length"))
       req.headers.emplace("Content-Length", "0");
     RequestTrace& trace = request_trace();
     trace = RequestTrace{};
@@ -157,8 +186,7 @@ void install_protocol_handlers(httplib::Server& server, RouteTable routes) {
     res.set_header("Allow", allow);
     send_json_error(res, 405, "method_not_allowed",
                     req.method + " is not allowed on " + trace.route + " (allowed: " + allow + ")");
-    if (has_body(req))
-      if (ConnectionState* c = current_connection()) c->close_after = true;  // body left unread
+    if (has_body(req)) close_after(res);  // the body is left unread
     return httplib::Server::HandlerResponse::Handled;
   });
   // Every error answer carries the JSON error body, also those httplib makes itself.

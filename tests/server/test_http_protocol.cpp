@@ -163,6 +163,48 @@ TEST_F(HttpProtocol, BytesThatAreNotUtf8GetA400WithAJsonMessage) {
   EXPECT_FALSE(error_body(r).value("message", "").empty());
 }
 
+// A chunked body was read whole before the token was checked, past the 4 MiB body limit (a
+// client without a token held 750 MB of the server's memory), and after a bad chunk line the rest
+// of the stream was served as a second request. Such a request is refused before its body is
+// read, and its connection closed.
+TEST_F(HttpProtocol, AChunkedBodyIsRefusedBeforeItIsReadAndTheConnectionCloses) {
+  RawSocket s(srv.port, 5);
+  ASSERT_TRUE(s.ok());
+  ASSERT_TRUE(
+      s.send("POST /api/v1/campaigns HTTP/1.1\r\nHost: x\r\nTransfer-Encoding: chunked\r\n"
+             "Content-Type: application/json\r\n\r\n"));
+  const std::string r = s.read_response();  // no chunk sent: the answer must not wait for one
+  EXPECT_EQ(test::status_of(r), 411) << r;
+  EXPECT_EQ(error_body(r).value("code", ""), "length_required");
+  EXPECT_EQ(test::header_of(r, "Connection"), "close") << r;
+  // What follows on the socket is not served as another request.
+  s.send("-1\r\nGET /api/v1/me HTTP/1.1\r\nHost: x\r\nAuthorization: Bearer " + srv.admin +
+         "\r\n\r\n");
+  EXPECT_EQ(s.read_all(), "");
+}
+
+// `curl -d` sends JSON as application/x-www-form-urlencoded; httplib parsed such a body as a form
+// and refused one over 8 KiB with 413. It is read as the JSON it is; multipart is refused.
+TEST_F(HttpProtocol, AJsonBodySentAsAFormIsReadAsJsonWhateverItsSize) {
+  json body = {
+      {"name", "form"},     {"backend", "none"},
+      {"method", "random"}, {"space", json::array({{{"name", "x"}, {"low", 0.0}, {"high", 1.0}}})},
+      {"init_duels", 1},    {"budget", 2},
+      {"seed", 1}};
+  const std::string text = body.dump() + std::string(10000, ' ');
+  auto post = [&](const std::string& type) {
+    return exchange("POST /api/v1/campaigns HTTP/1.1\r\nHost: x\r\nAuthorization: Bearer " +
+                    srv.admin + "\r\nContent-Type: " + type + "\r\nContent-Length: " +
+                    std::to_string(text.size()) + "\r\nConnection: close\r\n\r\n" + text);
+  };
+  const std::string r = post("application/x-www-form-urlencoded");
+  EXPECT_EQ(test::status_of(r), 201) << r;
+  EXPECT_EQ(json::parse(test::body_of(r), nullptr, false).value("name", ""), "form") << r;
+  const std::string m = post("multipart/form-data; boundary=x");
+  EXPECT_EQ(test::status_of(m), 415) << m;
+  EXPECT_EQ(error_body(m).value("code", ""), "unsupported_media_type");
+}
+
 TEST(Bearer, SchemeInAnyCaseSpacesAroundOneWordToken) {
   EXPECT_EQ(http::bearer_token("Bearer abc"), "abc");
   EXPECT_EQ(http::bearer_token("bEaReR abc"), "abc");
