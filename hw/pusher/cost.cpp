@@ -1,5 +1,8 @@
 #include "pusher/cost.hpp"
 
+#include <cmath>
+#include <stdexcept>
+
 namespace prefpush::hw {
 
 CostTerms cost_terms(const std::vector<TrajectorySample>& trajectory, EpisodeStatus status,
@@ -20,6 +23,14 @@ CostTerms cost_terms(const std::vector<TrajectorySample>& trajectory, EpisodeSta
     c.j3 += rate * rate * params.dt_s;
   }
   return c;
+}
+
+void CostWeights::check(const std::string& field) const {
+  for (double w : {a1, a2, a3})
+    if (!std::isfinite(w) || w < 0 || w > 1e12)
+      throw std::invalid_argument(field + ": three finite numbers in [0, 1e12]");
+  if (a1 == 0 && a2 == 0 && a3 == 0)
+    throw std::invalid_argument(field + ": at least one must be positive");
 }
 
 }  // namespace prefpush::hw

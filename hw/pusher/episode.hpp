@@ -31,6 +31,9 @@ struct CostWeights {
   double total(const CostTerms& c) const { return a1 * c.j1 + a2 * c.j2 + a3 * c.j3; }
   static CostWeights initial() { return {0.1, 1.0, 1.0}; }
   static CostWeights refined() { return {0.035, 7.5, 11.0}; }
+  // Each weight finite in [0, 1e12] and one positive (all zero made every push cost 0, 1e308
+  // every push cost inf); throws std::invalid_argument naming `field`.
+  void check(const std::string& field) const;
 };
 
 struct Episode {

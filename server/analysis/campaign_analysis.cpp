@@ -7,14 +7,7 @@
 namespace prefpush::analysis {
 
 void AnalysisRequest::check() const {
-  if (weights) {
-    const double w[3] = {weights->a1, weights->a2, weights->a3};
-    for (double x : w)
-      if (!std::isfinite(x) || x < 0 || x > 1e12)
-        throw std::invalid_argument("weights: three finite numbers in [0, 1e12]");
-    if (w[0] == 0 && w[1] == 0 && w[2] == 0)
-      throw std::invalid_argument("weights: at least one must be positive");
-  }
+  if (weights) weights->check("weights");
   if (folds < 2 || folds > 50) throw std::invalid_argument("folds: must be in [2, 50]");
 }
 

@@ -42,10 +42,10 @@ void CampaignSpec::check() const {
   if (seed && (*seed < 0 || *seed > (std::int64_t{1} << 53)))
     throw invalid("body.seed: must be in [0, 2^53]");
   if (cost_weights) {
-    for (auto [k, v] : {std::pair{"a1", cost_weights->a1}, std::pair{"a2", cost_weights->a2},
-                        std::pair{"a3", cost_weights->a3}}) {
-      require_finite(v, std::string("body.cost_weights.") + k);
-      if (v < 0) throw invalid(std::string("body.cost_weights.") + k + ": must be >= 0");
+    try {
+      cost_weights->check("body.cost_weights");
+    } catch (const std::invalid_argument& e) {
+      throw invalid(e.what());
     }
   }
 }
@@ -80,11 +80,17 @@ void ExperimentFailure::check() const {
 }
 
 void ExperimentReport::check() const {
-  if (cost) require_finite(*cost, "body.cost");
+  // A cost or cost term of 1e308 is finite, but the models square costs (bo-ei's GP on 1e308
+  // answered a mean of NaN): magnitudes up to 1e12, like the cost weights.
+  auto bounded = [](double v, const std::string& field) {
+    require_finite(v, field);
+    if (std::abs(v) > 1e12) throw invalid(field + ": magnitude at most 1e12");
+  };
+  if (cost) bounded(*cost, "body.cost");
   if (cost_terms) {
-    require_finite(cost_terms->j1, "body.cost_terms.j1");
-    require_finite(cost_terms->j2, "body.cost_terms.j2");
-    require_finite(cost_terms->j3, "body.cost_terms.j3");
+    bounded(cost_terms->j1, "body.cost_terms.j1");
+    bounded(cost_terms->j2, "body.cost_terms.j2");
+    bounded(cost_terms->j3, "body.cost_terms.j3");
   }
   if (metrics.size() > 64) throw invalid("body.metrics: at most 64 entries");
   for (const auto& [k, v] : metrics) {

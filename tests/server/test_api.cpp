@@ -178,7 +178,34 @@ TEST_F(Api, BadCampaignsAre400AndStoreNothing) {
                                       {{"name", "tau_d"}, {"low", 0.1}, {"high", 2}}})}};
   expect_error(bad(wide), 400);                               // tau_x below the simulator's box
   expect_error(bad(with("cost_weights", {{"a1", 1}})), 400);  // not for backend none
+  // Weights of 1e308 made every push cost inf, all zero every push cost 0.
+  json sim4 = {{"name", "s"}, {"backend", "sim"}};
+  for (const json& w :
+       {json{{"a1", 1e308}, {"a2", 1e308}, {"a3", 1e308}}, json{{"a1", 0}, {"a2", 0}, {"a3", 0}},
+        json{{"a1", -1}, {"a2", 1}, {"a3", 1}}, json{{"a1", 1e13}, {"a2", 1}, {"a3", 1}}}) {
+    sim4["cost_weights"] = w;
+    expect_error(bad(sim4), 400, "invalid_argument");
+  }
   EXPECT_EQ(test::db_snapshot(srv.db), before);
+}
+
+// A reported cost of 1e308 is finite, but bo-ei's GP on it answered a mean of NaN.
+TEST_F(Api, AReportedCostBeyond1e12InMagnitudeIsRefused) {
+  json body = none_campaign(3, 1);
+  body["method"] = "bo-ei";
+  const auto id = make_campaign(body);
+  auto d = next(id, srv.admin, false, false)["duel"];  // its pushes left pending
+  const std::string path =
+      "/api/v1/experiments/" + std::to_string(d["a"]["id"].get<std::int64_t>()) + ":report";
+  srv.idle();
+  const auto before = test::db_snapshot(srv.db);
+  for (double cost : {1e308, -1e308, 1.5e12})
+    expect_error(c.post(path, srv.admin, {{"cost", cost}}), 400, "invalid_argument");
+  expect_error(c.post(path, srv.admin, {{"cost_terms", {{"j1", 1e308}, {"j2", 0}, {"j3", 0}}}}),
+               400);
+  EXPECT_EQ(test::db_snapshot(srv.db), before);
+  const auto ok = c.post(path, srv.admin, {{"cost", -1e12}});
+  EXPECT_EQ(ok.status, 200) << ok.text;
 }
 
 TEST_F(Api, OversizedBodyIs413Json) {
