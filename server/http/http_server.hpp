@@ -54,7 +54,8 @@ class HttpServer {
 
  private:
   HttpConfig config_;
-  StreamCaps streams_{config_.limits.streams_per_expert, config_.limits.max_streams};
+  PerExpertCaps streams_{config_.limits.streams_per_expert, config_.limits.max_streams};
+  PerExpertCaps bo_runs_{config_.limits.bo_runs_per_expert, config_.limits.max_bo_runs};
   std::shared_ptr<AccessLog> access_log_;
   std::shared_ptr<StaticFiles> static_files_;
   std::unique_ptr<httplib::Server> http_;

@@ -2,7 +2,7 @@
 
 namespace prefpush::http {
 
-std::shared_ptr<void> StreamCaps::try_acquire(std::int64_t expert_id) {
+std::shared_ptr<void> PerExpertCaps::try_acquire(std::int64_t expert_id) {
   {
     std::lock_guard lock(mutex_);
     int& mine = by_expert_[expert_id];
@@ -21,12 +21,12 @@ std::shared_ptr<void> StreamCaps::try_acquire(std::int64_t expert_id) {
   });
 }
 
-int StreamCaps::open() const {
+int PerExpertCaps::open() const {
   std::lock_guard lock(mutex_);
   return open_;
 }
 
-void StreamCaps::release(std::int64_t expert_id) {
+void PerExpertCaps::release(std::int64_t expert_id) {
   std::lock_guard lock(mutex_);
   if (--by_expert_[expert_id] <= 0) by_expert_.erase(expert_id);
   --open_;

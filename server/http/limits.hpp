@@ -19,13 +19,19 @@ struct HttpLimits {
   int keep_alive_s = 10;                   // an idle keep-alive connection is closed after this
   int streams_per_expert = 4;              // open event streams of one expert (429 beyond)
   int max_streams = 256;                   // open event streams in all
+  // analysis:bo runs (a learned cost and BO on it, up to minutes of two cores) going at once, of
+  // one expert and in all (429 beyond): ten clients that gave up after 5 s kept both cores busy
+  // for 100 s.
+  int bo_runs_per_expert = 1;
+  int max_bo_runs = 2;
   int listen_backlog = 1024;  // httplib's own is 5 (compiled into Debian's libcpp-httplib)
 };
 
-// Counts open event streams per expert and in all; a lease gives its place back when released.
-class StreamCaps {
+// Counts what experts hold at once (event streams, analysis runs), per expert and in all; a lease
+// gives its place back when released.
+class PerExpertCaps {
  public:
-  StreamCaps(int per_expert, int total) : per_expert_(per_expert), total_(total) {}
+  PerExpertCaps(int per_expert, int total) : per_expert_(per_expert), total_(total) {}
   // nullptr when the expert or the server is at its cap.
   std::shared_ptr<void> try_acquire(std::int64_t expert_id);
   int open() const;

@@ -135,6 +135,10 @@ struct Api {
   }
   void analysis_bo(Call& c) {
     const auto [q, settings] = parse_bo_body(parse_body(c.req, true));
+    const auto lease = info.bo_runs->try_acquire(c.caller.id);
+    if (!lease)
+      throw ApiError(429, "too_many_runs",
+                     "an analysis:bo run of yours, or two in all, is going; retry when it ends");
     const auto r = s.analyses.bo(c.caller, c.id(), q, settings);
     send_json(c.res, 200, analysis_view(r.analysis, r.push));
   }

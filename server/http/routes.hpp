@@ -9,7 +9,8 @@ namespace prefpush::http {
 
 struct ApiInfo {
   bool tls = false;
-  StreamCaps* streams = nullptr;  // open event streams per expert
+  PerExpertCaps* streams = nullptr;  // open event streams per expert
+  PerExpertCaps* bo_runs = nullptr;  // analysis:bo runs going at once
 };
 
 void install_routes(Router& router, campaign::Services& services,

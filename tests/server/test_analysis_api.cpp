@@ -2,7 +2,10 @@
 // the counts against the designed cost recomputed here from the experiments, ties as their own
 // class, several experts, BO with the sim backend's push, and clear 4xx answers for bad input,
 // empty campaigns, costs without terms.
+#include <atomic>
+#include <chrono>
 #include <set>
+#include <thread>
 
 #include "test_support.hpp"
 
@@ -181,6 +184,30 @@ TEST_F(Analysis, BadInputIs4xx) {
                         json{{"weights", {{"a1", 1}}}}, json{{"experts", {"x"}}}})
     expect_error(c.post(path(id, "/analysis:bo"), srv.admin, b), 400);
   expect_error(c.post(path(999, "/analysis:bo"), srv.admin, json::object()), 404);
+}
+
+// A run holds two cores for as long as it takes, and went on after its client gave up: one run
+// per expert at a time (two in all), a second is refused at once.
+TEST_F(Analysis, ASecondBoRunOfTheSameExpertIsRefusedWhileTheFirstGoes) {
+  const auto id = voted_campaign(6, {}, {});
+  std::atomic<int> first_status{0};
+  std::atomic<bool> first_done{false};
+  std::thread first([&] {
+    auto own = srv.client();
+    first_status =
+        own.post(path(id, "/analysis:bo"), srv.admin, {{"budget", 100}, {"seeds", 5}}).status;
+    first_done = true;
+  });
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  const auto second = c.post(path(id, "/analysis:bo"), srv.admin, {{"budget", 10}, {"seeds", 1}});
+  const bool overlapped = !first_done;  // the first was still going when the second came
+  first.join();
+  EXPECT_EQ(first_status, 200);
+  ASSERT_TRUE(overlapped) << "the first run ended within 300 ms: make it longer";
+  expect_error(second, 429, "too_many_runs");
+  // Once it has ended, the next one runs.
+  EXPECT_EQ(c.post(path(id, "/analysis:bo"), srv.admin, {{"budget", 10}, {"seeds", 1}}).status,
+            200);
 }
 
 TEST_F(Analysis, BoOnTheLearnedCostRunsTheOptimumOnTheSimBackend) {
