@@ -54,7 +54,8 @@ bool write_private_file(const std::string& path, const std::string& content) {
 
 struct ServeOptions {
   AppConfig cfg;
-  std::string port = "8080", http_threads = "64", workers = "2", max_connections = "512";
+  std::string port = "8080", http_threads = "64", workers = "2", max_connections = "512",
+              max_connections_per_peer = "256";
   std::optional<std::string> admin_token_file;
   bool insecure = false;
   std::optional<std::string> rig_file;
@@ -97,6 +98,10 @@ Run add_serve(CLI::App& parent) {
   app->add_option("--max-connections", opt->max_connections,
                   "open connections at once (512); beyond it 503 at once")
       ->type_name("N");
+  app->add_option("--max-connections-per-peer", opt->max_connections_per_peer,
+                  "open connections from one address (256); behind a reverse proxy, whose "
+                  "address every client has, raise it to --max-connections")
+      ->type_name("N");
   app->add_option("--rig", opt->rig_file,
                   "offer backend robot on the cell described by this rig file (JSON: addresses, "
                   "ports, NatNet version, rigid body, transforms, limits; checked at start)")
@@ -129,6 +134,8 @@ int run_serve(ServeOptions& opt) {
     cfg.http.http_threads = parse_integer<int>(opt.http_threads, "--http-threads", 4, 4096);
     cfg.http.limits.max_connections =
         parse_integer<int>(opt.max_connections, "--max-connections", 8, 4096);
+    cfg.http.limits.max_connections_per_peer =
+        parse_integer<int>(opt.max_connections_per_peer, "--max-connections-per-peer", 1, 4096);
     cfg.worker_threads = parse_integer<int>(opt.workers, "--workers", 1, 64);
   } catch (const std::invalid_argument& e) {
     return serve_usage_error(e.what());

@@ -13,7 +13,9 @@
 #include <cstring>
 #include <deque>
 #include <functional>
+#include <map>
 #include <mutex>
+#include <string>
 #include <thread>
 #include <vector>
 
@@ -270,10 +272,14 @@ class GuardedServer final : public Base {
  private:
   bool process_and_close_socket(socket_t sock) override {
     bool ret = false;
+    const std::string peer = peer_address(sock);
     if (open_.fetch_add(1) >= limits_.max_connections) {
-      refuse(sock);
+      refuse(sock, "too many open connections; retry shortly");
+    } else if (!enter(peer)) {
+      refuse(sock, "too many open connections from your address; close some");
     } else {
       ret = serve_socket(sock);
+      leave(peer);
     }
     --open_;
     ::shutdown(sock, SHUT_RDWR);
@@ -281,8 +287,33 @@ class GuardedServer final : public Base {
     return ret;
   }
 
+  static std::string peer_address(socket_t sock) {
+    sockaddr_storage a{};
+    socklen_t len = sizeof a;
+    char host[NI_MAXHOST] = "";
+    if (::getpeername(sock, reinterpret_cast<sockaddr*>(&a), &len) == 0)
+      ::getnameinfo(reinterpret_cast<sockaddr*>(&a), len, host, sizeof host, nullptr, 0,
+                    NI_NUMERICHOST);
+    return host;
+  }
+  // A place among the peer's connections; false at max_connections_per_peer.
+  bool enter(const std::string& peer) {
+    std::lock_guard lock(peers_mutex_);
+    int& n = peers_[peer];
+    if (n >= limits_.max_connections_per_peer) {
+      if (n == 0) peers_.erase(peer);
+      return false;
+    }
+    ++n;
+    return true;
+  }
+  void leave(const std::string& peer) {
+    std::lock_guard lock(peers_mutex_);
+    if (--peers_[peer] <= 0) peers_.erase(peer);
+  }
+
   bool serve_socket(socket_t sock);
-  void refuse(socket_t sock);
+  void refuse(socket_t sock, const std::string& message);
 
   template <class Transport>
   bool serve(Transport& t, const std::function<void(httplib::Request&)>& setup) {
@@ -316,6 +347,8 @@ class GuardedServer final : public Base {
 
   const HttpLimits limits_;
   std::atomic<int> open_{0};
+  std::mutex peers_mutex_;
+  std::map<std::string, int> peers_;  // open connections by peer address
 };
 
 template <>
@@ -325,9 +358,8 @@ bool GuardedServer<httplib::Server>::serve_socket(socket_t sock) {
 }
 
 template <>
-void GuardedServer<httplib::Server>::refuse(socket_t sock) {
-  const std::string r = raw_error(503, "Service Unavailable", "unavailable",
-                                  "too many open connections; retry shortly");
+void GuardedServer<httplib::Server>::refuse(socket_t sock, const std::string& message) {
+  const std::string r = raw_error(503, "Service Unavailable", "unavailable", message);
   PlainTransport{sock}.send_some(r.data(), r.size());
 }
 
@@ -360,7 +392,8 @@ bool GuardedServer<httplib::SSLServer>::serve_socket(socket_t sock) {
 }
 
 template <>
-void GuardedServer<httplib::SSLServer>::refuse(socket_t) {}  // no handshake: just close
+void GuardedServer<httplib::SSLServer>::refuse(socket_t, const std::string&) {
+}  // no handshake: just close
 
 }  // namespace
 

@@ -12,7 +12,10 @@
 namespace prefpush::http {
 
 struct HttpLimits {
-  int max_connections = 512;               // open sockets at once; beyond it 503 at once
+  int max_connections = 512;  // open sockets at once; beyond it 503 at once
+  // Open sockets from one address (503 beyond): one client holding every slot with slow bodies
+  // locked everyone out. Behind a reverse proxy every client has the proxy's address.
+  int max_connections_per_peer = 256;
   int head_deadline_s = 10;                // request line and headers must arrive within this
   int request_deadline_s = 60;             // ... and the whole request, body included
   std::size_t max_head_bytes = 32 * 1024;  // 431 beyond it

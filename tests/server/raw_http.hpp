@@ -17,10 +17,18 @@ namespace prefpush::test {
 // A connected TCP socket to 127.0.0.1:port; closed on destruction.
 class RawSocket {
  public:
-  explicit RawSocket(int port, int recv_timeout_s = 20) {
+  // source: the local address to connect from (any 127.x.y.z is the loopback on Linux), so a
+  // test can be two peers.
+  explicit RawSocket(int port, int recv_timeout_s = 20, const char* source = nullptr) {
     fd_ = ::socket(AF_INET, SOCK_STREAM, 0);
     timeval tv{recv_timeout_s, 0};
     ::setsockopt(fd_, SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof tv);
+    if (source) {
+      sockaddr_in local{};
+      local.sin_family = AF_INET;
+      ::inet_pton(AF_INET, source, &local.sin_addr);
+      ::bind(fd_, reinterpret_cast<sockaddr*>(&local), sizeof local);
+    }
     sockaddr_in a{};
     a.sin_family = AF_INET;
     a.sin_port = htons(static_cast<uint16_t>(port));

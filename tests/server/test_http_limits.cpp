@@ -144,3 +144,35 @@ TEST(HttpLimits, ListenBacklogIsRaised) {
   ASSERT_EQ(std::sscanf(line, "%63s %u %u", state, &recv_q, &send_q), 3) << line;
   EXPECT_GE(send_q, 512u) << line;
 }
+
+// One address holding every connection slot (with slow bodies, 520 sockets kept /health at 503
+// for as long as they reconnected) no longer locks out the others: beyond its share it gets the
+// 503 itself.
+TEST(HttpLimits, OneAddressCannotHoldEveryConnection) {
+  test::TestServer srv("", [](AppConfig& cfg) {
+    cfg.http.limits.max_connections = 40;
+    cfg.http.limits.max_connections_per_peer = 10;
+  });
+  std::vector<std::unique_ptr<RawSocket>> held;
+  for (int i = 0; i < 10; ++i) {
+    held.push_back(std::make_unique<RawSocket>(srv.port, 5));
+    ASSERT_TRUE(held.back()->ok());
+    held.back()->send("POST /api/v1/campaigns HTTP/1.1\r\nHost: x\r\nContent-Length: 1000\r\n\r\n");
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));  // all ten are being served
+  RawSocket eleventh(srv.port, 5);
+  ASSERT_TRUE(eleventh.ok());
+  const std::string refused = eleventh.read_all();
+  EXPECT_EQ(test::status_of(refused), 503) << refused;
+  EXPECT_NE(refused.find("from your address"), std::string::npos) << refused;
+  // Another address is served meanwhile.
+  RawSocket other(srv.port, 5, "127.0.0.2");
+  ASSERT_TRUE(other.ok());
+  ASSERT_TRUE(other.send("GET /api/v1/health HTTP/1.1\r\nHost: x\r\nConnection: close\r\n\r\n"));
+  const std::string r = other.read_response();
+  EXPECT_EQ(test::status_of(r), 200) << r;
+  // Once the first address lets go, it is served again.
+  held.clear();
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  EXPECT_EQ(health(srv.port), 200);
+}
