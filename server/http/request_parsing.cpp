@@ -173,7 +173,7 @@ json parse_body(const httplib::Request& req, bool optional) {
   json j;
   try {
     j = json::parse(req.body);
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {  // also a number beyond double's range (1e400)
     throw ApiError(400, "invalid_json", std::string("request body is not valid JSON: ") + e.what());
   }
   if (!j.is_object()) throw ApiError(400, "invalid_json", "request body: must be a JSON object");

@@ -149,6 +149,8 @@ TEST_F(Api, BadCampaignsAre400AndStoreNothing) {
   };
   expect_error(c.call("POST", "/api/v1/campaigns", srv.admin, "{\"name\": "), 400, "invalid_json");
   expect_error(c.call("POST", "/api/v1/campaigns", srv.admin, "[]"), 400, "invalid_json");
+  expect_error(c.call("POST", "/api/v1/campaigns", srv.admin, "{\"budget\": 1e400}"), 400,
+               "invalid_json");  // beyond double's range: was "invalid_argument"
   expect_error(c.call("POST", "/api/v1/campaigns", srv.admin, ""), 400);
   expect_error(bad(with("budget", "ten")), 400, "invalid_argument");
   expect_error(bad(with("budget", 0)), 400);
