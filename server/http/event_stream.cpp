@@ -39,14 +39,14 @@ void stream_events(Call& call, campaign::EventHub& hub, std::int64_t campaign_id
           sink.done();
           return true;
         }
-        std::string out = events.empty() ? std::string(": keep-alive\n\n") : std::string();
+        std::string out;
         for (const auto& e : events) {
           *last = e.id;
           if (!e.visible_to(viewer, remote)) continue;
           out +=
               "id: " + std::to_string(e.id) + "\nevent: " + e.type + "\ndata: " + e.data + "\n\n";
         }
-        if (out.empty()) out = ": keep-alive\n\n";
+        if (out.empty()) out = ": keep-alive\n\n";  // none, or none for this viewer
         return sink.write(out.data(), out.size());
       });
 }

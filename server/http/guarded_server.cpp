@@ -299,11 +299,8 @@ class GuardedServer final : public Base {
   // A place among the peer's connections; false at max_connections_per_peer.
   bool enter(const std::string& peer) {
     std::lock_guard lock(peers_mutex_);
-    int& n = peers_[peer];
-    if (n >= limits_.max_connections_per_peer) {
-      if (n == 0) peers_.erase(peer);
-      return false;
-    }
+    int& n = peers_[peer];  // max_connections_per_peer >= 1: a new entry always enters
+    if (n >= limits_.max_connections_per_peer) return false;
     ++n;
     return true;
   }
@@ -391,9 +388,9 @@ bool GuardedServer<httplib::SSLServer>::serve_socket(socket_t sock) {
   return ret;
 }
 
+// No handshake: just close.
 template <>
-void GuardedServer<httplib::SSLServer>::refuse(socket_t, const std::string&) {
-}  // no handshake: just close
+void GuardedServer<httplib::SSLServer>::refuse(socket_t, const std::string&) {}
 
 }  // namespace
 
