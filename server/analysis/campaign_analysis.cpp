@@ -1,6 +1,7 @@
 #include "analysis/campaign_analysis.hpp"
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <stdexcept>
 
@@ -72,14 +73,10 @@ hw::CostWeights parse_weights_text(const std::string& text, const std::string& w
   double w[3];
   for (int i = 0; i < 3; ++i) {
     const std::string& s = items[static_cast<std::size_t>(i)];
-    std::size_t used = 0;
-    try {
-      w[i] = std::stod(s, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (s.empty() || used != s.size() || !std::isfinite(w[i]) || w[i] < 0 || s[0] == '+' ||
-        s[0] == ' ')
+    // from_chars reads decimal text only: std::stod also took "0x10" (16) and leading spaces.
+    const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), w[i]);
+    if (s.empty() || ec != std::errc() || end != s.data() + s.size() || !std::isfinite(w[i]) ||
+        w[i] < 0)
       throw std::invalid_argument(what + ": '" + s + "' is not a finite number >= 0");
   }
   return hw::CostWeights{w[0], w[1], w[2]};

@@ -4,6 +4,8 @@
 
 #include <httplib.h>
 
+#include <charconv>
+#include <cmath>
 #include <sstream>
 
 #include "http/errors.hpp"
@@ -152,13 +154,12 @@ campaign::ModelQuery parse_model_query(const httplib::Request& req) {
     std::vector<double> vals;
     std::stringstream ss(req.get_param_value("at"));
     for (std::string item; std::getline(ss, item, ',');) {
-      try {
-        std::size_t used = 0;
-        vals.push_back(std::stod(item, &used));
-        if (used != item.size() || !std::isfinite(vals.back())) throw std::invalid_argument(item);
-      } catch (const std::exception&) {
+      double v = 0;  // decimal text only (std::stod also took "0x1" and leading spaces)
+      const auto [end, ec] = std::from_chars(item.data(), item.data() + item.size(), v);
+      if (item.empty() || ec != std::errc() || end != item.data() + item.size() ||
+          !std::isfinite(v))
         throw bad_request("at: '" + item + "' is not a finite number");
-      }
+      vals.push_back(v);
     }
     q.at = vals;
   }

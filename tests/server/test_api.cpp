@@ -480,6 +480,7 @@ TEST_F(Api, ModelSliceAndExport) {
   expect_error(c.get(base + "/model?vary=x&n=1", srv.admin), 400);
   expect_error(c.get(base + "/model?vary=x&at=5,1", srv.admin), 400);  // outside the box
   expect_error(c.get(base + "/model?vary=x&at=0", srv.admin), 400);
+  expect_error(c.get(base + "/model?vary=x&at=0x0,1", srv.admin), 400);  // decimal text only
   auto ex = c.get(base + "/export", srv.admin);
   ASSERT_EQ(ex.status, 200);
   EXPECT_EQ(ex.body["votes"].size(), 1u);

@@ -205,6 +205,19 @@ TEST_F(HttpProtocol, AJsonBodySentAsAFormIsReadAsJsonWhateverItsSize) {
   EXPECT_EQ(error_body(m).value("code", ""), "unsupported_media_type");
 }
 
+// Last-Event-ID is an event id in digits: std::stoull took "-1" as 2^64 - 1 (no event came
+// after it) and "5x" as 5.
+TEST_F(HttpProtocol, LastEventIdIsDigitsOnly) {
+  const std::int64_t id = none_campaign();
+  for (const char* bad : {"-1", "+5", "0x10", "5x"}) {
+    const std::string r =
+        exchange("GET /api/v1/campaigns/" + std::to_string(id) +
+                 "/events HTTP/1.1\r\nHost: x\r\nAuthorization: Bearer " + srv.admin +
+                 "\r\nLast-Event-ID: " + bad + "\r\nConnection: close\r\n\r\n");
+    EXPECT_EQ(test::status_of(r), 400) << bad << "\n" << r;
+  }
+}
+
 TEST(Bearer, SchemeInAnyCaseSpacesAroundOneWordToken) {
   EXPECT_EQ(http::bearer_token("Bearer abc"), "abc");
   EXPECT_EQ(http::bearer_token("bEaReR abc"), "abc");
