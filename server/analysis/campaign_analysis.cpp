@@ -1,9 +1,10 @@
 #include "analysis/campaign_analysis.hpp"
 
 #include <algorithm>
-#include <charconv>
 #include <cmath>
 #include <stdexcept>
+
+#include "text/whole_number.hpp"
 
 namespace prefpush::analysis {
 
@@ -73,10 +74,7 @@ hw::CostWeights parse_weights_text(const std::string& text, const std::string& w
   double w[3];
   for (int i = 0; i < 3; ++i) {
     const std::string& s = items[static_cast<std::size_t>(i)];
-    // from_chars reads decimal text only: std::stod also took "0x10" (16) and leading spaces.
-    const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), w[i]);
-    if (s.empty() || ec != std::errc() || end != s.data() + s.size() || !std::isfinite(w[i]) ||
-        w[i] < 0)
+    if (!text::parse_whole(s, w[i]) || !std::isfinite(w[i]) || w[i] < 0)
       throw std::invalid_argument(what + ": '" + s + "' is not a finite number >= 0");
   }
   return hw::CostWeights{w[0], w[1], w[2]};

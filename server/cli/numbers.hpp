@@ -2,7 +2,6 @@
 // The one way the command line reads numbers: the whole text must be the number (no spaces, no
 // trailing characters, no leading '+'), doubles must be finite, integers in range. Errors are
 // std::invalid_argument naming the flag, e.g. "--seeds: 'two' is not an integer".
-#include <charconv>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -11,13 +10,13 @@
 #include <string_view>
 #include <vector>
 
+#include "text/whole_number.hpp"
+
 namespace prefpush::cli {
 
 inline double parse_number(std::string_view text, const std::string& flag) {
   double value = 0;
-  const char* last = text.data() + text.size();
-  const auto [end, ec] = std::from_chars(text.data(), last, value);
-  if (text.empty() || ec != std::errc() || end != last)
+  if (!text::parse_whole(text, value))
     throw std::invalid_argument(flag + ": '" + std::string(text) + "' is not a number");
   if (!std::isfinite(value))
     throw std::invalid_argument(flag + ": '" + std::string(text) + "' is not finite");
@@ -29,9 +28,7 @@ Int parse_integer(std::string_view text, const std::string& flag,
                   Int lo = std::numeric_limits<Int>::min(),
                   Int hi = std::numeric_limits<Int>::max()) {
   Int value = 0;
-  const char* last = text.data() + text.size();
-  const auto [end, ec] = std::from_chars(text.data(), last, value);
-  if (text.empty() || ec != std::errc() || end != last)
+  if (!text::parse_whole(text, value))
     throw std::invalid_argument(flag + ": '" + std::string(text) + "' is not an integer" +
                                 (std::is_unsigned_v<Int> ? " >= 0" : ""));
   if (value < lo || value > hi)

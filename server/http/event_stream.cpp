@@ -3,11 +3,11 @@
 
 #include <httplib.h>
 
-#include <charconv>
 #include <memory>
 
 #include "campaign/access.hpp"
 #include "http/errors.hpp"
+#include "text/whole_number.hpp"
 
 namespace prefpush::http {
 
@@ -16,10 +16,7 @@ void stream_events(Call& call, campaign::EventHub& hub, std::int64_t campaign_id
   auto last = std::make_shared<std::uint64_t>(hub.last_id());
   const std::string hdr = call.req.get_header_value("Last-Event-ID");
   if (!hdr.empty()) {
-    // Digits only: std::stoull took "-1" as 2^64 - 1, after which no event ever came.
-    const auto [end, ec] = std::from_chars(hdr.data(), hdr.data() + hdr.size(), *last);
-    if (ec != std::errc() || end != hdr.data() + hdr.size())
-      throw bad_request("Last-Event-ID: must be an event id");
+    if (!text::parse_whole(hdr, *last)) throw bad_request("Last-Event-ID: must be an event id");
   }
   campaign::EventHub* h = &hub;
   const std::int64_t viewer = call.caller.id;

@@ -4,13 +4,13 @@
 
 #include <httplib.h>
 
-#include <charconv>
 #include <cmath>
 #include <sstream>
 
 #include "http/errors.hpp"
 #include "http/json_readers.hpp"
 #include "serialise/optimizer_json.hpp"
+#include "text/whole_number.hpp"
 
 namespace prefpush::http {
 
@@ -154,10 +154,8 @@ campaign::ModelQuery parse_model_query(const httplib::Request& req) {
     std::vector<double> vals;
     std::stringstream ss(req.get_param_value("at"));
     for (std::string item; std::getline(ss, item, ',');) {
-      double v = 0;  // decimal text only (std::stod also took "0x1" and leading spaces)
-      const auto [end, ec] = std::from_chars(item.data(), item.data() + item.size(), v);
-      if (item.empty() || ec != std::errc() || end != item.data() + item.size() ||
-          !std::isfinite(v))
+      double v = 0;
+      if (!text::parse_whole(item, v) || !std::isfinite(v))
         throw bad_request("at: '" + item + "' is not a finite number");
       vals.push_back(v);
     }
