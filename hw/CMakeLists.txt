@@ -24,6 +24,7 @@ add_library(prefpush_robot STATIC
   robot/fake_rsi_robot.cpp
   robot/rig_config.cpp
   robot/safety_monitor.cpp
+  robot/pose_jump.cpp
   robot/rig_geometry.cpp
   robot/robot_backend.cpp
   robot/fake_rig.cpp

@@ -112,6 +112,8 @@ void RigConfig::check() const {
   check_limit("command_a_max_mm_s2", command_a_max_mm_s2, 50000, "5 g");
   check_limit("stale_pose_s", stale_pose_s, 0.5, "a frozen tracker must stop the push");
   check_limit("max_marker_error_m", max_marker_error_m, 0.01, "1 cm: a wrong marker fit");
+  check_limit("max_pose_jump_mm", max_pose_jump_mm, 100, "12 m/s at 120 Hz: no pushed block");
+  check_limit("max_pose_turn_rad", max_pose_turn_rad, 1, "a marker swap turns the body more");
   check_limit("rsi_silence_s", rsi_silence_s, 0.5, "a silent robot must stop the push");
   if (rsi_silence_s < 2 * rsi_period_s)
     fail("rsi_silence_s", rsi_silence_s, "must be at least two RSI periods");

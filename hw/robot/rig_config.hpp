@@ -55,11 +55,15 @@ struct RigConfig {
   double command_a_max_mm_s2 = 4000;  // safety: commanded acceleration (step to step)
   double stale_pose_s = 0.05;         // safety: pose age
   double max_marker_error_m = 0.001;  // safety: mean marker error
-  double rsi_silence_s = 0.06;        // safety: no <Rob> for this long (5 cycles at 12 ms)
-  long max_robot_delay = 5;           // safety: late answers counted by the robot in a push
-  double rist_tolerance_mm = 10;      // safety: |RIst - (start + offset)|, ~4 cycles at 250 mm/s
-  double target_valid_s = 0.25;       // RSI target expiry (controller watchdog)
-  double hold_settle_s = 0.5;         // at most this long holding before Stop
+  // safety: the block's move between two mocap frames (per frame where frames were skipped);
+  // 20 mm in 1/120 s is 2.4 m/s, implausible for a pushed block: a marker swap or a reflection
+  double max_pose_jump_mm = 20;
+  double max_pose_turn_rad = 0.2;  // the same for its orientation (24 rad/s at 120 Hz)
+  double rsi_silence_s = 0.06;     // safety: no <Rob> for this long (5 cycles at 12 ms)
+  long max_robot_delay = 5;        // safety: late answers counted by the robot in a push
+  double rist_tolerance_mm = 10;   // safety: |RIst - (start + offset)|, ~4 cycles at 250 mm/s
+  double target_valid_s = 0.25;    // RSI target expiry (controller watchdog)
+  double hold_settle_s = 0.5;      // at most this long holding before Stop
 
   // --- reset between pushes (item 7) ---
   bool require_reset_confirmation = true;

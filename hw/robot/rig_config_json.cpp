@@ -102,6 +102,8 @@ const std::map<std::string, Field>& fields() {
       {"command_a_max_mm_s2", plain(&RigConfig::command_a_max_mm_s2)},
       {"stale_pose_s", plain(&RigConfig::stale_pose_s)},
       {"max_marker_error_m", plain(&RigConfig::max_marker_error_m)},
+      {"max_pose_jump_mm", plain(&RigConfig::max_pose_jump_mm)},
+      {"max_pose_turn_rad", plain(&RigConfig::max_pose_turn_rad)},
       {"rsi_silence_s", plain(&RigConfig::rsi_silence_s)},
       {"max_robot_delay", plain(&RigConfig::max_robot_delay)},
       {"rist_tolerance_mm", plain(&RigConfig::rist_tolerance_mm)},

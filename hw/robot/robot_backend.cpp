@@ -101,6 +101,7 @@ void RobotBackend::connect() {
     std::lock_guard lock(mutex_);
     if (!logging_ || !s.present || !s.tracked) return;
     const PlanarPose b = block_in_task(s, rig_);
+    pose_jump_.add(s.frame, b);
     const RsiStatus r = rsi_->status();
     TrajectorySample t;
     t.t = seconds(s.received - log_t0_);
@@ -176,6 +177,8 @@ RobotBackend::Snapshot RobotBackend::measure() const {
   {
     std::lock_guard lock(mutex_);
     m.operator_abort = abort_reason_;
+    m.pose_jump_mm = pose_jump_.max_move_mm();
+    m.pose_turn_rad = pose_jump_.max_turn_rad();
   }
   return s;
 }
@@ -327,6 +330,7 @@ RobotRun RobotBackend::run_detailed(const Tau& tau) {
   {
     std::lock_guard lock(mutex_);
     mocap_log_.clear();
+    pose_jump_.reset();
     log_t0_ = t0;
     logging_ = true;
     live_.phase = RobotPhase::running;

@@ -18,6 +18,7 @@
 #include "pusher/model.hpp"
 #include "pusher/params.hpp"
 #include "robot/natnet_client.hpp"
+#include "robot/pose_jump.hpp"
 #include "robot/rig_config.hpp"
 #include "robot/rsi_server.hpp"
 
@@ -89,6 +90,7 @@ class RobotBackend : public Backend {
   bool logging_ = false;
   std::chrono::steady_clock::time_point log_t0_;
   std::vector<TrajectorySample> mocap_log_;
+  PoseJumpTracker pose_jump_;  // over the tracked frames of the running push
 };
 
 }  // namespace prefpush::hw::robot

@@ -45,6 +45,16 @@ SafetyVerdict check_measurements(const Measurements& m, const RigConfig& rig) {
                                    m.marker_error_m, rig.max_marker_error_m));
   if (!std::isfinite(m.block_theta))
     return SafetyVerdict::halt("lost tracking: the block's orientation is not a number");
+  if (!(m.pose_jump_mm <= rig.max_pose_jump_mm))
+    return SafetyVerdict::halt(
+        fmt("implausible pose jump: the block moved %.1f mm between two mocap frames (limit "
+            "%.1f mm); a marker swap or a reflection?",
+            m.pose_jump_mm, rig.max_pose_jump_mm));
+  if (!(m.pose_turn_rad <= rig.max_pose_turn_rad))
+    return SafetyVerdict::halt(
+        fmt("implausible pose jump: the block turned %.3f rad between two mocap frames (limit "
+            "%.3f rad); a marker swap or a reflection?",
+            m.pose_turn_rad, rig.max_pose_turn_rad));
   if (!rig.block_box_cm.contains(m.block_cm))
     return SafetyVerdict::halt(box_reason("block", m.block_cm, rig.block_box_cm));
   if (!rig.pusher_box_cm.contains(m.pusher_cm))

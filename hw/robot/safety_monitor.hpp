@@ -26,6 +26,9 @@ struct Measurements {
   double marker_error_m = 0;
   Vec2 block_cm, pusher_cm;  // task frame
   double block_theta = 0;    // rad; a NaN from a corrupt quaternion is lost tracking
+  // The block's largest move and turn between two tracked mocap frames of this push, per frame.
+  double pose_jump_mm = 0;
+  double pose_turn_rad = 0;
   bool rsi_streaming = false;
   double rsi_cycle_too_fast_s =
       0;                      // > 0: the robot's packets come this often, well under the period
@@ -37,7 +40,7 @@ struct Measurements {
 };
 
 // Checked in this order; the first failing check is the reason: operator abort, RSI link and its
-// cycle, pose (present, fresh, tracked, marker error, finite), block box, pusher box, RSI
+// cycle, pose (present, fresh, tracked, marker error, finite, no jump), block box, pusher box, RSI
 // workspace clamp, late answers, RIst divergence.
 SafetyVerdict check_measurements(const Measurements& m, const RigConfig& rig);
 

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <thread>
 
+#include "robot/pose_jump.hpp"
 #include "robot/rig_config_json.hpp"
 #include "robot/rig_geometry.hpp"
 #include "robot/safety_monitor.hpp"
@@ -62,6 +63,10 @@ TEST(RigConfig, DefaultsPassAndEachBadFieldIsNamed) {
       {[](RigConfig& r) { r.rsi_silence_s = 1e6; }, "rsi_silence_s"},
       {[](RigConfig& r) { r.rist_tolerance_mm = 1e6; }, "rist_tolerance_mm"},
       {[](RigConfig& r) { r.max_marker_error_m = 1; }, "max_marker_error_m"},
+      {[](RigConfig& r) { r.max_pose_jump_mm = 1e9; }, "max_pose_jump_mm"},
+      {[](RigConfig& r) { r.max_pose_jump_mm = NAN; }, "max_pose_jump_mm"},
+      {[](RigConfig& r) { r.max_pose_turn_rad = 0; }, "max_pose_turn_rad"},
+      {[](RigConfig& r) { r.max_pose_turn_rad = 7; }, "max_pose_turn_rad"},
       {[](RigConfig& r) { r.max_robot_delay = 1000000; }, "max_robot_delay"},
       {[](RigConfig& r) { r.v_max_mm_s = 1e5; }, "v_max_mm_s"},
       {[](RigConfig& r) { r.hold_settle_s = 1e10; }, "hold_settle_s"},
@@ -143,6 +148,9 @@ TEST(SafetyMonitor, EachFaultStopsWithItsReason) {
       {[](Measurements& m) { m.body_present = false; }, "lost tracking"},
       {[](Measurements& m) { m.tracked = false; }, "lost tracking"},
       {[](Measurements& m) { m.marker_error_m = 0.003; }, "marker error"},
+      {[](Measurements& m) { m.pose_jump_mm = 20.5; }, "block moved 20.5 mm between two mocap"},
+      {[](Measurements& m) { m.pose_jump_mm = NAN; }, "implausible pose jump"},
+      {[](Measurements& m) { m.pose_turn_rad = 0.25; }, "block turned 0.250 rad"},
       {[](Measurements& m) {
          m.block_cm = {25, 0};
        },
@@ -170,7 +178,35 @@ TEST(SafetyMonitor, EachFaultStopsWithItsReason) {
   Measurements edge = healthy();
   edge.pose_age_s = rig.stale_pose_s;
   edge.robot_delay_rise = rig.max_robot_delay;
+  edge.pose_jump_mm = rig.max_pose_jump_mm;
+  edge.pose_turn_rad = rig.max_pose_turn_rad;
   EXPECT_FALSE(check_measurements(edge, rig).stop);
+}
+
+// Checked by hand: moves of 3-4-5 triangles, a turn across +-pi, and frame gaps.
+TEST(PoseJumpTracker, KeepsTheLargestMovePerFramePeriod) {
+  PoseJumpTracker t;
+  t.add(10, {{0, 0}, 0});
+  EXPECT_EQ(t.max_move_mm(), 0);  // one frame: no move yet
+  t.add(11, {{0.3, 0.4}, 0.01});  // 0.5 cm = 5 mm in one frame
+  EXPECT_DOUBLE_EQ(t.max_move_mm(), 5);
+  EXPECT_DOUBLE_EQ(t.max_turn_rad(), 0.01);
+  t.add(15, {{1.5, 2.0}, 0.01});  // 20 mm over 4 frame periods: 5 mm per frame, not 20
+  EXPECT_DOUBLE_EQ(t.max_move_mm(), 5);
+  t.add(14, {{9, 9}, 3});        // an older frame is not a move
+  t.add(16, {{1.5, 2.0}, NAN});  // nor a corrupt one
+  EXPECT_DOUBLE_EQ(t.max_move_mm(), 5);
+  t.add(17, {{1.5, 2.0}, 3.1});  // 3.09 rad over 2 periods since frame 15
+  EXPECT_NEAR(t.max_turn_rad(), 3.09 / 2, 1e-12);
+  t.add(18, {{1.5, 2.0}, -3.1});  // across +-pi: 2 pi - 6.2, not 6.2
+  EXPECT_NEAR(t.max_turn_rad(), 3.09 / 2, 1e-12);
+  t.add(19, {{4.5, 6.0}, -3.1});  // 50 mm in one frame
+  EXPECT_DOUBLE_EQ(t.max_move_mm(), 50);
+  t.reset();
+  EXPECT_EQ(t.max_move_mm(), 0);
+  t.add(1, {{100, 100}, 1});  // after a reset the first frame is a new start
+  EXPECT_EQ(t.max_move_mm(), 0);
+  EXPECT_EQ(t.max_turn_rad(), 0);
 }
 
 TEST(SafetyMonitor, CommandSpeedAndAcceleration) {

@@ -226,8 +226,49 @@ Episode push_with_jump(Cell& cell, bool then_freeze) {
 
 }  // namespace
 
-TEST(RobotLoopback, AnEndConfirmedByAFreshFrameIsTheOutcome) {
+// The block teleported off the pusher: the pose-jump check must stop the push before the
+// controller sees the pose; before that check existed this push ended as contact_lost, an
+// outcome the expert would have voted on.
+TEST(RobotLoopback, ABlockThatJumpsBetweenTwoFramesIsASafetyStopNotAnOutcome) {
   Cell cell;
+  const Episode ep = push_with_jump(cell, false);
+  EXPECT_EQ(ep.status, EpisodeStatus::safety_stop);
+  EXPECT_NE(ep.stop_reason.find("implausible pose jump: the block moved 72.0 mm"),
+            std::string::npos)
+      << ep.stop_reason;
+  // Samples 0-4 (stopped in the period of the jump), or one period later on a loaded machine.
+  EXPECT_LE(ep.steps, 6);
+}
+
+TEST(RobotLoopback, ABlockThatFlipsBetweenTwoFramesIsASafetyStop) {
+  Cell cell;
+  cell.reset_and_confirm();
+  cell.backend->set_command_hook([&](int k, Vec2&) {
+    if (k != 5) return;
+    const PusherState x = cell.backend->live_state().state.value();
+    const PlanarPose turned{{x.x, x.y}, x.theta + 0.5};  // a marker swap turns the fitted body
+    cell.fake.natnet().set_faults(
+        {.pose_override = body_pose_of(turned, cell.fake.client_config())});
+  });
+  const Episode ep = cell.backend->run(kGoodTau, 0);
+  EXPECT_EQ(ep.status, EpisodeStatus::safety_stop);
+  EXPECT_NE(ep.stop_reason.find("implausible pose jump: the block turned"), std::string::npos)
+      << ep.stop_reason;
+  EXPECT_LE(ep.steps, 6);
+}
+
+// The two tests below are about how an end is confirmed, and use the teleport to make one; the
+// pose-jump limit is raised to its maximum (100 mm) so that it lets the 72 mm teleport through.
+namespace {
+RigConfig rig_letting_the_teleport_through() {
+  RigConfig r = cell_rig();
+  r.max_pose_jump_mm = 100;
+  return r;
+}
+}  // namespace
+
+TEST(RobotLoopback, AnEndConfirmedByAFreshFrameIsTheOutcome) {
+  Cell cell(rig_letting_the_teleport_through());
   const Episode ep = push_with_jump(cell, false);
   EXPECT_EQ(ep.status, EpisodeStatus::contact_lost) << ep.stop_reason;
   EXPECT_EQ(ep.steps - 1, 5);
@@ -237,7 +278,7 @@ TEST(RobotLoopback, AnEndConfirmedByAFreshFrameIsTheOutcome) {
 // stale_pose_s, showed the pusher off the block; the push was recorded as contact lost (an
 // outcome to vote on) instead of a stale-pose safety stop.
 TEST(RobotLoopback, AnEndSeenOnlyOnTheLastFrameBeforeTheMocapFreezesIsAStalePose) {
-  Cell cell;
+  Cell cell(rig_letting_the_teleport_through());
   const Episode ep = push_with_jump(cell, true);
   EXPECT_EQ(ep.status, EpisodeStatus::safety_stop);
   EXPECT_NE(ep.stop_reason.find("stale pose"), std::string::npos) << ep.stop_reason;
