@@ -2,6 +2,11 @@
 # include root is its own folder, so hw/ reaches rng.hpp and no other engine header.
 add_library(prefpush_random INTERFACE)
 target_include_directories(prefpush_random INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/random)
+# JSON parsing that refuses repeated keys: header-only, for hw/ (rig files) and server/ (request
+# bodies, --options); the same pattern, its own include root.
+add_library(prefpush_strict_json INTERFACE)
+target_include_directories(prefpush_strict_json INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/json)
+target_link_libraries(prefpush_strict_json INTERFACE nlohmann_json::nlohmann_json)
 
 add_library(prefpush_engine STATIC
   core/types.cpp

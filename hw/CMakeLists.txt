@@ -34,4 +34,4 @@ add_library(prefpush_robot STATIC
   robot/fake_natnet_server.cpp
 )
 target_include_directories(prefpush_robot PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(prefpush_robot PUBLIC prefpush_hw Threads::Threads PRIVATE pugixml::pugixml nlohmann_json::nlohmann_json prefpush_warnings)
+target_link_libraries(prefpush_robot PUBLIC prefpush_hw Threads::Threads PRIVATE pugixml::pugixml nlohmann_json::nlohmann_json prefpush_strict_json prefpush_warnings)

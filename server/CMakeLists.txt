@@ -27,7 +27,7 @@ add_library(prefpush_cli STATIC
 target_include_directories(prefpush_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(prefpush_cli PUBLIC prefpush_engine prefpush_engine_json prefpush_hw
                                    prefpush_report nlohmann_json::nlohmann_json Threads::Threads
-                                   PRIVATE prefpush_warnings)
+                                   PRIVATE prefpush_strict_json prefpush_warnings)
 
 add_executable(prefpush cli/main.cpp)
 target_link_libraries(prefpush PRIVATE prefpush_cli prefpush_warnings)
@@ -96,7 +96,7 @@ add_library(prefpush_server STATIC
 )
 target_include_directories(prefpush_server PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${prefpush_generated})
 target_link_libraries(prefpush_server PUBLIC prefpush_engine prefpush_engine_json prefpush_hw prefpush_robot
-                                      nlohmann_json::nlohmann_json SQLite::SQLite3
+                                      prefpush_strict_json nlohmann_json::nlohmann_json SQLite::SQLite3
                                       PkgConfig::HTTPLIB OpenSSL::SSL OpenSSL::Crypto
                                       Threads::Threads
                                       PRIVATE prefpush_warnings spdlog::spdlog ZLIB::ZLIB)

@@ -6,6 +6,8 @@
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
+#include "strict_json.hpp"
+
 namespace prefpush::hw::robot {
 namespace {
 
@@ -124,9 +126,11 @@ const std::map<std::string, Field>& fields() {
 RigConfig parse_rig_config(const std::string& text) {
   json j;
   try {
-    j = json::parse(text);
-  } catch (const json::parse_error& e) {
+    j = parse_json_refusing_duplicate_keys(text);
+  } catch (const json::exception& e) {
     throw std::invalid_argument(std::string("rig config: not JSON: ") + e.what());
+  } catch (const DuplicateJsonKey& e) {
+    throw std::invalid_argument(std::string("rig config: ") + e.what());
   }
   if (!j.is_object()) throw std::invalid_argument("rig config: the file must hold a JSON object");
   RigConfig r;

@@ -16,6 +16,7 @@
 #include "report/bench_report.hpp"
 #include "serialise/json_vectors.hpp"
 #include "serialise/optimizer_json.hpp"
+#include "strict_json.hpp"
 
 namespace prefpush::cli {
 namespace {
@@ -230,9 +231,11 @@ int run_bench(const BenchOptions& opt, const CLI::App& app) {
     if (app.count("--options")) {
       nlohmann::json j;
       try {
-        j = nlohmann::json::parse(opt.options);
+        j = parse_json_refusing_duplicate_keys(opt.options);
       } catch (const nlohmann::json::exception&) {
         throw std::invalid_argument("--options: not valid JSON");
+      } catch (const DuplicateJsonKey& e) {
+        throw std::invalid_argument(std::string("--options: ") + e.what());
       }
       cfg.options = engine::options_from_json(j, bench::contract_options());
     }

@@ -10,6 +10,7 @@
 #include "http/errors.hpp"
 #include "http/json_readers.hpp"
 #include "serialise/optimizer_json.hpp"
+#include "strict_json.hpp"
 #include "text/whole_number.hpp"
 
 namespace prefpush::http {
@@ -171,9 +172,11 @@ json parse_body(const httplib::Request& req, bool optional) {
   }
   json j;
   try {
-    j = json::parse(req.body);
+    j = parse_json_refusing_duplicate_keys(req.body);
   } catch (const json::exception& e) {  // also a number beyond double's range (1e400)
     throw ApiError(400, "invalid_json", std::string("request body is not valid JSON: ") + e.what());
+  } catch (const DuplicateJsonKey& e) {
+    throw ApiError(400, "invalid_json", std::string("request body: ") + e.what());
   }
   if (!j.is_object()) throw ApiError(400, "invalid_json", "request body: must be a JSON object");
   return j;

@@ -238,6 +238,8 @@ TEST(BenchCli, BadArgumentsAreRefused) {
       {"--problem", "branin", "--methods", "eubo", "--oracle-noise", "1e308%"},
       {"--problem", "branin", "--methods", "eubo", "--options", "{\"no_such_option\": 1}"},
       {"--problem", "branin", "--methods", "eubo", "--options", "not json"},
+      {"--problem", "branin", "--methods", "eubo", "--options",
+       "{\"face_margin\": 0.02, \"face_margin\": 0}"},
       {"--problem", "branin", "--methods", "eubo", "--options", "{\"initial_design\": \"x\"}"},
       {"--problem", "branin", "--methods", "eubo", "--options", "{\"eubo_first_point\": 1}"},
       {"--problem", "branin", "--methods", "eubo", "--frobnicate", "1"},

@@ -18,3 +18,6 @@ prefpush_test(test_engine_optimizer LABEL unit SOURCES test_optimizer.cpp test_m
 # Issue 12: the fitted linear cost (probit with w >= 0) and the frozen learned cost.
 prefpush_test(test_engine_cost_models LABEL unit SOURCES test_probit_regression.cpp
               test_learned_cost.cpp LIBS prefpush_engine prefpush_engine_json)
+# JSON from people and clients: a repeated key is refused (engine/json/strict_json.hpp).
+prefpush_test(test_engine_strict_json LABEL unit SOURCES test_strict_json.cpp
+              LIBS prefpush_strict_json)

@@ -327,6 +327,10 @@ TEST(RigConfigJson, RoundTripAndErrorsNameTheKey) {
       {R"({"natnet_version": "2.9"})", "natnet_version"},
       {R"({"stale_pose_s": 0})", "stale_pose_s"},
       {R"({"up_axis": "yz"})", "up_axis"},
+      // The last of two equal keys used to win without a word: a limit edited at the top of a
+      // long file and left at its old value further down stayed at the old value.
+      {R"({"max_pose_jump_mm": 10, "rsi_port": 49152, "max_pose_jump_mm": 100})",
+       "key \"max_pose_jump_mm\" appears twice"},
   };
   for (const auto& [text, needle] : bad) {
     const std::string& json = text;  // Clang 14 cannot capture a structured binding (C++20)

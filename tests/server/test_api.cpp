@@ -295,6 +295,14 @@ TEST_F(Api, BadVotesAre4xxAndStoreNothing) {
   expect_error(c.post(path, srv.admin, {{"outcome", "a"}, {"vote_id", "v"}, {"x", 1}}), 400);
   expect_error(c.call("POST", path, srv.admin, "{outcome: a}"), 400, "invalid_json");
   expect_error(c.call("POST", path, srv.admin, "\"a\""), 400, "invalid_json");
+  // Two outcomes in one body: nlohmann kept the last ("b") and stored it; a proxy or log that
+  // keeps the first would have seen "a".
+  const auto twice =
+      c.call("POST", path, srv.admin, R"({"outcome": "a", "vote_id": "v", "outcome": "b"})");
+  expect_error(twice, 400, "invalid_json");
+  EXPECT_NE(twice.body["error"]["message"].get<std::string>().find("\"outcome\" appears twice"),
+            std::string::npos)
+      << twice.body.dump();
   expect_error(vote(999, srv.admin, "a", "v"), 404);
   expect_error(c.post("/api/v1/duels/99999999999999999999/vote", srv.admin,
                       {{"outcome", "a"}, {"vote_id", "v"}}),
