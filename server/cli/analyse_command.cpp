@@ -1,4 +1,5 @@
 // prefpush analyse / learn-cost: the analysis of issue 12 from a database file, without a server.
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -34,20 +35,19 @@ store::ExpertRow cli_caller() {
   return e;
 }
 
-// The file must exist: opening a missing one would create an empty database.
+// The file must exist and be prefpush's: opening a missing one would create an empty database,
+// and opening another program's would add prefpush's tables to it.
 void check_db(const std::string& path) {
   if (!std::filesystem::is_regular_file(path))
     throw std::invalid_argument("--db: no database file '" + path + "'");
+  if (!store::holds_prefpush_schema(path))
+    throw std::invalid_argument("--db: '" + path + "' is not a prefpush database");
 }
 
 bool write_text(const std::string& file, const std::string& text, const char* who) {
-  std::ofstream out(file);
-  out << text << "\n";
-  if (!out) {
-    std::cerr << "prefpush " << who << ": cannot write " << file << "\n";
-    return false;
-  }
-  return true;
+  if (write_whole_file(file, text + "\n")) return true;
+  std::cerr << "prefpush " << who << ": cannot write " << file << "\n";
+  return false;
 }
 
 int run_analyse(const AnalyseOptions& o, const CLI::App& app) {
@@ -71,7 +71,7 @@ int run_analyse(const AnalyseOptions& o, const CLI::App& app) {
     } else if (app.count("--bo-seeds") || app.count("--bo-method")) {
       throw std::invalid_argument("--bo-seeds/--bo-method: need --bo-budget N");
     }
-    check_outputs(app, {{"--json", o.json_file}, {"--report", o.report_file}});
+    check_outputs(app, {{"--json", o.json_file}, {"--report", o.report_file}}, {{"--db", o.db}});
   } catch (const std::invalid_argument& e) {
     return usage_error("analyse", e.what());
   }
@@ -119,8 +119,13 @@ int run_learn(const LearnOptions& o, const CLI::App& app) {
   std::vector<std::int64_t> ids, experts;
   try {
     check_db(o.db);
-    for (const auto& c : o.campaigns) ids.push_back(parse_integer<std::int64_t>(c, "--campaign"));
+    for (const auto& c : o.campaigns) {
+      ids.push_back(parse_integer<std::int64_t>(c, "--campaign"));
+      if (std::count(ids.begin(), ids.end(), ids.back()) > 1)  // its votes would count twice
+        throw std::invalid_argument("--campaign: " + c + " is given twice");
+    }
     if (app.count("--experts")) experts = analysis::parse_ids_text(o.experts, "--experts");
+    check_outputs(app, {{"--out", o.out}}, {{"--db", o.db}});
   } catch (const std::invalid_argument& e) {
     return usage_error("learn-cost", e.what());
   }

@@ -240,7 +240,10 @@ int run_bench(const BenchOptions& opt, const CLI::App& app) {
       cfg.options = engine::options_from_json(j, bench::contract_options());
     }
     cfg.check();
-    check_outputs(app, {{"--json", json_file}, {"--report", opt.report_file}});
+    const std::string learned =
+        opt.problem.starts_with("learned:") ? opt.problem.substr(8) : std::string();
+    check_outputs(app, {{"--json", json_file}, {"--report", opt.report_file}},
+                  {{"--problem", learned}});
   } catch (const std::invalid_argument& e) {
     return usage_error("bench", e.what());
   }
@@ -250,21 +253,14 @@ int run_bench(const BenchOptions& opt, const CLI::App& app) {
   const std::string text = json.dump(1);
   if (json_file.empty()) {
     std::cout << text << "\n";
-  } else {
-    std::ofstream out(json_file);
-    out << text << "\n";
-    if (!out) {
-      std::cerr << "prefpush bench: cannot write " << json_file << "\n";
-      return 1;
-    }
+  } else if (!write_whole_file(json_file, text + "\n")) {
+    std::cerr << "prefpush bench: cannot write " << json_file << "\n";
+    return 1;
   }
-  if (!opt.report_file.empty()) {
-    std::ofstream out(opt.report_file);
-    out << report::bench_report_html(json);
-    if (!out) {
-      std::cerr << "prefpush bench: cannot write " << opt.report_file << "\n";
-      return 1;
-    }
+  if (!opt.report_file.empty() &&
+      !write_whole_file(opt.report_file, report::bench_report_html(json))) {
+    std::cerr << "prefpush bench: cannot write " << opt.report_file << "\n";
+    return 1;
   }
   print_summary(result);
   return 0;

@@ -4,6 +4,7 @@
 #include <iterator>
 #include <stdexcept>
 
+#include "cli/input_files.hpp"
 #include "robot/rig_config_json.hpp"
 
 namespace prefpush::cli {
@@ -13,9 +14,7 @@ std::unique_ptr<backends::RobotBackendEntry> make_robot(const std::optional<std:
   std::optional<hw::robot::RigConfig> rig;
   bool file_sets_reset = false;
   if (rig_file) {
-    std::ifstream f(*rig_file);
-    if (!f) throw std::invalid_argument("--rig: cannot read " + *rig_file);
-    const std::string text((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+    const std::string text = read_input_file(*rig_file, "--rig");
     try {
       rig = hw::robot::parse_rig_config(text);
     } catch (const std::invalid_argument& e) {

@@ -6,6 +6,7 @@
 // pending again), claimed again and run again after a reset, up to --attempts times; the report
 // also counts the failed attempts (metrics.failed_attempts). A push given up is left pending,
 // never claimed, so another runner (or a later run) can take it.
+#include "analysis/campaign_analysis.hpp"
 #include "cli/rig_option.hpp"  // Eigen (through the backend headers) before httplib.h
 
 #include <httplib.h>
@@ -24,6 +25,7 @@
 
 #include "cli/commands.hpp"
 #include "cli/numbers.hpp"
+#include "cli/stop_signals.hpp"
 
 namespace prefpush::cli {
 namespace {
@@ -31,7 +33,8 @@ namespace {
 using nlohmann::json;
 
 struct RunnerOptions {
-  std::string url, token_file, campaign, max_pushes = "0", idle_exit = "0", attempts = "3", weights;
+  std::string url, token_file, max_pushes = "0", idle_exit = "0", attempts = "3";
+  std::optional<std::string> campaign, weights;
   std::optional<std::string> rig_file;
   bool fake_rig = false;
 };
@@ -117,7 +120,7 @@ constexpr int kMaxNotStarted = 20;
 
 // One claimed push: run (again after a safety stop, up to `attempts`), then report.
 bool run_one(Api& api, backends::RobotBackendEntry& robot, const json& e, int attempts,
-             const hw::CostWeights& w) {
+             const hw::CostWeights& w, const std::atomic<int>& stop) {
   const std::int64_t id = e.at("id").get<std::int64_t>();
   const json& xs = e.at("x");
   if (!xs.is_array() || xs.size() != 4) {
@@ -150,6 +153,10 @@ bool run_one(Api& api, backends::RobotBackendEntry& robot, const json& e, int at
       res = robot.run_for(e.at("campaign_id").get<std::int64_t>(), x,
                           static_cast<std::uint64_t>(e.value("seed", std::int64_t{0})), w);
     } catch (const std::runtime_error& ex) {
+      if (stop) {
+        fail("runner interrupted before the push started", false);
+        return false;
+      }
       // Nothing moved (links not ready, block off its start): try again after a pause; on a
       // real cell the next try waits for the operator's next reset anyway.
       std::cerr << "prefpush runner: experiment " << id << ": push did not start: " << ex.what()
@@ -162,6 +169,10 @@ bool run_one(Api& api, backends::RobotBackendEntry& robot, const json& e, int at
       continue;
     }
     ++attempt;
+    if (stop && res.failed) {  // stopped by the signal: give it back, pending, to any runner
+      fail("runner interrupted", false);
+      return false;
+    }
     if (res.failed) {
       ++failed;
       const std::string reason = "stopped for safety: " + res.error.value_or("?");
@@ -210,12 +221,9 @@ int run_runner(RunnerOptions& opt) {
     attempts = parse_integer<int>(opt.attempts, "--attempts", 1, 100);
     idle_exit = parse_number(opt.idle_exit, "--idle-exit");
     if (idle_exit < 0) throw std::invalid_argument("--idle-exit: must be >= 0");
-    if (!opt.campaign.empty())
-      only = parse_integer<std::int64_t>(opt.campaign, "--campaign", 1, INT64_MAX);
-    if (!opt.weights.empty()) {
-      const auto a = parse_numbers(opt.weights, 3, "--weights");
-      w = hw::CostWeights{a[0], a[1], a[2]};
-    }
+    // Given but empty is an error, not the default ("--campaign ''" served every campaign).
+    if (opt.campaign) only = parse_integer<std::int64_t>(*opt.campaign, "--campaign", 1, INT64_MAX);
+    if (opt.weights) w = analysis::parse_weights_text(*opt.weights, "--weights");
   } catch (const std::invalid_argument& e) {
     return runner_usage_error(e.what());
   }
@@ -230,11 +238,20 @@ int run_runner(RunnerOptions& opt) {
     while (!token.empty() && (token.back() == '\r' || token.back() == ' ')) token.pop_back();
   }
   std::unique_ptr<backends::RobotBackendEntry> robot;
+  // Ctrl-C or SIGTERM: stop the push, hand its claim back (:fail) and exit; a claim kept by a
+  // runner that is gone held its push from every other runner. Blocked before the robot's threads.
+  StopSignals signals;
+  std::atomic<int> stop{0};
   try {
     robot = make_robot(opt.rig_file, opt.fake_rig, /*auto_reset=*/true);
   } catch (const std::invalid_argument& e) {
     return runner_usage_error(e.what());
   }
+  signals.on_signal([&](int sig) {
+    std::cerr << "prefpush runner: signal " << sig << ", stopping\n";
+    stop = sig;
+    robot->abort("runner interrupted");
+  });
   std::cerr << "prefpush runner: " << describe_robot(*robot, opt.rig_file, opt.fake_rig) << "\n";
   // On a real cell the operator confirms each reset on stdin.
   std::thread operator_thread;
@@ -250,7 +267,7 @@ int run_runner(RunnerOptions& opt) {
   Api api(opt.url, token);
   int reported = 0;
   auto idle_since = std::chrono::steady_clock::now();
-  while (max_pushes == 0 || reported < max_pushes) {
+  while (!stop && (max_pushes == 0 || reported < max_pushes)) {
     bool worked = false;
     auto [st, list] = api.call("GET", "/api/v1/campaigns");
     if (st != 200) {
@@ -266,6 +283,7 @@ int run_runner(RunnerOptions& opt) {
           api.call("GET", "/api/v1/campaigns/" + std::to_string(cid) + "/experiments");
       if (se != 200) continue;
       for (const auto& e : exps.value("experiments", json::array())) {
+        if (stop) break;
         if (e.value("status", "") != "pending") continue;
         // Only pushes of four time constants, checked before the claim (a claim is kept).
         if (!e.contains("x") || !e["x"].is_array() || e["x"].size() != 4) continue;
@@ -273,10 +291,10 @@ int run_runner(RunnerOptions& opt) {
         auto [sc, claimed] = api.call("POST", "/api/v1/experiments/" + eid + ":claim");
         if (sc != 200) continue;  // another runner took it
         worked = true;
-        if (run_one(api, *robot, claimed, attempts, w)) ++reported;
+        if (run_one(api, *robot, claimed, attempts, w, stop)) ++reported;
         if (max_pushes && reported >= max_pushes) break;
       }
-      if (max_pushes && reported >= max_pushes) break;
+      if (stop || (max_pushes && reported >= max_pushes)) break;
     }
     if (worked) {
       idle_since = std::chrono::steady_clock::now();
@@ -288,8 +306,9 @@ int run_runner(RunnerOptions& opt) {
       break;
     std::this_thread::sleep_for(std::chrono::milliseconds(300));
   }
+  signals.close();
   std::cout << json{{"reported", reported}}.dump() << "\n";
-  return 0;
+  return stop ? 128 + stop : 0;
 }
 
 }  // namespace

@@ -18,6 +18,7 @@
 #include "cli/commands.hpp"
 #include "cli/numbers.hpp"
 #include "cli/rig_option.hpp"
+#include "cli/stop_signals.hpp"
 
 namespace prefpush::cli {
 namespace {
@@ -150,12 +151,8 @@ int run_serve(ServeOptions& opt) {
   if (cfg.http.web_dir && !std::filesystem::is_directory(*cfg.http.web_dir))
     return serve_usage_error("--web: not a directory: " + *cfg.http.web_dir);
   if (!cfg.http.web_dir) cfg.http.web_dir = find_web_dir();
-  // SIGINT/SIGTERM end the server in order; block them before any thread starts (the robot's too).
-  sigset_t signals;
-  sigemptyset(&signals);
-  sigaddset(&signals, SIGINT);
-  sigaddset(&signals, SIGTERM);
-  pthread_sigmask(SIG_BLOCK, &signals, nullptr);
+  // SIGINT/SIGTERM end the server in order; blocked before any thread starts (the robot's too).
+  StopSignals signals;
 
   // The rig file is checked before anything starts: a bad file names its key and exits 2.
   std::unique_ptr<backends::RobotBackendEntry> robot;
@@ -185,8 +182,10 @@ int run_serve(ServeOptions& opt) {
 
   App app(cfg, backends::default_registry(std::move(robot)));
   http::HttpServer& server = app.http();
-  const auto created = app.services().experts.ensure_admin(admin_token);
+  // Bind before the admin is created: a first start that cannot listen must not store a token it
+  // never shows (the next start would find the admin and no way to learn its token).
   const int port = server.bind();
+  const auto created = app.services().experts.ensure_admin(admin_token);
   const std::string scheme = server.tls() ? "https" : "http";
   const std::string host =
       cfg.http.host.find(':') != std::string::npos ? "[" + cfg.http.host + "]" : cfg.http.host;
@@ -214,18 +213,12 @@ int run_serve(ServeOptions& opt) {
   }
   std::cout.flush();
 
-  std::thread waiter([&app, signals] {
-    int sig = 0;
-    sigwait(&signals, &sig);
+  signals.on_signal([&app](int sig) {
     std::cerr << "prefpush serve: signal " << sig << ", stopping\n";
     app.stop();
   });
-  server.listen();
-  if (waiter.joinable()) {
-    // listen() returned without a signal (socket error): wake the waiter ourselves.
-    pthread_kill(waiter.native_handle(), SIGTERM);
-    waiter.join();
-  }
+  server.listen();  // returns after app.stop(), or on a socket error
+  signals.close();
   app.stop();
   return 0;
 }

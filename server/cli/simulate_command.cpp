@@ -12,6 +12,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "analysis/campaign_analysis.hpp"
 #include "cli/commands.hpp"
 #include "cli/numbers.hpp"
 #include "json/trajectory_json.hpp"
@@ -95,12 +96,8 @@ Run add_simulate(CLI::App& parent) {
       const auto t = parse_numbers(opt->tau, 4, "--tau");
       tau = hw::Tau{t[0], t[1], t[2], t[3]};
       seed = parse_integer<std::uint64_t>(opt->seed, "--seed");
-      if (weights_flag->count() > 0) {
-        const auto w = parse_numbers(opt->weights, 3, "--weights");
-        for (double a : w)
-          if (a < 0) throw std::invalid_argument("--weights: weights must be >= 0");
-        weights = {w[0], w[1], w[2]};
-      }
+      if (weights_flag->count() > 0)
+        weights = analysis::parse_weights_text(opt->weights, "--weights");
       params.noise_enabled = !opt->noiseless;
       params.exact_pd = opt->exact_pd;
       if (mu_p->count() > 0) params.mu_p = parse_number(opt->mu_p, "--mu-p");
@@ -114,6 +111,17 @@ Run add_simulate(CLI::App& parent) {
     }
     const hw::Episode ep = hw::simulate_episode(tau, params, seed);
     const double j = weights.total(ep.cost);
+    // A tau far outside the box (--allow-outside) can make the simulation overflow, and weights
+    // near 1e308 the sum: such a push has no cost to show, so it is refused, not printed as null.
+    if (!std::isfinite(ep.cost.j1) || !std::isfinite(ep.cost.j2) || !std::isfinite(ep.cost.j3) ||
+        !std::isfinite(j)) {
+      char buf[200];
+      std::snprintf(buf, sizeof buf,
+                    "the cost of this push is not finite (J1 = %g, J2 = %g, J3 = %g, J = %g): "
+                    "--tau or --weights too extreme",
+                    ep.cost.j1, ep.cost.j2, ep.cost.j3, j);
+      return usage_error("simulate", buf);
+    }
     std::cout << to_json(ep, weights, seed, opt->noiseless).dump() << "\n";
     std::cerr << summary(ep, j) << "\n";
     return 0;

@@ -3,6 +3,8 @@
 
 #include <httplib.h>
 
+#include <sys/socket.h>
+
 #include <chrono>
 
 #include "http/access_log.hpp"
@@ -56,6 +58,13 @@ HttpServer::~HttpServer() {
 }
 
 int HttpServer::bind() {
+  // httplib's default sets SO_REUSEPORT, with which a second prefpush on the same port bound
+  // too and the kernel shared the connections between the two servers (and their databases).
+  // SO_REUSEADDR alone still allows a restart while old connections are in TIME_WAIT.
+  http_->set_socket_options([](socket_t sock) {
+    int yes = 1;
+    ::setsockopt(sock, SOL_SOCKET, SO_REUSEADDR, &yes, sizeof yes);
+  });
   port_ = config_.port == 0 ? http_->bind_to_any_port(config_.host)
                             : (http_->bind_to_port(config_.host, config_.port) ? config_.port : -1);
   if (port_ < 0)

@@ -14,6 +14,11 @@
 
 namespace prefpush::store {
 
+// Whether the file is a SQLite database with at least one prefpush migration applied, read
+// without writing (no WAL files, no schema). A command that analyses a given database checks this
+// first: opening a Store on any other file would create prefpush's tables in it.
+bool holds_prefpush_schema(const std::string& path);
+
 class Store {
  public:
   // Opens (creating) the file and applies the pending migrations.

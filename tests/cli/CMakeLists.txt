@@ -25,3 +25,5 @@ prefpush_test(test_cli_analyse_report LABEL unit SOURCES test_analyse_report_cli
   LIBS prefpush_server pugixml::pugixml)
 target_compile_definitions(test_cli_analyse_report PRIVATE PREFPUSH_BINARY="$<TARGET_FILE:prefpush>")
 add_dependencies(test_cli_analyse_report prefpush)
+# The CLI's output files: spellings of one file, and writes that leave no truncated file.
+prefpush_test(test_cli_output_files LABEL unit SOURCES test_output_files.cpp LIBS prefpush_cli)

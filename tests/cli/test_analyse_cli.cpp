@@ -1,5 +1,10 @@
 // prefpush analyse / learn-cost / bench --problem learned:FILE / bench --oracle lexicographic
 // (issue 12, items 6 and 8) on a database written by an in-process server.
+#include <sqlite3.h>
+
+#include <filesystem>
+#include <fstream>
+
 #include "../server/test_support.hpp"
 #include "cli_process.hpp"
 
@@ -44,11 +49,6 @@ TEST_F(AnalyseCli, WritesTheAnalysisJsonAndALearnedCostTheBenchRuns) {
                    {"--db", srv.db, "--campaign", std::to_string(id), "--out", model});
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_EQ(json::parse(cli_test::slurp(model))["comparisons"].size(), 6u);
-  // Learning from the same campaign twice doubles the data.
-  r = run_prefpush("learn-cost", {"--db", srv.db, "--campaign", std::to_string(id), "--campaign",
-                                  std::to_string(id), "--out", model});
-  ASSERT_EQ(r.code, 0) << r.err;
-  EXPECT_EQ(json::parse(cli_test::slurp(model))["comparisons"].size(), 12u);
   r = run_prefpush("bench", {"--problem", "learned:" + model, "--methods", "bo-ei,random",
                              "--seeds", "1", "--init", "2", "--iters", "2"});
   ASSERT_EQ(r.code, 0) << r.err;
@@ -88,6 +88,64 @@ TEST_F(AnalyseCli, BadArgumentsExitNonZeroWithOneLine) {
   r = run_prefpush("bench", {"--problem", "pusher", "--methods", "random", "--oracle", "psychic",
                              "--init", "1", "--iters", "1"});
   EXPECT_EQ(r.code, 2) << r.err;
+}
+
+// Holes a review of the CLI found (each passed, or lost data, before its fix): an output naming
+// the database or the model read, two spellings of one new output file, a campaign given twice
+// (its votes counted twice), and a --db that is not prefpush's (its tables were added to it).
+TEST_F(AnalyseCli, NoOutputOverwritesAnInputAndForeignFilesAreLeftAlone) {
+  const std::string cid = std::to_string(id), model = srv.dir + "/m.json";
+  const std::string db_bytes = cli_test::slurp(srv.db);
+  auto refused = [](const cli_test::Result& r, const std::string& needle) {
+    EXPECT_EQ(r.code, 2) << r.err;
+    EXPECT_EQ(cli_test::lines(r.err), 1) << r.err;
+    EXPECT_NE(r.err.find(needle), std::string::npos) << r.err;
+  };
+  refused(run_prefpush("analyse", {"--db", srv.db, "--campaign", cid, "--json", srv.db}),
+          "--json names the file of --db");
+  refused(run_prefpush("analyse",
+                       {"--db", srv.db, "--campaign", cid, "--report",
+                        srv.dir + "/../" + std::filesystem::path(srv.dir).filename().string() +
+                            "/" + std::filesystem::path(srv.db).filename().string()}),
+          "--report names the file of --db");
+  refused(run_prefpush("learn-cost", {"--db", srv.db, "--campaign", cid, "--out", srv.db}),
+          "--out names the file of --db");
+  refused(run_prefpush("learn-cost", {"--db", srv.db, "--campaign", cid, "--out", srv.dir}),
+          "--out: cannot write");  // before the fit, not after it
+  refused(run_prefpush("learn-cost",
+                       {"--db", srv.db, "--campaign", cid, "--campaign", cid, "--out", model}),
+          "--campaign: " + cid + " is given twice");
+  EXPECT_EQ(cli_test::slurp(srv.db), db_bytes);
+  EXPECT_FALSE(std::filesystem::exists(model));
+  ASSERT_EQ(run_prefpush("learn-cost", {"--db", srv.db, "--campaign", cid, "--out", model}).code,
+            0);
+  const std::string model_bytes = cli_test::slurp(model);
+  refused(run_prefpush("bench", {"--problem", "learned:" + model, "--methods", "random", "--seeds",
+                                 "1", "--init", "1", "--iters", "1", "--json", model}),
+          "--json names the file of --problem");
+  EXPECT_EQ(cli_test::slurp(model), model_bytes);
+  // Two spellings of a file that does not exist yet.
+  refused(run_prefpush("analyse", {"--db", srv.db, "--campaign", cid, "--json",
+                                   srv.dir + "/new.json", "--report", srv.dir + "/./new.json"}),
+          "--json and --report name the same file");
+  // Not prefpush's: an empty file and another program's SQLite database stay as they were.
+  const std::string empty = srv.dir + "/empty.db", other = srv.dir + "/other.db";
+  std::ofstream(empty).close();
+  {
+    sqlite3* db = nullptr;
+    ASSERT_EQ(sqlite3_open(other.c_str(), &db), SQLITE_OK);
+    ASSERT_EQ(sqlite3_exec(db, "CREATE TABLE notes (t TEXT)", nullptr, nullptr, nullptr),
+              SQLITE_OK);
+    sqlite3_close(db);
+  }
+  const std::string other_bytes = cli_test::slurp(other);
+  for (const std::string& f : {empty, other}) {
+    refused(run_prefpush("analyse", {"--db", f, "--campaign", "1"}), "is not a prefpush database");
+    refused(run_prefpush("learn-cost", {"--db", f, "--campaign", "1", "--out", model}),
+            "is not a prefpush database");
+  }
+  EXPECT_EQ(std::filesystem::file_size(empty), 0u);
+  EXPECT_EQ(cli_test::slurp(other), other_bytes);
 }
 
 TEST_F(AnalyseCli, BenchRunsTheLexicographicOracleOnThePusher) {

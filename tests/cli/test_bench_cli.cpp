@@ -244,6 +244,11 @@ TEST(BenchCli, BadArgumentsAreRefused) {
       {"--problem", "branin", "--methods", "eubo", "--options", "{\"eubo_first_point\": 1}"},
       {"--problem", "branin", "--methods", "eubo", "--frobnicate", "1"},
       {"--problem", "branin", "--methods", "eubo", "--jobs"},
+      // A CLI review found these: a folder as the learned cost (an iostream error, exit 1), and
+      // two spellings of an output file that does not exist yet (the report replaced the JSON).
+      {"--problem", "learned:/tmp", "--methods", "eubo"},
+      {"--problem", "branin", "--methods", "random", "--json", "/tmp/prefpush-no-such-out.json",
+       "--report", "/tmp/./prefpush-no-such-out.json"},
   };
   for (const auto& args : bad) {
     const Result r = bench(args);

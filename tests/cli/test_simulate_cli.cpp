@@ -153,6 +153,10 @@ TEST(SimulateCli, BadArgumentsAreRefused) {
       {"--tau", "1,3.45,0.14,2", "--bogus"},
       {"--tau", "1,3.45,0.14,2", "-n"},
       {"--tau", "1,3.45,0.14,2", "extra"},
+      // Pushes whose cost is not finite printed "J": null with exit 0 (a CLI review found them).
+      {"--tau", "2,2,1,1", "--weights", "1e308,1e308,1e308"},
+      {"--tau", "1e-300,1,1,1", "--allow-outside"},
+      {"--tau", "1,1,1,1e-10", "--allow-outside"},
   };
   for (const auto& args : cases) {
     std::string shown;

@@ -64,6 +64,46 @@ TEST(Process, FirstStartSavesTheAdminTokenReadableByTheOwnerOnly) {
   EXPECT_EQ(wait_exit(s.pid), 0);
 }
 
+// A first start that could not listen (port taken) used to create the admin and its token and
+// never show or save it; the next start then said "shown at first start". Now nothing is stored
+// until the port is bound, and the next start is the first.
+TEST(Process, AFirstStartThatCannotListenLeavesTheAdminTokenToTheNextStart) {
+  const std::string dir = test::temp_dir();
+  const std::string db = dir + "/taken.db";
+  Child holder = start_server({"--db", dir + "/holder.db"});
+  test::Reaper reaper{{holder.pid}};  // killed if the test ends early
+  ASSERT_GT(holder.port, 0) << holder.first_lines;
+  Child s = test::start_prefpush({"serve", "--port", std::to_string(holder.port), "--db", db},
+                                 false, dir + "/taken.err");
+  // httplib's SO_REUSEPORT let this second server bind and serve beside the first; give it 10 s.
+  int status = 0;
+  for (int i = 0; i < 200 && ::waitpid(s.pid, &status, WNOHANG) == 0; ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  if (::waitpid(s.pid, &status, WNOHANG) == 0) {
+    ::kill(s.pid, SIGKILL);
+    wait_exit(s.pid);
+    FAIL() << "a second server bound the port of the first";
+  }
+  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 1) << status;
+  EXPECT_NE(test::slurp(dir + "/taken.err").find("cannot listen"), std::string::npos)
+      << test::slurp(dir + "/taken.err");
+  EXPECT_FALSE(std::filesystem::exists(db + ".admin-token"));
+  Child again = start_server({"--db", db});
+  ASSERT_GT(again.port, 0) << again.first_lines;
+  const std::string file = db + ".admin-token";  // written after the "listening" line
+  for (int i = 0; i < 100 && !std::filesystem::exists(file); ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  std::string token;
+  std::ifstream(file) >> token;
+  test::Client c("127.0.0.1", again.port);
+  EXPECT_EQ(c.get("/api/v1/experts", token).status, 200);  // the admin created now
+  reaper.pids.clear();
+  for (const Child* c : {&again, &holder}) {
+    ::kill(c->pid, SIGTERM);
+    EXPECT_EQ(wait_exit(c->pid), 0);
+  }
+}
+
 TEST(Process, AcknowledgedVotesSurviveSigkill) {
   const std::string dir = test::temp_dir();
   const std::string db = dir + "/crash.db";

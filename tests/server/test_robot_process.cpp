@@ -45,6 +45,25 @@ void expect_failed_pushes_never_in_a_duel(test::Client& c, std::int64_t id) {
     }
 }
 
+// A random-method campaign on backend none (pushes for a runner), 1 initial duel, budget 2.
+std::int64_t make_backend_none_campaign(test::Client& c) {
+  const hw::PusherParams box;
+  json space = json::array();
+  for (std::size_t i = 0; i < 4; ++i)
+    space.push_back(
+        {{"name", hw::kTauNames[i]}, {"low", box.tau_min[i]}, {"high", box.tau_max[i]}});
+  auto cr = c.post("/api/v1/campaigns", kAdmin,
+                   {{"name", "lab"},
+                    {"backend", "none"},
+                    {"method", "random"},
+                    {"space", space},
+                    {"init_duels", 1},
+                    {"budget", 2},
+                    {"seed", 5}});
+  EXPECT_EQ(cr.status, 201) << cr.text;
+  return cr.status == 201 ? cr.body["id"].get<std::int64_t>() : -1;
+}
+
 }  // namespace
 
 TEST(RobotProcess, BadRigFilesAreRefusedAtStart) {
@@ -144,21 +163,8 @@ TEST(RobotProcess, ReferenceRunnerDrivesTheFakesForABackendNoneCampaign) {
   Reaper reaper{{s.pid}};
   ASSERT_GT(s.port, 0) << s.first_lines;
   test::Client c("127.0.0.1", s.port);
-  const hw::PusherParams box;
-  json space = json::array();
-  for (std::size_t i = 0; i < 4; ++i)
-    space.push_back(
-        {{"name", hw::kTauNames[i]}, {"low", box.tau_min[i]}, {"high", box.tau_max[i]}});
-  auto cr = c.post("/api/v1/campaigns", kAdmin,
-                   {{"name", "lab"},
-                    {"backend", "none"},
-                    {"method", "random"},
-                    {"space", space},
-                    {"init_duels", 1},
-                    {"budget", 2},
-                    {"seed", 5}});
-  ASSERT_EQ(cr.status, 201) << cr.text;
-  const std::int64_t id = cr.body["id"];
+  const std::int64_t id = make_backend_none_campaign(c);
+  ASSERT_GT(id, 0);
   Child runner =
       test::start_prefpush({"runner", "--url", "http://127.0.0.1:" + std::to_string(s.port),
                             "--token-file", tok, "--fake-rig", "--campaign", std::to_string(id)},
@@ -209,6 +215,50 @@ TEST(RobotProcess, ReferenceRunnerDrivesTheFakesForABackendNoneCampaign) {
   reaper.pids.clear();
   ::kill(runner.pid, SIGTERM);
   wait_exit(runner.pid);
+  ::kill(s.pid, SIGTERM);
+  EXPECT_EQ(wait_exit(s.pid), 0);
+  std::filesystem::remove_all(dir);
+}
+
+// Ctrl-C on a runner in the middle of a push used to leave the experiment claimed ("running")
+// for good: no other runner would take it. Now the runner stops the push and hands it back.
+TEST(RobotProcess, AnInterruptedRunnerHandsItsClaimedPushBack) {
+  const std::string dir = test::temp_dir();
+  const std::string tok = write_token(dir);
+  Child s = test::start_prefpush({"serve", "--port", "0", "--db", dir + "/none.db",
+                                  "--admin-token-file", tok, "--log", dir + "/access.log"},
+                                 true);
+  Reaper reaper{{s.pid}};
+  ASSERT_GT(s.port, 0) << s.first_lines;
+  test::Client c("127.0.0.1", s.port);
+  const std::int64_t id = make_backend_none_campaign(c);
+  ASSERT_GT(id, 0);
+  Child runner =
+      test::start_prefpush({"runner", "--url", "http://127.0.0.1:" + std::to_string(s.port),
+                            "--token-file", tok, "--fake-rig", "--campaign", std::to_string(id)},
+                           false, dir + "/runner.err");
+  reaper.pids.insert(reaper.pids.begin(), runner.pid);
+  const std::string exps = "/api/v1/campaigns/" + std::to_string(id) + "/experiments";
+  auto claimed = [&] {
+    const json list = c.get(exps, kAdmin).body;  // kept: a range-for over a temporary's [] dangles
+    int n = 0;
+    for (const auto& e : list["experiments"]) n += e["status"] == "running" ? 1 : 0;
+    return n;
+  };
+  const auto until = std::chrono::steady_clock::now() + std::chrono::minutes(1);
+  while (claimed() == 0 && std::chrono::steady_clock::now() < until)
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  ASSERT_EQ(claimed(), 1) << c.get(exps, kAdmin).text << slurp(dir + "/runner.err");
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));  // into the push
+  reaper.pids.erase(reaper.pids.begin());
+  ::kill(runner.pid, SIGINT);
+  EXPECT_EQ(wait_exit(runner.pid), 128 + SIGINT);
+  const std::string err = slurp(dir + "/runner.err");
+  EXPECT_NE(err.find("signal 2, stopping"), std::string::npos) << err;
+  EXPECT_EQ(claimed(), 0) << c.get(exps, kAdmin).text << err;
+  const json after = c.get(exps, kAdmin).body;
+  for (const auto& e : after["experiments"])
+    EXPECT_TRUE(e["status"] == "pending" || e["status"] == "reported") << e;
   ::kill(s.pid, SIGTERM);
   EXPECT_EQ(wait_exit(s.pid), 0);
   std::filesystem::remove_all(dir);

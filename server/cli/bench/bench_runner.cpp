@@ -12,6 +12,7 @@
 
 #include "analysis/simulated_expert.hpp"
 #include "backends/sim_backend_entry.hpp"
+#include "cli/input_files.hpp"
 #include "math/normal.hpp"
 #include "optimise/quasi_random.hpp"
 #include "optimizer.hpp"
@@ -19,6 +20,7 @@
 #include "pusher/simulate.hpp"
 #include "rng.hpp"
 #include "serialise/learned_cost_json.hpp"
+#include "strict_json.hpp"
 #include "testfunc/test_functions.hpp"
 
 namespace prefpush::bench {
@@ -44,10 +46,14 @@ bool is_learned(const std::string& name) {
 // A cost saved by `prefpush learn-cost`: its own space, no known minimum, noise-free.
 Problem learned_problem(const std::string& name) {
   const std::string path = name.substr(std::string(kLearnedPrefix).size());
-  std::ifstream in(path);
-  if (!in) throw std::invalid_argument("--problem: cannot read '" + path + "'");
-  const nlohmann::json j = nlohmann::json::parse(in, nullptr, false);
-  if (j.is_discarded()) throw std::invalid_argument("--problem: '" + path + "' is not JSON");
+  nlohmann::json j;
+  try {
+    j = parse_json_refusing_duplicate_keys(cli::read_input_file(path, "--problem"));
+  } catch (const nlohmann::json::exception&) {
+    throw std::invalid_argument("--problem: '" + path + "' is not JSON");
+  } catch (const DuplicateJsonKey& e) {
+    throw std::invalid_argument("--problem: '" + path + "': " + e.what());
+  }
   auto c = std::make_shared<const engine::LearnedCost>(engine::learned_cost_from_json(j));
   auto f = [c](const Eigen::VectorXd& x) { return c->cost(x); };
   return {c->space(), std::numeric_limits<double>::quiet_NaN(),
