@@ -26,6 +26,7 @@ std::vector<std::string> split(const std::string& s) {
   std::stringstream ss(s);
   std::string item;
   while (std::getline(ss, item, ',')) out.push_back(item);
+  if (!s.empty() && s.back() == ',') out.emplace_back();  // "random," is a typo, not one method
   return out;
 }
 
@@ -226,8 +227,11 @@ int run_bench(const BenchOptions& opt, const CLI::App& app) {
       if (cfg.oracle_noise_of_range) cfg.oracle_noise /= 100;
     }
     cfg.oracle = opt.oracle;
-    if (app.count("--oracle-flip"))
+    if (app.count("--oracle-flip")) {
+      if (opt.oracle != "lexicographic")  // the cost oracle has no flips: it was ignored
+        throw std::invalid_argument("--oracle-flip: only with --oracle lexicographic");
       cfg.oracle_flip = parse_number(opt.oracle_flip, "--oracle-flip");
+    }
     if (app.count("--options")) {
       nlohmann::json j;
       try {
@@ -237,6 +241,8 @@ int run_bench(const BenchOptions& opt, const CLI::App& app) {
       } catch (const DuplicateJsonKey& e) {
         throw std::invalid_argument(std::string("--options: ") + e.what());
       }
+      if (j.is_object() && j.contains("initial_random_duels"))  // it was overwritten silently
+        throw std::invalid_argument("--options: initial_random_duels is set by --init");
       cfg.options = engine::options_from_json(j, bench::contract_options());
     }
     cfg.check();

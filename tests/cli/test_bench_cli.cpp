@@ -247,6 +247,10 @@ TEST(BenchCli, BadArgumentsAreRefused) {
       // A CLI review found these: a folder as the learned cost (an iostream error, exit 1), and
       // two spellings of an output file that does not exist yet (the report replaced the JSON).
       {"--problem", "learned:/tmp", "--methods", "eubo"},
+      // Settings that were ignored without a word.
+      {"--problem", "branin", "--methods", "random,"},
+      {"--problem", "branin", "--methods", "random", "--oracle-flip", "0.7"},
+      {"--problem", "branin", "--methods", "random", "--options", "{\"initial_random_duels\": 50}"},
       {"--problem", "branin", "--methods", "random", "--json", "/tmp/prefpush-no-such-out.json",
        "--report", "/tmp/./prefpush-no-such-out.json"},
   };
