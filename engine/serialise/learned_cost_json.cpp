@@ -49,6 +49,11 @@ LearnedCost learned_cost_from_json(const json& j) {
   } catch (const std::exception& e) {
     throw std::invalid_argument(std::string("learned cost: space: ") + e.what());
   }
+  // Bounds a fit never leaves by far: a file outside them is edited or damaged (lengthscales of
+  // 1e-300 or 1e300 made the cost 0 everywhere, an unbounded width non-finite unit coordinates).
+  for (const auto& p : space.params)
+    if (!std::isfinite(p.high - p.low))
+      throw std::invalid_argument("learned cost: space: " + p.name + ": its width is not finite");
   const Eigen::Index d = space.dim();
   const json& kj = field(j, "kernel");
   Kernel k;
@@ -59,14 +64,15 @@ LearnedCost learned_cost_from_json(const json& j) {
   }
   k.lengthscales = vector_from(field(kj, "lengthscales"), "kernel.lengthscales", d);
   const json& os = field(kj, "outputscale");
-  if (!os.is_number() || !(os.get<double>() > 0) || !std::isfinite(os.get<double>()))
-    throw std::invalid_argument("learned cost: kernel.outputscale: must be a positive number");
+  if (!os.is_number() || !(os.get<double>() > 0) || !(os.get<double>() <= 1e5))
+    throw std::invalid_argument("learned cost: kernel.outputscale: must be in (0, 1e5]");
   k.outputscale = os.get<double>();
-  if ((k.lengthscales.array() <= 0).any())
-    throw std::invalid_argument("learned cost: kernel.lengthscales: must be positive");
+  if (!(k.lengthscales.array() >= 1e-3).all() || !(k.lengthscales.array() <= 1e3).all())
+    throw std::invalid_argument(
+        "learned cost: kernel.lengthscales: must be in [1e-3, 1e3] (of the box)");
   const json& tt = field(j, "tie_threshold");
-  if (!tt.is_number() || !(tt.get<double>() > 0) || !std::isfinite(tt.get<double>()))
-    throw std::invalid_argument("learned cost: tie_threshold: must be a positive number");
+  if (!tt.is_number() || !(tt.get<double>() > 0) || !(tt.get<double>() < 5))
+    throw std::invalid_argument("learned cost: tie_threshold: must be in (0, 5)");
   const json& cj = field(j, "comparisons");
   if (!cj.is_array() || cj.empty())
     throw std::invalid_argument("learned cost: comparisons: a non-empty array");
@@ -75,6 +81,14 @@ LearnedCost learned_cost_from_json(const json& j) {
     Comparison x;
     x.a = vector_from(field(c, "a"), "comparisons.a", d);
     x.b = vector_from(field(c, "b"), "comparisons.b", d);
+    for (const Eigen::VectorXd* v : {&x.a, &x.b})
+      for (Eigen::Index i = 0; i < d; ++i) {
+        const auto& p = space.params[static_cast<std::size_t>(i)];
+        const double slack = 1e-9 * (p.high - p.low);
+        if (!((*v)[i] >= p.low - slack && (*v)[i] <= p.high + slack))
+          throw std::invalid_argument("learned cost: comparisons: a point outside the space (" +
+                                      p.name + ")");
+      }
     try {
       x.outcome = outcome_from_string(field(c, "outcome").get<std::string>());
     } catch (const std::exception&) {

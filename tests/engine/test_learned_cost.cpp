@@ -128,4 +128,19 @@ TEST(LearnedCost, MalformedJsonIsRefusedWithTheField) {
   j = good;
   j["comparisons"][0]["a"] = {1e308 * 10, 0.0};
   expect_field(j, "comparisons.a");
+  // Accepted before (a CLI review): values no fit gives, which made the cost 0 everywhere.
+  for (const double l : {1e-300, 1e300}) {
+    j = good;
+    j["kernel"]["lengthscales"] = {l, 1.0};
+    expect_field(j, "kernel.lengthscales");
+  }
+  j = good;
+  j["kernel"]["outputscale"] = 1e300;
+  expect_field(j, "kernel.outputscale");
+  j = good;
+  j["tie_threshold"] = 1e300;
+  expect_field(j, "tie_threshold");
+  j = good;
+  j["comparisons"][0]["a"] = {1e6, 0.0};
+  expect_field(j, "a point outside the space");
 }
