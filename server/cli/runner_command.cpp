@@ -98,7 +98,13 @@ class Api {
                             ? cli_.Get(path, h)
                             : cli_.Post(path, h, body ? body->dump() : "", "application/json");
     if (!r) throw std::runtime_error("cannot reach the server: " + httplib::to_string(r.error()));
-    return {r->status, json::parse(r->body, nullptr, false)};
+    json answer = json::parse(r->body, nullptr, false);
+    // Every answer of prefpush's API is a JSON object; anything else is another server at --url.
+    if (!answer.is_object())
+      throw std::runtime_error(method + " " + path + ": the answer (HTTP " +
+                               std::to_string(r->status) +
+                               ") is not a JSON object; is --url a prefpush server?");
+    return {r->status, std::move(answer)};
   }
 
  private:
@@ -267,44 +273,48 @@ int run_runner(RunnerOptions& opt) {
   Api api(opt.url, token);
   int reported = 0;
   auto idle_since = std::chrono::steady_clock::now();
-  while (!stop && (max_pushes == 0 || reported < max_pushes)) {
-    bool worked = false;
-    auto [st, list] = api.call("GET", "/api/v1/campaigns");
-    if (st != 200) {
-      std::cerr << "prefpush runner: campaigns: " << st << " " << message_of(list) << "\n";
-      return 1;
-    }
-    for (const auto& c : list.value("campaigns", json::array())) {
-      if (!c.contains("backend") || c["backend"] != "none" || c.value("status", "") != "active")
-        continue;
-      const std::int64_t cid = c.at("id").get<std::int64_t>();
-      if (only && cid != *only) continue;
-      auto [se, exps] =
-          api.call("GET", "/api/v1/campaigns/" + std::to_string(cid) + "/experiments");
-      if (se != 200) continue;
-      for (const auto& e : exps.value("experiments", json::array())) {
-        if (stop) break;
-        if (e.value("status", "") != "pending") continue;
-        // Only pushes of four time constants, checked before the claim (a claim is kept).
-        if (!e.contains("x") || !e["x"].is_array() || e["x"].size() != 4) continue;
-        const std::string eid = std::to_string(e.at("id").get<std::int64_t>());
-        auto [sc, claimed] = api.call("POST", "/api/v1/experiments/" + eid + ":claim");
-        if (sc != 200) continue;  // another runner took it
-        worked = true;
-        if (run_one(api, *robot, claimed, attempts, w, stop)) ++reported;
-        if (max_pushes && reported >= max_pushes) break;
+  try {  // a JSON object of other fields than the API's: another server at --url
+    while (!stop && (max_pushes == 0 || reported < max_pushes)) {
+      bool worked = false;
+      auto [st, list] = api.call("GET", "/api/v1/campaigns");
+      if (st != 200) {
+        std::cerr << "prefpush runner: campaigns: " << st << " " << message_of(list) << "\n";
+        return 1;
       }
-      if (stop || (max_pushes && reported >= max_pushes)) break;
+      for (const auto& c : list.value("campaigns", json::array())) {
+        if (!c.contains("backend") || c["backend"] != "none" || c.value("status", "") != "active")
+          continue;
+        const std::int64_t cid = c.at("id").get<std::int64_t>();
+        if (only && cid != *only) continue;
+        auto [se, exps] =
+            api.call("GET", "/api/v1/campaigns/" + std::to_string(cid) + "/experiments");
+        if (se != 200) continue;
+        for (const auto& e : exps.value("experiments", json::array())) {
+          if (stop) break;
+          if (e.value("status", "") != "pending") continue;
+          // Only pushes of four time constants, checked before the claim (a claim is kept).
+          if (!e.contains("x") || !e["x"].is_array() || e["x"].size() != 4) continue;
+          const std::string eid = std::to_string(e.at("id").get<std::int64_t>());
+          auto [sc, claimed] = api.call("POST", "/api/v1/experiments/" + eid + ":claim");
+          if (sc != 200) continue;  // another runner took it
+          worked = true;
+          if (run_one(api, *robot, claimed, attempts, w, stop)) ++reported;
+          if (max_pushes && reported >= max_pushes) break;
+        }
+        if (stop || (max_pushes && reported >= max_pushes)) break;
+      }
+      if (worked) {
+        idle_since = std::chrono::steady_clock::now();
+        continue;
+      }
+      if (idle_exit > 0 &&
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - idle_since).count() >
+              idle_exit)
+        break;
+      std::this_thread::sleep_for(std::chrono::milliseconds(300));
     }
-    if (worked) {
-      idle_since = std::chrono::steady_clock::now();
-      continue;
-    }
-    if (idle_exit > 0 &&
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - idle_since).count() >
-            idle_exit)
-      break;
-    std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  } catch (const json::exception& e) {
+    throw std::runtime_error(std::string("unexpected answer from the server: ") + e.what());
   }
   signals.close();
   std::cout << json{{"reported", reported}}.dump() << "\n";

@@ -27,6 +27,6 @@ target_compile_definitions(test_cli_analyse_report PRIVATE PREFPUSH_BINARY="$<TA
 add_dependencies(test_cli_analyse_report prefpush)
 # The CLI's output files: spellings of one file, and writes that leave no truncated file.
 prefpush_test(test_cli_output_files LABEL unit SOURCES test_output_files.cpp LIBS prefpush_cli)
-prefpush_test(test_cli_runner LABEL unit SOURCES test_runner_cli.cpp)
+prefpush_test(test_cli_runner LABEL unit SOURCES test_runner_cli.cpp LIBS prefpush_server)
 target_compile_definitions(test_cli_runner PRIVATE PREFPUSH_BINARY="$<TARGET_FILE:prefpush>")
 add_dependencies(test_cli_runner prefpush)

@@ -1,7 +1,12 @@
 // prefpush runner: bad arguments are refused before anything starts, each naming its flag.
+#include <httplib.h>
+
 #include <gtest/gtest.h>
 
+#include <cstdio>
+#include <fstream>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "cli_process.hpp"
@@ -30,6 +35,28 @@ TEST(RunnerCli, BadArgumentsNameTheirFlag) {
     EXPECT_EQ(cli_test::lines(r.err), 1) << r.err;
     EXPECT_NE(r.err.find(flag), std::string::npos) << extra[1] << ": " << r.err;
   }
+}
+
+// Pointed at a web server that is not prefpush, the runner printed nlohmann's "cannot use value()
+// with discarded" (a CLI review); now it says what it got.
+TEST(RunnerCli, AnotherServerAtTheUrlIsNamedAsSuch) {
+  httplib::Server web;
+  web.Get(".*", [](const httplib::Request&, httplib::Response& res) {
+    res.set_content("<html>a printer</html>", "text/html");
+  });
+  const int port = web.bind_to_any_port("127.0.0.1");
+  ASSERT_GT(port, 0);
+  std::thread serving([&] { web.listen_after_bind(); });
+  const std::string token = "/tmp/prefpush-runner-cli-token-" + std::to_string(port);
+  std::ofstream(token) << "pp_0123456789abcdef0123456789abcdef\n";
+  const auto r = run_prefpush("runner", {"--url", "http://127.0.0.1:" + std::to_string(port),
+                                         "--token-file", token, "--fake-rig", "--max-pushes", "1"});
+  web.stop();
+  serving.join();
+  std::remove(token.c_str());
+  EXPECT_EQ(r.code, 1) << r.err;
+  EXPECT_NE(r.err.find("is not a JSON object; is --url a prefpush server?"), std::string::npos)
+      << r.err;
 }
 
 }  // namespace
