@@ -1,4 +1,5 @@
 // prefpush serve: the HTTP server with the REST API v1, the web folder and the SQLite store.
+#include <arpa/inet.h>
 #include <fcntl.h>
 #include <signal.h>
 #include <sys/stat.h>
@@ -23,8 +24,11 @@
 namespace prefpush::cli {
 namespace {
 
+// An address, not a name that starts like one: "127.x.example.com" may resolve anywhere.
 bool is_loopback(const std::string& host) {
-  return host == "localhost" || host == "::1" || host.rfind("127.", 0) == 0;
+  in_addr v4{};
+  if (::inet_pton(AF_INET, host.c_str(), &v4) == 1) return (ntohl(v4.s_addr) >> 24) == 127;
+  return host == "localhost" || host == "::1";
 }
 
 std::optional<std::string> find_web_dir() {

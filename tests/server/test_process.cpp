@@ -42,6 +42,11 @@ TEST(Process, BadFlagsExitWith2) {
   EXPECT_EQ(test::run_command(bin + " serve --host 0.0.0.0 2>&1 >/dev/null", &err), 2);
   EXPECT_NE(err.find("TLS"), std::string::npos) << err;
   EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1) << err;
+  // A name that starts like a loopback address was taken for one (it may resolve anywhere).
+  EXPECT_EQ(
+      test::run_command(bin + " serve --port 0 --host 127.0.0.1.example.com 2>&1 >/dev/null", &err),
+      2);
+  EXPECT_NE(err.find("refusing plain HTTP"), std::string::npos) << err;
 }
 
 TEST(Process, FirstStartSavesTheAdminTokenReadableByTheOwnerOnly) {
