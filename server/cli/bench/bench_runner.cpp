@@ -217,7 +217,11 @@ std::vector<std::string> problem_names() {
 }
 
 void BenchConfig::check() const {
+  check_settings();
   if (is_learned(problem)) make_problem(problem);  // a file that cannot be read is bad input
+}
+
+void BenchConfig::check_settings() const {
   bool known = is_learned(problem);
   for (const auto& p : problem_names()) known = known || p == problem;
   if (!known) {
@@ -252,7 +256,7 @@ void BenchConfig::check() const {
 
 BenchResult run_bench(const BenchConfig& config,
                       const std::function<void(const std::string&)>& progress) {
-  config.check();
+  config.check_settings();  // and make_problem reads a learned cost's file, once
   const Problem problem = make_problem(config.problem);
   BenchResult out;
   out.problem = config.problem;

@@ -39,7 +39,8 @@ struct BenchConfig {
   // K pairs of 2K uniform points (architecture.md), and EUBO's two new points a duel (BoTorch's
   // protocol), unless the options name others.
   engine::MethodOptions options = contract_options();
-  void check() const;  // throws std::invalid_argument naming the field
+  void check() const;           // throws std::invalid_argument naming the field
+  void check_settings() const;  // the same without reading a learned cost's file
 };
 
 // One duel of a run as the oracle saw it: the two settings, their observed costs, whether each
