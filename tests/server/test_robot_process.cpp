@@ -7,6 +7,7 @@
 #include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <memory>
 #include <thread>
 
 #include "child_process.hpp"
@@ -63,6 +64,31 @@ std::int64_t make_backend_none_campaign(test::Client& c) {
   EXPECT_EQ(cr.status, 201) << cr.text;
   return cr.status == 201 ? cr.body["id"].get<std::int64_t>() : -1;
 }
+
+// `prefpush serve` with a backend-none campaign, and `prefpush runner --fake-rig` serving it.
+struct ServerAndRunner {
+  std::string dir = test::temp_dir();
+  std::string token_file = write_token(dir);
+  Child server, runner;
+  Reaper reaper;  // runner first, then server
+  std::unique_ptr<test::Client> client;
+  std::int64_t id = -1;
+  ServerAndRunner() {
+    server = test::start_prefpush({"serve", "--port", "0", "--db", dir + "/none.db",
+                                   "--admin-token-file", token_file, "--log", dir + "/access.log"},
+                                  true);
+    reaper.pids = {server.pid};
+    if (server.port <= 0) return;
+    client = std::make_unique<test::Client>("127.0.0.1", server.port);
+    id = make_backend_none_campaign(*client);
+    if (id <= 0) return;
+    runner = test::start_prefpush(
+        {"runner", "--url", "http://127.0.0.1:" + std::to_string(server.port), "--token-file",
+         token_file, "--fake-rig", "--campaign", std::to_string(id)},
+        false, dir + "/runner.err");
+    reaper.pids.insert(reaper.pids.begin(), runner.pid);
+  }
+};
 
 }  // namespace
 
@@ -155,21 +181,13 @@ TEST(RobotProcess, WholeCampaignOnTheFakesWithTheOracle) {
 }
 
 TEST(RobotProcess, ReferenceRunnerDrivesTheFakesForABackendNoneCampaign) {
-  const std::string dir = test::temp_dir();
-  const std::string tok = write_token(dir);
-  Child s = test::start_prefpush({"serve", "--port", "0", "--db", dir + "/none.db",
-                                  "--admin-token-file", tok, "--log", dir + "/access.log"},
-                                 true);
-  Reaper reaper{{s.pid}};
-  ASSERT_GT(s.port, 0) << s.first_lines;
-  test::Client c("127.0.0.1", s.port);
-  const std::int64_t id = make_backend_none_campaign(c);
-  ASSERT_GT(id, 0);
-  Child runner =
-      test::start_prefpush({"runner", "--url", "http://127.0.0.1:" + std::to_string(s.port),
-                            "--token-file", tok, "--fake-rig", "--campaign", std::to_string(id)},
-                           false, dir + "/runner.err");
-  reaper.pids.insert(reaper.pids.begin(), runner.pid);
+  ServerAndRunner w;
+  ASSERT_GT(w.id, 0) << w.server.first_lines;
+  const std::string& dir = w.dir;
+  const Child &s = w.server, &runner = w.runner;
+  Reaper& reaper = w.reaper;
+  test::Client& c = *w.client;
+  const std::int64_t id = w.id;
   // The expert: votes for the cheaper push once the runner has reported both.
   int votes = 0;
   const auto until = std::chrono::steady_clock::now() + std::chrono::minutes(4);
@@ -223,21 +241,13 @@ TEST(RobotProcess, ReferenceRunnerDrivesTheFakesForABackendNoneCampaign) {
 // Ctrl-C on a runner in the middle of a push used to leave the experiment claimed ("running")
 // for good: no other runner would take it. Now the runner stops the push and hands it back.
 TEST(RobotProcess, AnInterruptedRunnerHandsItsClaimedPushBack) {
-  const std::string dir = test::temp_dir();
-  const std::string tok = write_token(dir);
-  Child s = test::start_prefpush({"serve", "--port", "0", "--db", dir + "/none.db",
-                                  "--admin-token-file", tok, "--log", dir + "/access.log"},
-                                 true);
-  Reaper reaper{{s.pid}};
-  ASSERT_GT(s.port, 0) << s.first_lines;
-  test::Client c("127.0.0.1", s.port);
-  const std::int64_t id = make_backend_none_campaign(c);
-  ASSERT_GT(id, 0);
-  Child runner =
-      test::start_prefpush({"runner", "--url", "http://127.0.0.1:" + std::to_string(s.port),
-                            "--token-file", tok, "--fake-rig", "--campaign", std::to_string(id)},
-                           false, dir + "/runner.err");
-  reaper.pids.insert(reaper.pids.begin(), runner.pid);
+  ServerAndRunner w;
+  ASSERT_GT(w.id, 0) << w.server.first_lines;
+  const std::string& dir = w.dir;
+  const Child &s = w.server, &runner = w.runner;
+  Reaper& reaper = w.reaper;
+  test::Client& c = *w.client;
+  const std::int64_t id = w.id;
   const std::string exps = "/api/v1/campaigns/" + std::to_string(id) + "/experiments";
   auto claimed = [&] {
     const json list = c.get(exps, kAdmin).body;  // kept: a range-for over a temporary's [] dangles
