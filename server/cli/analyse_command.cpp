@@ -56,7 +56,7 @@ int run_analyse(const AnalyseOptions& o, const CLI::App& app) {
   std::optional<analysis::BoSettings> bo;
   try {
     check_db(o.db);
-    id = parse_integer<std::int64_t>(o.campaign, "--campaign");
+    id = parse_integer<std::int64_t>(o.campaign, "--campaign", 1, INT64_MAX);
     if (app.count("--weights")) req.weights = analysis::parse_weights_text(o.weights, "--weights");
     if (app.count("--experts")) req.experts = analysis::parse_ids_text(o.experts, "--experts");
     req.folds = parse_integer<int>(o.folds, "--folds");
@@ -120,7 +120,7 @@ int run_learn(const LearnOptions& o, const CLI::App& app) {
   try {
     check_db(o.db);
     for (const auto& c : o.campaigns) {
-      ids.push_back(parse_integer<std::int64_t>(c, "--campaign"));
+      ids.push_back(parse_integer<std::int64_t>(c, "--campaign", 1, INT64_MAX));
       if (std::count(ids.begin(), ids.end(), ids.back()) > 1)  // its votes would count twice
         throw std::invalid_argument("--campaign: " + c + " is given twice");
     }

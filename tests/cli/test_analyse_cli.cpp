@@ -62,6 +62,7 @@ TEST_F(AnalyseCli, BadArgumentsExitNonZeroWithOneLine) {
   for (const auto& args : std::vector<std::vector<std::string>>{
            {"--db", srv.dir + "/missing.db", "--campaign", cid},
            {"--db", srv.db, "--campaign", "x"},
+           {"--db", srv.db, "--campaign", "0"},  // an id is >= 1: was exit 1 "does not exist"
            {"--db", srv.db, "--campaign", cid, "--weights", "1,2"},
            {"--db", srv.db, "--campaign", cid, "--weights", "-1,1,1"},
            {"--db", srv.db, "--campaign", cid, "--folds", "1"},
