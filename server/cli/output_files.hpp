@@ -66,14 +66,17 @@ inline bool write_whole_file(const std::string& file, const std::string& text) {
   };
   std::error_code ec;
   if (fs::exists(file, ec) && !fs::is_regular_file(file, ec)) return in_place();
-  const std::string tmp = file + ".tmp-" + std::to_string(::getpid());
+  // Through a symbolic link, the file it names is replaced; the link stays.
+  const fs::path target = fs::is_symlink(file, ec) ? fs::canonical(file, ec) : fs::path(file);
+  if (ec) return in_place();
+  const std::string tmp = target.string() + ".tmp-" + std::to_string(::getpid());
   std::ofstream out(tmp, std::ios::trunc);
   if (!out) return in_place();
   out << text;
   const bool written = static_cast<bool>(out.flush());
   out.close();
   std::error_code renamed;
-  if (written) fs::rename(tmp, file, renamed);
+  if (written) fs::rename(tmp, target, renamed);
   if (!written || renamed) fs::remove(tmp, ec);
   return written && !renamed;
 }

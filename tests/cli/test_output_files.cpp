@@ -68,6 +68,12 @@ TEST(OutputFiles, AFailedWriteLeavesThePreviousContentAndNoTemporaryFile) {
   int files = 0;
   for ([[maybe_unused]] const auto& e : fs::directory_iterator(d)) ++files;
   EXPECT_EQ(files, 1);  // no temporary left beside it
+  // Through a symbolic link: the file it names gets the text, the link stays a link.
+  const fs::path link = d / "link.json";
+  fs::create_symlink(f, link);
+  ASSERT_TRUE(write_whole_file(link.string(), "new\n"));
+  EXPECT_TRUE(fs::is_symlink(link));
+  EXPECT_EQ(read(f), "new\n");
   // Not a regular file: written in place; /dev/full fails every write.
   EXPECT_FALSE(write_whole_file("/dev/full", "x"));
   EXPECT_TRUE(write_whole_file("/dev/null", "x"));
