@@ -66,8 +66,11 @@ inline bool write_whole_file(const std::string& file, const std::string& text) {
   };
   std::error_code ec;
   if (fs::exists(file, ec) && !fs::is_regular_file(file, ec)) return in_place();
-  // Through a symbolic link, the file it names is replaced; the link stays.
-  const fs::path target = fs::is_symlink(file, ec) ? fs::canonical(file, ec) : fs::path(file);
+  // Through a symbolic link, the file it names is replaced; the link stays. (A file not there
+  // yet is not an error here: symlink_status reports it in ec.)
+  const bool link = fs::is_symlink(fs::symlink_status(file, ec));
+  ec.clear();
+  const fs::path target = link ? fs::canonical(file, ec) : fs::path(file);
   if (ec) return in_place();
   const std::string tmp = target.string() + ".tmp-" + std::to_string(::getpid());
   std::ofstream out(tmp, std::ios::trunc);

@@ -61,9 +61,12 @@ TEST(OutputFiles, AFailedWriteLeavesThePreviousContentAndNoTemporaryFile) {
   const auto old_handler = signal(SIGXFSZ, SIG_IGN);
   ASSERT_EQ(setrlimit(RLIMIT_FSIZE, &small), 0);
   const bool ok = write_whole_file(f.string(), std::string(100000, 'x'));
+  const bool new_ok = write_whole_file((d / "new.json").string(), std::string(100000, 'x'));
   setrlimit(RLIMIT_FSIZE, &old);
   signal(SIGXFSZ, old_handler);
   EXPECT_FALSE(ok);
+  EXPECT_FALSE(new_ok);
+  EXPECT_FALSE(fs::exists(d / "new.json"));  // a new file is not left half written either
   EXPECT_EQ(read(f), "{\"previous\": true}\n");
   int files = 0;
   for ([[maybe_unused]] const auto& e : fs::directory_iterator(d)) ++files;
