@@ -221,7 +221,10 @@ TEST_F(Lifecycle, PausedAndClosedCampaignsTakeNoVotes) {
   const auto open_duel = next(id, srv.admin)["duel"]["id"].get<std::int64_t>();
   ASSERT_EQ(c.post(path(id, ":close"), srv.admin, json::object()).body["status"], "closed");
   EXPECT_EQ(next(id, srv.admin)["status"], "closed");
-  // A closed campaign is final: skipping a duel it had given out changed its progress.
+  // A closed campaign is final: skipping a duel it had given out changed its progress. The
+  // worker may still be finishing a duel begun before the close ("preparing" true): wait for it,
+  // or the comparison below sees that end (a sanitizer run of CI did).
+  srv.idle();
   const auto progress = c.get(path(id), srv.admin).body["progress"];
   expect_error(
       c.post("/api/v1/duels/" + std::to_string(open_duel) + ":skip", srv.admin, json::object()),
