@@ -246,10 +246,8 @@ int run_bench(const BenchOptions& opt, const CLI::App& app) {
       cfg.options = engine::options_from_json(j, bench::contract_options());
     }
     cfg.check();
-    const std::string learned =
-        opt.problem.starts_with("learned:") ? opt.problem.substr(8) : std::string();
     check_outputs(app, {{"--json", json_file}, {"--report", opt.report_file}},
-                  {{"--problem", learned}});
+                  {{"--problem", bench::learned_cost_file(opt.problem)}});
   } catch (const std::invalid_argument& e) {
     return usage_error("bench", e.what());
   }

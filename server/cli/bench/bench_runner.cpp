@@ -37,15 +37,9 @@ struct Problem {
   std::function<analysis::SeenPush(const Eigen::VectorXd& x, std::uint64_t noise_seed)> seen;
 };
 
-constexpr const char* kLearnedPrefix = "learned:";
-
-bool is_learned(const std::string& name) {
-  return name.rfind(kLearnedPrefix, 0) == 0;
-}
-
 // A cost saved by `prefpush learn-cost`: its own space, no known minimum, noise-free.
 Problem learned_problem(const std::string& name) {
-  const std::string path = name.substr(std::string(kLearnedPrefix).size());
+  const std::string path = learned_cost_file(name);
   nlohmann::json j;
   try {
     j = parse_json_refusing_duplicate_keys(cli::read_input_file(path, "--problem"));
@@ -61,7 +55,7 @@ Problem learned_problem(const std::string& name) {
 }
 
 Problem make_problem(const std::string& name) {
-  if (is_learned(name)) return learned_problem(name);
+  if (!learned_cost_file(name).empty()) return learned_problem(name);
   if (name == "pusher" || name == "pusher-refined") {
     const hw::CostWeights w =
         name == "pusher" ? hw::CostWeights::initial() : hw::CostWeights::refined();
@@ -191,6 +185,11 @@ double cost_range(const Problem& problem) {
 
 }  // namespace
 
+std::string learned_cost_file(const std::string& problem) {
+  constexpr std::string_view prefix = "learned:";
+  return problem.starts_with(prefix) ? problem.substr(prefix.size()) : std::string();
+}
+
 bool on_a_face(const engine::Space& space, const Eigen::VectorXd& x) {
   const Eigen::VectorXd u = space.to_unit(x);
   for (Eigen::Index i = 0; i < u.size(); ++i)
@@ -218,11 +217,12 @@ std::vector<std::string> problem_names() {
 
 void BenchConfig::check() const {
   check_settings();
-  if (is_learned(problem)) make_problem(problem);  // a file that cannot be read is bad input
+  if (!learned_cost_file(problem).empty())
+    make_problem(problem);  // a file that cannot be read is bad input
 }
 
 void BenchConfig::check_settings() const {
-  bool known = is_learned(problem);
+  bool known = !learned_cost_file(problem).empty();
   for (const auto& p : problem_names()) known = known || p == problem;
   if (!known) {
     std::string list;

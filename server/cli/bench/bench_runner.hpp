@@ -121,5 +121,7 @@ BenchResult run_bench(const BenchConfig& config,
 
 // Problem names accepted by --problem, besides "learned:FILE" (a cost saved by learn-cost).
 std::vector<std::string> problem_names();
+// The FILE of a problem "learned:FILE" (a cost saved by learn-cost); empty for any other problem.
+std::string learned_cost_file(const std::string& problem);
 
 }  // namespace prefpush::bench
