@@ -1,6 +1,7 @@
 #pragma once
 // Expectation propagation for the preference GP (Minka 2001; GPML alg. 3.5) in the comparison
-// space: one Gaussian site per comparison on Delta_k = u(a_k) - u(b_k), prior N(0, M). The tilted
+// space: one Gaussian site per vote on Delta_j = u(a_j) - u(b_j) of its pair j, prior N(0, M)
+// (votes on the same pair are several sites on one coordinate, model/delta_space.hpp). The tilted
 // moments come in closed form from the ordinal probit of model/likelihood.hpp with scale
 // sqrt(2 + cavity variance). Sequential updates with rank-one covariance updates, a full
 // recomputation after every sweep (numerical drift), and damping when a sweep does not shrink the
@@ -25,15 +26,17 @@ struct EpResult {
   bool converged = false;
   int sweeps = 0;
   double damping = 1.0;      // final damping factor
-  Eigen::VectorXd site_tau;  // site precisions
-  Eigen::VectorXd site_nu;   // site precision-times-mean
+  Eigen::VectorXd site_tau;  // site precisions, one per vote
+  Eigen::VectorXd site_nu;   // site precision-times-mean, one per vote
   Eigen::VectorXd beta;      // mean(x) = q(x)' beta
   Eigen::MatrixXd S;         // cov(x, y) = k(x, y) - q(x)' S q(y)
   double log_evidence = 0;   // EP's approximation of log p(votes | kernel) (GPML eq. 3.65)
 };
 
+// Vote k, of outcome outcomes[k], is a site on coordinate pair[k] of M, or on coordinate k when
+// `pair` is empty.
 EpResult ep_delta(const Eigen::MatrixXd& M, const std::vector<Outcome>& outcomes, double threshold,
-                  const EpOptions& options = {});
+                  const EpOptions& options = {}, const std::vector<int>& pair = {});
 
 struct EpFit {
   EpResult result;

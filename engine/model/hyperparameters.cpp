@@ -16,6 +16,7 @@ constexpr double kOsLogSd = 0.75;
 
 struct Objective {
   const PreferenceData* data;
+  DifferenceSites sites;
   KernelType type;
   double threshold;
   Eigen::VectorXd warm;
@@ -25,9 +26,10 @@ double negative_log_posterior(unsigned n, const double* x, double* grad, void* r
   auto* obj = static_cast<Objective*>(raw);
   const Eigen::VectorXd theta = Eigen::Map<const Eigen::VectorXd>(x, n);
   const Kernel k = theta_to_kernel(obj->type, theta);
-  const Eigen::MatrixXd M = difference_prior(*obj->data, k);
-  const auto dM = difference_prior_gradients(*obj->data, k, M);
-  const LaplaceResult r = laplace_delta(M, obj->data->outcome, obj->threshold, obj->warm, &dM);
+  const Eigen::MatrixXd M = difference_prior(*obj->data, obj->sites, k);
+  const auto dM = difference_prior_gradients(*obj->data, obj->sites, k, M);
+  const LaplaceResult r =
+      laplace_delta(M, obj->sites.outcome, obj->threshold, obj->warm, &dM, obj->sites.pair);
   Eigen::VectorXd gprior;
   const double lp = log_hyperprior(theta, &gprior);
   const double value = r.log_evidence + lp;
@@ -101,7 +103,7 @@ HyperFitResult fit_preference_hyperparameters(const PreferenceData& data, const 
     start_points.push_back(t);
   }
 
-  Objective obj{&data, current.type, threshold, warm_beta};
+  Objective obj{&data, difference_sites(data), current.type, threshold, warm_beta};
   HyperFitResult best;
   best.log_posterior = -std::numeric_limits<double>::infinity();
   for (const auto& s : start_points) {

@@ -14,26 +14,35 @@ struct Terms {
   double log_lik = 0;
 };
 
+// The coordinate of vote k: its pair, or k itself when every vote has its own.
+int coordinate(const std::vector<int>& pair, std::size_t k) {
+  return pair.empty() ? static_cast<int>(k) : pair[k];
+}
+
+// Derivatives of the log likelihood in each coordinate: the sums over its votes.
 Terms likelihood_terms(const Eigen::VectorXd& delta, const std::vector<Outcome>& outcomes,
-                       double threshold) {
-  const Eigen::Index m = delta.size();
-  Terms t{Eigen::VectorXd(m), Eigen::VectorXd(m), Eigen::VectorXd(m), 0.0};
-  for (Eigen::Index k = 0; k < m; ++k) {
-    const LogLikDerivs l = comparison_log_lik(outcomes[k], delta[k], threshold, kProbitScale);
+                       const std::vector<int>& pair, double threshold) {
+  const Eigen::Index p = delta.size();
+  Terms t{Eigen::VectorXd::Zero(p), Eigen::VectorXd::Zero(p), Eigen::VectorXd::Zero(p), 0.0};
+  for (std::size_t k = 0; k < outcomes.size(); ++k) {
+    const int j = coordinate(pair, k);
+    const LogLikDerivs l = comparison_log_lik(outcomes[k], delta[j], threshold, kProbitScale);
     t.log_lik += l.log_p;
-    t.d1[k] = l.d1;
-    t.d2[k] = l.d2;
-    t.d3[k] = l.d3;
+    t.d1[j] += l.d1;
+    t.d2[j] += l.d2;
+    t.d3[j] += l.d3;
   }
   return t;
 }
 
 // Newton objective psi(beta) = -log p(Delta) + beta' M beta / 2 with Delta = M beta.
 double objective(const Eigen::VectorXd& beta, const Eigen::VectorXd& delta,
-                 const std::vector<Outcome>& outcomes, double threshold) {
+                 const std::vector<Outcome>& outcomes, const std::vector<int>& pair,
+                 double threshold) {
   double ll = 0;
-  for (Eigen::Index k = 0; k < delta.size(); ++k)
-    ll += comparison_log_lik(outcomes[k], delta[k], threshold, kProbitScale).log_p;
+  for (std::size_t k = 0; k < outcomes.size(); ++k)
+    ll +=
+        comparison_log_lik(outcomes[k], delta[coordinate(pair, k)], threshold, kProbitScale).log_p;
   return -ll + 0.5 * beta.dot(delta);
 }
 
@@ -41,7 +50,7 @@ double objective(const Eigen::VectorXd& beta, const Eigen::VectorXd& delta,
 
 LaplaceResult laplace_delta(const Eigen::MatrixXd& M, const std::vector<Outcome>& outcomes,
                             double threshold, const Eigen::VectorXd& warm_beta,
-                            const std::vector<Eigen::MatrixXd>* dM) {
+                            const std::vector<Eigen::MatrixXd>* dM, const std::vector<int>& pair) {
   const Eigen::Index m = M.rows();
   LaplaceResult r;
   if (m == 0) {
@@ -53,13 +62,13 @@ LaplaceResult laplace_delta(const Eigen::MatrixXd& M, const std::vector<Outcome>
   }
   Eigen::VectorXd beta = Eigen::VectorXd::Zero(m);
   Eigen::VectorXd delta = Eigen::VectorXd::Zero(m);
-  double psi = objective(beta, delta, outcomes, threshold);
+  double psi = objective(beta, delta, outcomes, pair, threshold);
   if (warm_beta.size() > 0) {
     Eigen::VectorXd wb = Eigen::VectorXd::Zero(m);
     const Eigen::Index k = std::min(m, warm_beta.size());
     wb.head(k) = warm_beta.head(k);
     const Eigen::VectorXd wd = M * wb;
-    const double wpsi = objective(wb, wd, outcomes, threshold);
+    const double wpsi = objective(wb, wd, outcomes, pair, threshold);
     if (std::isfinite(wpsi) && wpsi < psi) {
       beta = wb;
       delta = wd;
@@ -71,7 +80,7 @@ LaplaceResult laplace_delta(const Eigen::MatrixXd& M, const std::vector<Outcome>
   Eigen::VectorXd sw(m);
   for (int it = 0; it < 100; ++it) {
     r.iterations = it + 1;
-    const Terms t = likelihood_terms(delta, outcomes, threshold);
+    const Terms t = likelihood_terms(delta, outcomes, pair, threshold);
     const Eigen::VectorXd lambda = (-t.d2).cwiseMax(0.0);
     sw = lambda.cwiseSqrt();
     Eigen::MatrixXd B = sw.asDiagonal() * M * sw.asDiagonal();
@@ -88,7 +97,7 @@ LaplaceResult laplace_delta(const Eigen::MatrixXd& M, const std::vector<Outcome>
     for (int ls = 0; ls < 30; ++ls) {
       beta_new = beta + tstep * step;
       delta_new = M * beta_new;
-      psi_new = objective(beta_new, delta_new, outcomes, threshold);
+      psi_new = objective(beta_new, delta_new, outcomes, pair, threshold);
       if (std::isfinite(psi_new) && psi_new <= psi + 1e-12 * (1.0 + std::abs(psi))) break;
       tstep *= 0.5;
     }
@@ -105,7 +114,7 @@ LaplaceResult laplace_delta(const Eigen::MatrixXd& M, const std::vector<Outcome>
   }
 
   // Quantities at the MAP.
-  const Terms t = likelihood_terms(delta, outcomes, threshold);
+  const Terms t = likelihood_terms(delta, outcomes, pair, threshold);
   const Eigen::VectorXd lambda = (-t.d2).cwiseMax(0.0);
   sw = lambda.cwiseSqrt();
   Eigen::MatrixXd B = sw.asDiagonal() * M * sw.asDiagonal();
@@ -143,13 +152,15 @@ LaplaceResult laplace_delta(const Eigen::MatrixXd& M, const std::vector<Outcome>
 
 LaplaceFit fit_laplace(const PreferenceData& data, const Kernel& kernel, double threshold,
                        const Eigen::VectorXd& warm_beta, bool gradient) {
-  const Eigen::MatrixXd M = difference_prior(data, kernel);
+  const DifferenceSites sites = difference_sites(data);
+  const Eigen::MatrixXd M = difference_prior(data, sites, kernel);
   std::vector<Eigen::MatrixXd> dM;
-  if (gradient) dM = difference_prior_gradients(data, kernel, M);
+  if (gradient) dM = difference_prior_gradients(data, sites, kernel, M);
   LaplaceFit fit;
-  fit.result = laplace_delta(M, data.outcome, threshold, warm_beta, gradient ? &dM : nullptr);
+  fit.result =
+      laplace_delta(M, sites.outcome, threshold, warm_beta, gradient ? &dM : nullptr, sites.pair);
   fit.posterior =
-      LatentPosterior(kernel, data.X, data.first, data.second, fit.result.beta, fit.result.S);
+      LatentPosterior(kernel, data.X, sites.first, sites.second, fit.result.beta, fit.result.S);
   return fit;
 }
 

@@ -23,12 +23,15 @@ struct LaplaceResult {
   Eigen::VectorXd gradient;  // d log_evidence / d theta (when asked)
 };
 
-// Newton MAP in Delta space. `warm_beta` (may be empty or shorter than m: padded with zeros) is a
-// previous solution; the start with the lower objective (warm or zero) is used. dM: derivatives
-// of M for the evidence gradient (nullptr: no gradient).
+// Newton MAP in Delta space (p coordinates). Vote k, of outcome outcomes[k], is on coordinate
+// pair[k], or on coordinate k when `pair` is empty (model/delta_space.hpp). `warm_beta` (may be
+// empty or shorter than p: padded with zeros) is a previous solution; the start with the lower
+// objective (warm or zero) is used. dM: derivatives of M for the evidence gradient (nullptr: no
+// gradient).
 LaplaceResult laplace_delta(const Eigen::MatrixXd& M, const std::vector<Outcome>& outcomes,
                             double threshold, const Eigen::VectorXd& warm_beta,
-                            const std::vector<Eigen::MatrixXd>* dM);
+                            const std::vector<Eigen::MatrixXd>* dM,
+                            const std::vector<int>& pair = {});
 
 struct LaplaceFit {
   LaplaceResult result;

@@ -6,7 +6,7 @@
 //   cov(x, y) = k(x, y) - q(x)' S q(y)
 // For Laplace beta = grad log p at the MAP and S = W^1/2 B^-1 W^1/2 with B = I + W^1/2 M W^1/2,
 // M = D K D'; for EP the same with the site precisions. W (singular in function space) is never
-// inverted, and all work is m x m in the number of comparisons.
+// inverted, and all work is p x p in the number of distinct pairs compared (model/delta_space.hpp).
 #include <Eigen/Dense>
 #include <vector>
 

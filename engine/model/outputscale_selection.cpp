@@ -27,12 +27,14 @@ double select_outputscale(const PreferenceData& data, const Kernel& kernel, doub
                           bool full_search) {
   const double unset = std::numeric_limits<double>::quiet_NaN();
   std::vector<double> score(kGridPoints, unset);
+  const DifferenceSites sites = difference_sites(data);
   // log EP evidence + log prior at grid point g (-inf where EP does not converge).
   auto at = [&](int g) {
     if (std::isnan(score[g])) {
       Kernel k = kernel;
       k.outputscale = grid_value(g);
-      const EpResult e = ep_delta(difference_prior(data, k), data.outcome, threshold);
+      const EpResult e =
+          ep_delta(difference_prior(data, sites, k), sites.outcome, threshold, {}, sites.pair);
       const double z = (std::log(k.outputscale) - kPriorLogMean) / kPriorLogSd;
       score[g] = e.converged && std::isfinite(e.log_evidence)
                      ? e.log_evidence - 0.5 * z * z

@@ -1,10 +1,12 @@
 // Time of one next duel (hyperparameter refit + Laplace/EP fit + acquisition optimisation) for
-// the preference methods, at a given number of comparisons, single-threaded.
+// the preference methods, at a given number of comparisons, single-threaded; and of the learned
+// cost's fit (issue 12) on many experts' votes.
 //   build/release/tests/bench/bench_engine --benchmark_min_time=1
 #include <benchmark/benchmark.h>
 
 #include <cmath>
 
+#include "model/learned_cost.hpp"
 #include "optimizer.hpp"
 #include "rng.hpp"
 
@@ -94,6 +96,37 @@ PREFPUSH_NEXT_DUEL(DuelUcb4D, SkewCounts, "duel-ucb", 4, 1, kEuboDefault);
 PREFPUSH_NEXT_DUEL(Eiig4D, SkewCounts, "eiig", 4, 1, kEuboDefault);
 PREFPUSH_NEXT_DUEL(HbEi4D, SkewCounts, "hb-ei", 4, 1, kEuboDefault);
 PREFPUSH_NEXT_DUEL(HbUcb4D, SkewCounts, "hb-ucb", 4, 1, kEuboDefault);
+
+// The learned cost (model/learned_cost.hpp: the hyperparameter fit, then the frozen EP posterior)
+// of `votes` votes on `duels` duels of a campaign in 4-D, as when that many experts' votes on its
+// recorded pushes are learned from; duels == votes is every vote on a duel of its own, which is
+// also what any number of votes cost before votes on one pair shared a coordinate.
+void LearnedCostFit(benchmark::State& bm) {
+  const int votes = static_cast<int>(bm.range(0)), duels = static_cast<int>(bm.range(1));
+  Space s;
+  for (int i = 0; i < 4; ++i) s.params.push_back({"x" + std::to_string(i), 0.0, 1.0, ""});
+  prefpush::Rng rng(5);
+  std::vector<std::pair<Eigen::VectorXd, Eigen::VectorXd>> pairs;
+  for (int j = 0; j < duels; ++j)
+    pairs.emplace_back(Eigen::VectorXd::NullaryExpr(4, [&] { return rng.uniform(); }),
+                       Eigen::VectorXd::NullaryExpr(4, [&] { return rng.uniform(); }));
+  std::vector<Comparison> comps;
+  for (int k = 0; k < votes; ++k) {
+    const auto& [a, b] = pairs[static_cast<std::size_t>(k % duels)];
+    // A noisy expert: the closer the two costs, the likelier a vote against the sign.
+    const double diff = (b.array() - 0.3).square().sum() - (a.array() - 0.3).square().sum();
+    comps.push_back({a, b, diff + 0.1 * rng.normal() > 0 ? Outcome::a_better : Outcome::b_better});
+  }
+  for (auto _ : bm) benchmark::DoNotOptimize(fit_learned_cost(s, comps));
+  bm.SetLabel(std::to_string(votes) + " votes on " + std::to_string(duels) + " duels");
+}
+BENCHMARK(LearnedCostFit)
+    ->Args({60, 60})
+    ->Args({240, 24})
+    ->Args({240, 240})
+    ->Args({1000, 50})
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1);
 
 }  // namespace
 

@@ -8,7 +8,8 @@ prefpush_test(test_skew_unit LABEL unit
                       test_skew_sample_path.cpp
               LIBS prefpush_engine)
 prefpush_test(test_skew_slow LABEL slow SOURCES test_skew_sampler_slow.cpp LIBS prefpush_engine)
-prefpush_test(test_engine_ep LABEL unit SOURCES test_ep.cpp LIBS prefpush_engine)
+prefpush_test(test_engine_ep LABEL unit SOURCES test_ep.cpp test_difference_sites.cpp
+              LIBS prefpush_engine)
 prefpush_test(test_engine_chained_acquisitions LABEL unit SOURCES test_chained_acquisitions.cpp
               LIBS prefpush_engine)
 prefpush_test(test_engine_acquisitions LABEL slow SOURCES test_acquisitions.cpp LIBS prefpush_engine)

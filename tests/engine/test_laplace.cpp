@@ -37,10 +37,15 @@ TEST(LaplaceGP, MapSatisfiesStationarityInFunctionSpace) {
   const Kernel k{KernelType::se, Eigen::Vector2d(0.3, 0.5), 3.0};
   const LaplaceFit fit = fit_laplace(data, k, 0.5);
   ASSERT_TRUE(fit.result.converged);
-  // Function-space MAP u = K D' beta must satisfy K^-1 u = D' grad log p(D u).
+  // Function-space MAP u = K P' beta (P: D of the distinct pairs, whose coordinates beta has)
+  // must satisfy K^-1 u = D' grad log p(D u), D of the votes.
   const Eigen::MatrixXd K = k.gram(data.X);
   const Eigen::MatrixXd D = data.difference_matrix();
-  const Eigen::VectorXd u = K * D.transpose() * fit.result.beta;
+  const DifferenceSites sites = difference_sites(data);
+  ASSERT_FALSE(sites.pair.empty());  // the data repeat a pair: beta lives on the pairs
+  Eigen::MatrixXd P = Eigen::MatrixXd::Zero(sites.pairs(), data.points());
+  for (int j = 0; j < sites.pairs(); ++j) P(j, sites.first[j]) = 1, P(j, sites.second[j]) = -1;
+  const Eigen::VectorXd u = K * P.transpose() * fit.result.beta;
   const Eigen::VectorXd Du = D * u;
   Eigen::VectorXd g(data.comparisons());
   for (int i = 0; i < data.comparisons(); ++i)
