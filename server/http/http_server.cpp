@@ -43,7 +43,8 @@ HttpServer::HttpServer(HttpConfig config, campaign::Services& services,
         send_error(res, 500, "internal", "internal error");
       });
   router_ = std::make_unique<Router>(*http_, services.experts);
-  install_routes(*router_, services, backends, ApiInfo{tls(), &streams_, &bo_runs_});
+  install_routes(*router_, services, backends,
+                 ApiInfo{tls(), &streams_, &bo_runs_, &analysis_runs_});
   RouteTable table;
   for (const auto& r : router_->routes()) table.emplace_back(r.method, r.path);
   install_protocol_handlers(*http_, std::move(table));

@@ -56,6 +56,8 @@ class HttpServer {
   HttpConfig config_;
   PerExpertCaps streams_{config_.limits.streams_per_expert, config_.limits.max_streams};
   PerExpertCaps bo_runs_{config_.limits.bo_runs_per_expert, config_.limits.max_bo_runs};
+  PerExpertCaps analysis_runs_{config_.limits.analysis_runs_per_expert,
+                               config_.limits.max_analysis_runs};
   std::shared_ptr<AccessLog> access_log_;
   std::shared_ptr<StaticFiles> static_files_;
   std::unique_ptr<httplib::Server> http_;

@@ -27,6 +27,11 @@ struct HttpLimits {
   // for 100 s.
   int bo_runs_per_expert = 1;
   int max_bo_runs = 2;
+  // Analyses (GET .../analysis: k + 1 fits of the learned cost, seconds for a campaign of a few
+  // hundred duels) going at once, of one expert and in all (429 beyond): without a cap, requests
+  // nobody waited for held every HTTP worker and both cores.
+  int analysis_runs_per_expert = 1;
+  int max_analysis_runs = 2;
   int listen_backlog = 1024;  // httplib's own is 5 (compiled into Debian's libcpp-httplib)
 };
 

@@ -132,6 +132,10 @@ struct Api {
   }
   void analysis(Call& c) {
     const auto q = parse_analysis_query(c.req);
+    const auto lease = info.analysis_runs->try_acquire(c.caller.id);
+    if (!lease)
+      throw ApiError(429, "too_many_runs",
+                     "an analysis of yours, or two in all, is being computed; retry when it ends");
     send_json(c.res, 200, analysis_view(s.analyses.analyse(c.caller, c.id(), q)));
   }
   void analysis_bo(Call& c) {

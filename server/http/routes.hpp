@@ -9,8 +9,9 @@ namespace prefpush::http {
 
 struct ApiInfo {
   bool tls = false;
-  PerExpertCaps* streams = nullptr;  // open event streams per expert
-  PerExpertCaps* bo_runs = nullptr;  // analysis:bo runs going at once
+  PerExpertCaps* streams = nullptr;        // open event streams per expert
+  PerExpertCaps* bo_runs = nullptr;        // analysis:bo runs going at once
+  PerExpertCaps* analysis_runs = nullptr;  // analyses (GET .../analysis) going at once
 };
 
 void install_routes(Router& router, campaign::Services& services,

@@ -212,6 +212,32 @@ TEST_F(Analysis, ASecondBoRunOfTheSameExpertIsRefusedWhileTheFirstGoes) {
             200);
 }
 
+// An analysis holds a worker and a core for as long as its fits take: one per expert at a time
+// (two in all), a second is refused at once. Before, each request nobody waited for went on
+// computing, and a few dozen of them held every HTTP worker.
+TEST_F(Analysis, ASecondAnalysisOfTheSameExpertIsRefusedWhileTheFirstIsComputed) {
+  const auto id = voted_campaign(40, {4, 9, 17, 30}, {});
+  const std::string slow = path(id, "/analysis?folds=40");  // 41 fits of the learned cost
+  std::atomic<int> first_status{0};
+  std::atomic<bool> first_done{false};
+  std::thread first([&] {
+    auto own = srv.client();
+    first_status = own.get(slow, srv.admin).status;
+    first_done = true;
+  });
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  const auto second = c.get(path(id, "/analysis"), srv.admin);
+  const bool overlapped = !first_done;
+  // Another expert is not held up by the first one's analysis.
+  const auto other = c.get(path(id, "/analysis"), make_expert("eve", "expert"));
+  first.join();
+  EXPECT_EQ(first_status, 200);
+  ASSERT_TRUE(overlapped) << "the first analysis ended within 300 ms: make it longer";
+  expect_error(second, 429, "too_many_runs");
+  EXPECT_EQ(other.status, 200) << other.text;
+  EXPECT_EQ(c.get(path(id, "/analysis"), srv.admin).status, 200);  // once it has ended
+}
+
 // A run whose client left (a closed page) stops and frees its place: before, the longest run
 // allowed over HTTP (2,000 evaluations: a minute of a core) went on to the end, for nobody.
 TEST_F(Analysis, ABoRunStopsWhenItsClientCloses) {

@@ -154,6 +154,53 @@ test('new weights recompute, and bad ones are refused at the field', async () =>
   await u.context.close();
 });
 
+// The server computes one analysis of an expert at a time and answers a second with 429: weights
+// sent again during a load wait for it, and the last ones typed are those shown.
+test('weights sent twice during a load go one at a time, the last ones win', async () => {
+  const u = await openPage(browser, server, { token: server.admin });
+  const p = u.page;
+  let open = 0;
+  let most = 0;
+  const asked = [];
+  await p.route(/\/analysis(\?|$)/, async (route) => {
+    open += 1;
+    most = Math.max(most, open);
+    asked.push(new URL(route.request().url()).searchParams.get('weights'));
+    await new Promise((r) => setTimeout(r, 400)); // a slow analysis
+    await route.continue();
+    open -= 1;
+  });
+  await p.goto(`${server.url}/#/analysis/${cid}`);
+  await p.waitForSelector('#an-exp-table');
+  // The page's own loads first (the first one, and one when its event stream opens).
+  for (let quiet = 0; quiet < 5; ) {
+    const n = asked.length;
+    await new Promise((r) => setTimeout(r, 200));
+    quiet = open === 0 && asked.length === n ? quiet + 1 : 0;
+  }
+  const own = asked.length;
+  await p.fill('#w-a1', '0');
+  await p.fill('#w-a2', '1');
+  await p.fill('#w-a3', '0');
+  await p.press('#w-a3', 'Enter');
+  await p.fill('#w-a3', '2');
+  await p.press('#w-a3', 'Enter');
+  await p.fill('#w-a3', '3');
+  await p.press('#w-a3', 'Enter');
+  const want = await api(server, server.admin, 'GET', `/campaigns/${cid}/analysis?weights=0,1,3`);
+  assert.equal(want.status, 200, JSON.stringify(want.body));
+  for (let t = 0; t < 100 && (asked.at(-1) !== '0,1,3' || open > 0); t++) await new Promise((r) => setTimeout(r, 100));
+  await p.waitForFunction((n) => document.querySelector('#an-overall').textContent.includes(n), `share agreeing ${Number(want.body.designed.share.toPrecision(3))}`);
+  assert.equal(most, 1, `${most} analyses were asked for at once`);
+  assert.equal(asked.at(-1), '0,1,3');
+  // The first weights, then one request for the two sent while those were computed. Before, the
+  // two were dropped: Enter in a form whose submit button is disabled does nothing.
+  assert.deepEqual(asked.slice(own), ['0,1,0', '0,1,3']);
+  assert.equal(await p.locator('#banner').isHidden(), true, 'an error banner is shown');
+  u.check();
+  await u.context.close();
+});
+
 test('BO on the learned cost runs on request with progress shown', async () => {
   const u = await openPage(browser, server, { token: server.admin, viewport: PHONE, hasTouch: true, isMobile: true });
   const p = u.page;

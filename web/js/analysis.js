@@ -124,7 +124,29 @@ export async function mount(root, params) {
     return '?weights=' + vals.join(',');
   }
 
+  // One request at a time (the server computes one analysis of an expert at a time and refuses a
+  // second): weights sent during a load are sent again once it has ended. The button stays
+  // enabled, only marked busy: a disabled submit button drops Enter in the form, and the weights
+  // typed during a load were lost.
+  let loading = false;
+  let again = false;
   async function load() {
+    if (loading) {
+      again = true;
+      return;
+    }
+    loading = true;
+    try {
+      do {
+        again = false;
+        await loadOnce();
+      } while (again && !destroyed);
+    } finally {
+      loading = false;
+    }
+  }
+
+  async function loadOnce() {
     wErr.textContent = '';
     let q;
     try {
@@ -133,7 +155,7 @@ export async function mount(root, params) {
       wErr.textContent = e.message;
       return;
     }
-    recompute.disabled = true;
+    recompute.setAttribute('aria-busy', 'true');
     try {
       an = await get(`/campaigns/${cid}/analysis${q}`);
       clearError();
@@ -143,7 +165,7 @@ export async function mount(root, params) {
       if (e.status === 400) wErr.textContent = e.detail;
       else showError(e, load);
     } finally {
-      recompute.disabled = false;
+      recompute.removeAttribute('aria-busy');
     }
   }
 
