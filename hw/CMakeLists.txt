@@ -25,6 +25,7 @@ add_library(prefpush_robot STATIC
   robot/rig_config.cpp
   robot/safety_monitor.cpp
   robot/pose_jump.cpp
+  robot/frame_order.cpp
   robot/rig_geometry.cpp
   robot/robot_backend.cpp
   robot/fake_rig.cpp

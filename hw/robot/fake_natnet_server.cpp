@@ -38,6 +38,11 @@ void FakeNatNetServer::set_faults(const NatNetFaults& faults) {
   faults_ = faults;
 }
 
+void FakeNatNetServer::set_next_frame_number(std::int32_t frame) {
+  std::lock_guard lock(mutex_);
+  frame_number_ = frame - 1;  // stream_frame counts first
+}
+
 NatNetFaults FakeNatNetServer::faults() const {
   std::lock_guard lock(mutex_);
   return faults_;

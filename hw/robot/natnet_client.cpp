@@ -118,12 +118,9 @@ void NatNetClient::handle(std::span<const std::uint8_t> datagram) {
     const auto p = natnet::decode_packet(datagram);
     if (p.id != static_cast<std::uint16_t>(MessageId::frame_of_data)) return;
     const natnet::Frame f = natnet::decode_frame(p.payload, version_);
-    // A repeated or older frame number is a duplicate, a replay or a frozen server: it does not
-    // refresh the pose, so the sample ages and the safety monitor sees it as stale. (A restarted
-    // Motive counts from 0 again: its frames are refused until prefpush restarts, a safe stop.)
-    if (have_frame_ && f.frame_number <= last_frame_) return;
-    have_frame_ = true;
-    last_frame_ = f.frame_number;
+    // A repeated or older frame number does not refresh the pose (robot/frame_order.hpp).
+    if (!order_.accept(f.frame_number)) return;
+    restarts_ = order_.restarts();
     PoseSample s;
     s.frame = f.frame_number;
     s.received = received;

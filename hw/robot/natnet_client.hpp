@@ -12,6 +12,7 @@
 #include <string>
 #include <thread>
 
+#include "robot/frame_order.hpp"
 #include "robot/natnet_codec.hpp"
 #include "robot/udp_socket.hpp"
 
@@ -65,6 +66,8 @@ class NatNetClient {
   std::uint64_t decode_errors() const { return decode_errors_.load(); }
   // Datagrams dropped because they came from another address than the NatNet server's.
   std::uint64_t foreign_packets() const { return foreign_packets_.load(); }
+  // Restarts of Motive seen by their frame numbers (robot/frame_order.hpp).
+  std::uint64_t server_restarts() const { return restarts_.load(); }
 
  private:
   std::optional<natnet::Packet> wait_for(natnet::MessageId id,
@@ -79,14 +82,13 @@ class NatNetClient {
   natnet::ServerInfo info_;
   natnet::Version version_;
   std::int32_t body_id_ = -1;
-  bool have_frame_ = false;
-  std::int32_t last_frame_ = 0;
+  FrameOrder order_;  // receiver thread only
   std::vector<std::uint8_t> buffer_;
   std::function<void(const PoseSample&)> callback_;
   mutable std::mutex mutex_;
   std::optional<PoseSample> latest_;
   std::atomic<bool> running_{false};
-  std::atomic<std::uint64_t> frames_{0}, decode_errors_{0}, foreign_packets_{0};
+  std::atomic<std::uint64_t> frames_{0}, decode_errors_{0}, foreign_packets_{0}, restarts_{0};
   std::thread thread_;
 };
 

@@ -7,6 +7,7 @@
 #include <thread>
 
 #include "robot/fake_natnet_server.hpp"
+#include "robot/frame_order.hpp"
 #include "robot/natnet_client.hpp"
 
 using namespace prefpush::hw::robot;
@@ -226,4 +227,55 @@ TEST(NatNetLoopback, OnlyTheServersNewerFramesAreTaken) {
   ASSERT_TRUE(s.has_value());
   EXPECT_EQ(s->frame, 6);
   EXPECT_NEAR(s->x, 0.25, 1e-6);
+}
+
+TEST(FrameOrder, RefusesRepeatedOlderAndStrayOldFrames) {
+  FrameOrder o;
+  EXPECT_TRUE(o.accept(100000));
+  EXPECT_FALSE(o.accept(100000));  // duplicate
+  EXPECT_FALSE(o.accept(99990));   // reordered
+  EXPECT_TRUE(o.accept(100003));   // frames dropped in between
+  // Stray old datagrams (a replay from long ago), even many, that do not count up as a stream.
+  for (int i = 0; i < 3 * FrameOrder::kRestartRun; ++i) EXPECT_FALSE(o.accept(5 + (i % 2)));
+  EXPECT_EQ(o.restarts(), 0u);
+  EXPECT_TRUE(o.accept(100004));
+}
+
+TEST(FrameOrder, TakesACountingStreamFarBelowTheLastFrameAsARestart) {
+  FrameOrder o;
+  EXPECT_TRUE(o.accept(500000));
+  // A restarted Motive: 0, 1, 2, ... with a dropped frame; the run's last frame is accepted.
+  int f = 0;
+  for (int i = 1; i < FrameOrder::kRestartRun; ++i, f += (i == 7 ? 2 : 1))
+    EXPECT_FALSE(o.accept(f)) << i;
+  EXPECT_TRUE(o.accept(f));
+  EXPECT_EQ(o.restarts(), 1u);
+  EXPECT_TRUE(o.accept(f + 1));
+  EXPECT_FALSE(o.accept(f + 1));  // and the new count is ordered as before
+}
+
+TEST(FrameOrder, AStepBackWithinTheGapIsNeverARestart) {
+  FrameOrder o;
+  EXPECT_TRUE(o.accept(FrameOrder::kRestartGap));
+  // Motive restarted 10 s after it started: the new count is refused until it passes the old one.
+  for (int f = 0; f < FrameOrder::kRestartGap; ++f) ASSERT_FALSE(o.accept(f)) << f;
+  EXPECT_TRUE(o.accept(FrameOrder::kRestartGap + 1));
+  EXPECT_EQ(o.restarts(), 0u);
+}
+
+// Before, a restarted Motive's frames were refused until prefpush restarted: the pose stayed
+// stale, and every push stopped at once.
+TEST(NatNetLoopback, ARestartedMotiveStreamsThePoseAgain) {
+  FakeNatNetServer server({});
+  server.set_next_frame_number(2'000'000);  // Motive has run for hours
+  NatNetClient client(client_for(server));
+  client.start();
+  ASSERT_TRUE(eventually([&] { return client.frames() >= 3; }));
+  ASSERT_GE(client.latest()->frame, 2'000'000);
+  server.set_next_frame_number(0);  // restarted
+  ASSERT_TRUE(eventually([&] { return client.latest()->frame < 2'000'000; }))
+      << "the restarted server's frames are still refused";
+  EXPECT_EQ(client.server_restarts(), 1u);
+  const auto at = client.latest()->received;
+  ASSERT_TRUE(eventually([&] { return client.latest()->received > at; }));  // and it streams on
 }
