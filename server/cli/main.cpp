@@ -35,8 +35,11 @@ int main(int argc, char** argv) {
       std::cerr << app.help();
       return 2;
     }
+    // An option before any command: CLI11 says only that a subcommand is required.
     return usage_error("", std::string(argv[1]).rfind('-', 0) == 0
-                               ? e.what()
+                               ? "unknown option '" + std::string(argv[1]) +
+                                     "': the command comes first (serve, simulate, bench, "
+                                     "analyse, learn-cost, runner)"
                                : "unknown command '" + std::string(argv[1]) + "'");
   }
   command = app.get_subcommands().front()->get_name();

@@ -16,7 +16,11 @@ namespace prefpush::cli {
 
 inline double parse_number(std::string_view text, const std::string& flag) {
   double value = 0;
-  if (!text::parse_whole(text, value))
+  const std::errc why = text::parse_whole_or_why(text, value);
+  if (why == std::errc::result_out_of_range)
+    throw std::invalid_argument(flag + ": '" + std::string(text) +
+                                "' is too large or too small for a double");
+  if (why != std::errc())
     throw std::invalid_argument(flag + ": '" + std::string(text) + "' is not a number");
   if (!std::isfinite(value))
     throw std::invalid_argument(flag + ": '" + std::string(text) + "' is not finite");
@@ -28,10 +32,11 @@ Int parse_integer(std::string_view text, const std::string& flag,
                   Int lo = std::numeric_limits<Int>::min(),
                   Int hi = std::numeric_limits<Int>::max()) {
   Int value = 0;
-  if (!text::parse_whole(text, value))
+  const std::errc why = text::parse_whole_or_why(text, value);
+  if (why != std::errc() && why != std::errc::result_out_of_range)
     throw std::invalid_argument(flag + ": '" + std::string(text) + "' is not an integer" +
                                 (std::is_unsigned_v<Int> ? " >= 0" : ""));
-  if (value < lo || value > hi)
+  if (why == std::errc::result_out_of_range || value < lo || value > hi)
     throw std::invalid_argument(flag + ": an integer in [" + std::to_string(lo) + ", " +
                                 std::to_string(hi) + "], got " + std::string(text));
   return value;

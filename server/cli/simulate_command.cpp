@@ -100,7 +100,11 @@ Run add_simulate(CLI::App& parent) {
         weights = analysis::parse_weights_text(opt->weights, "--weights");
       params.noise_enabled = !opt->noiseless;
       params.exact_pd = opt->exact_pd;
-      if (mu_p->count() > 0) params.mu_p = parse_number(opt->mu_p, "--mu-p");
+      if (mu_p->count() > 0) {
+        params.mu_p = parse_number(opt->mu_p, "--mu-p");
+        if (!(params.mu_p >= 0 && params.mu_p <= 1))  // PusherParams::check names its field
+          throw std::invalid_argument("--mu-p: a friction coefficient in [0, 1], got " + opt->mu_p);
+      }
       params.check();
       if (opt->allow_outside)
         hw::PusherParams::check_tau_usable(tau);

@@ -8,11 +8,19 @@
 
 namespace prefpush::text {
 
+// std::errc() when the whole text is the number; result_out_of_range when it is a number too
+// large (or, for a double, too close to 0) for T; invalid_argument otherwise.
 template <class T>
-bool parse_whole(std::string_view text, T& out) {
+std::errc parse_whole_or_why(std::string_view text, T& out) {
   const char* last = text.data() + text.size();
   const auto [end, ec] = std::from_chars(text.data(), last, out);
-  return !text.empty() && ec == std::errc() && end == last;
+  if (text.empty() || end != last) return std::errc::invalid_argument;
+  return ec;
+}
+
+template <class T>
+bool parse_whole(std::string_view text, T& out) {
+  return parse_whole_or_why(text, out) == std::errc();
 }
 
 }  // namespace prefpush::text

@@ -78,5 +78,32 @@ TEST(HelpCli, BadInputIsOneLineAndExitCode2) {
   }
 }
 
+// What a careless user reads (a CLI review): the flag, and what is wrong with its value. Before,
+// 1e400 was "not a number", --mu-p named the field PusherParams.mu_p, and an option before the
+// command was "A subcommand is required".
+TEST(HelpCli, MessagesNameTheFlagAndWhatIsWrongWithIt) {
+  struct Case {
+    std::string command;
+    std::vector<std::string> args;
+    std::string says;
+  };
+  for (const Case& c : std::vector<Case>{
+           {"--bogus", {}, "unknown option '--bogus': the command comes first (serve, simulate,"},
+           {"simulate",
+            {"--tau", "1,3.45,0.14,1e400"},
+            "--tau: '1e400' is too large or too small for a double"},
+           {"simulate",
+            {"--tau", "1,3.45,0.14,2", "--mu-p", "-0.1"},
+            "--mu-p: a friction coefficient in [0, 1], got -0.1"},
+           {"bench",
+            {"--problem", "branin", "--methods", "eubo", "--iters", "99999999999"},
+            "--iters: an integer in [-2147483648, 2147483647], got 99999999999"},
+       }) {
+    const Result r = cli_test::run_prefpush(c.command, c.args);
+    EXPECT_EQ(r.code, 2) << c.command;
+    EXPECT_NE(r.err.find(c.says), std::string::npos) << c.command << ": " << r.err;
+  }
+}
+
 }  // namespace
 }  // namespace prefpush
