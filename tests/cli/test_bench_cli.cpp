@@ -31,7 +31,10 @@ TEST(BenchCli, JsonFollowsTheContractAndDoesNotDependOnJobs) {
   const Result a = bench(one), b = bench(two);
   ASSERT_EQ(a.code, 0) << a.err;
   ASSERT_EQ(b.code, 0) << b.err;
-  EXPECT_NE(a.err.find("iteration 3/3"), std::string::npos);  // progress on stderr
+  // Progress on stderr: the initial duels, each iteration and the final fit of each run.
+  for (const char* step : {"eubo seed 1: initial duel 2/2", "eubo seed 1: iteration 3/3",
+                           "eubo seed 1: fitting the recommendation"})
+    EXPECT_NE(a.err.find(step), std::string::npos) << step << " in " << a.err;
   const nlohmann::json ja = nlohmann::json::parse(a.out), jb = nlohmann::json::parse(b.out);
   EXPECT_EQ(ja["problem"], "forrester");
   EXPECT_EQ(ja["dim"], 1);

@@ -148,16 +148,20 @@ RunResult run_one(const BenchConfig& cfg, const Problem& problem, const std::str
     opt.tell(d.a, d.b, vote);
     r.duels.push_back({d.a, d.b, ca, cb, new_a, new_b, vote, method_turn});
     const int iteration = k - cfg.init + 1;  // 0 = end of the initial duels
+    const std::string run = method + " seed " + std::to_string(seed) + ": ";
     if (iteration >= 1) r.suggest_seconds.push_back(secs);
+    if (progress && iteration < 1)  // the initial duels fit no model but take votes
+      progress(run + "initial duel " + std::to_string(k + 1) + "/" + std::to_string(cfg.init));
     if (iteration >= 0) {
       r.best_cost.push_back(best);
       r.experiments.push_back(static_cast<int>(experiments.size()));
       if (progress && iteration > 0)
-        progress(method + " seed " + std::to_string(seed) + ": iteration " +
-                 std::to_string(iteration) + "/" + std::to_string(cfg.iters) + ", best cost " +
-                 std::to_string(best));
+        progress(run + "iteration " + std::to_string(iteration) + "/" + std::to_string(cfg.iters) +
+                 ", best cost " + std::to_string(best));
     }
   }
+  // The final fit on every vote (33 s after 500 iterations of eubo) said nothing before.
+  if (progress) progress(method + " seed " + std::to_string(seed) + ": fitting the recommendation");
   r.recommended = opt.recommend();
   r.recommended_cost = problem.noise_free_cost(r.recommended);
   const auto lowest =
