@@ -2,10 +2,11 @@
 // Which mocap frames refresh the pose, by frame number (hw-protocols.md §3: "frame number not
 // increasing → hold"). A number not above the last accepted one is a duplicate, a reordered or
 // replayed datagram or a frozen server: refused, so the sample ages and the safety monitor sees
-// it as stale. A restarted Motive counts from 0 again; before, its frames were refused until
-// prefpush restarted. Numbers more than kRestartGap below the last that then count up for
-// kRestartRun frames in a row are taken as a new run of the server, accepted from the last of
-// them on: a stray old datagram is not a restart, and half a second of a counting stream is.
+// it as stale. A restarted Motive counts from 0 again. Numbers more than kRestartGap below the
+// last that then count up for kRestartRun frames in a row are taken as a new run of the server
+// (a stray old datagram is not a restart, half a second of a counting stream is): accept()
+// answers true for the last of them and restarts() counts it. What to do with the new run is the
+// client's (natnet_client.hpp: a new handshake first).
 #include <cstdint>
 #include <optional>
 

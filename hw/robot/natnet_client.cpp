@@ -118,9 +118,13 @@ void NatNetClient::handle(std::span<const std::uint8_t> datagram) {
     const auto p = natnet::decode_packet(datagram);
     if (p.id != static_cast<std::uint16_t>(MessageId::frame_of_data)) return;
     const natnet::Frame f = natnet::decode_frame(p.payload, version_);
-    // A repeated or older frame number does not refresh the pose (robot/frame_order.hpp).
-    if (!order_.accept(f.frame_number)) return;
-    restarts_ = order_.restarts();
+    // A repeated or older frame number does not refresh the pose (robot/frame_order.hpp), nor
+    // does any frame once Motive has restarted (server_restarted()).
+    if (!order_.accept(f.frame_number) || restarted_) return;
+    if (order_.restarts() > 0) {
+      restarted_ = true;
+      return;
+    }
     PoseSample s;
     s.frame = f.frame_number;
     s.received = received;

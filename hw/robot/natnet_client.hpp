@@ -66,8 +66,12 @@ class NatNetClient {
   std::uint64_t decode_errors() const { return decode_errors_.load(); }
   // Datagrams dropped because they came from another address than the NatNet server's.
   std::uint64_t foreign_packets() const { return foreign_packets_.load(); }
-  // Restarts of Motive seen by their frame numbers (robot/frame_order.hpp).
-  std::uint64_t server_restarts() const { return restarts_.load(); }
+  // A restart of Motive was seen by its frame numbers (robot/frame_order.hpp). Its frames are
+  // refused from then on, so the pose goes stale: the body's id and the frame layout agreed in
+  // the handshake may have changed, so a new client, with a new handshake, takes over
+  // (RobotBackend::connect at the next push). Before, its frames were refused for good, until
+  // prefpush restarted.
+  bool server_restarted() const { return restarted_.load(); }
 
  private:
   std::optional<natnet::Packet> wait_for(natnet::MessageId id,
@@ -88,7 +92,8 @@ class NatNetClient {
   mutable std::mutex mutex_;
   std::optional<PoseSample> latest_;
   std::atomic<bool> running_{false};
-  std::atomic<std::uint64_t> frames_{0}, decode_errors_{0}, foreign_packets_{0}, restarts_{0};
+  std::atomic<std::uint64_t> frames_{0}, decode_errors_{0}, foreign_packets_{0};
+  std::atomic<bool> restarted_{false};
   std::thread thread_;
 };
 

@@ -92,10 +92,14 @@ RobotBackend::~RobotBackend() {
 }
 
 void RobotBackend::connect() {
+  std::unique_ptr<NatNetClient> restarted;
   {
     std::lock_guard lock(mutex_);
-    if (natnet_) return;
+    if (natnet_ && !natnet_->server_restarted()) return;
+    // Motive restarted: a new handshake (the body's id, the frame layout), by a new client.
+    restarted = std::move(natnet_);
   }
+  restarted.reset();  // joins its receiver thread, whose callback takes mutex_
   auto client = std::make_unique<NatNetClient>(natnet_config(rig_));
   client->on_sample([this](const PoseSample& s) {
     std::lock_guard lock(mutex_);

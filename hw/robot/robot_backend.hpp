@@ -56,7 +56,8 @@ class RobotBackend : public Backend {
   Episode run(const Tau& tau, std::uint64_t seed) override;
   RobotRun run_detailed(const Tau& tau);
 
-  // NatNet handshake (throws std::runtime_error on failure). run() calls it if needed.
+  // NatNet handshake (throws std::runtime_error on failure). run() calls it if needed, and again
+  // after Motive restarted (NatNetClient::server_restarted).
   void connect();
   void confirm_reset();
   void abort(const std::string& reason);  // from the API/UI; safe from any thread

@@ -263,19 +263,27 @@ TEST(FrameOrder, AStepBackWithinTheGapIsNeverARestart) {
   EXPECT_EQ(o.restarts(), 0u);
 }
 
-// Before, a restarted Motive's frames were refused until prefpush restarted: the pose stayed
-// stale, and every push stopped at once.
-TEST(NatNetLoopback, ARestartedMotiveStreamsThePoseAgain) {
+// A restarted Motive may have other assets and another frame layout than the handshake agreed:
+// its frames are refused until a new client has done the handshake again, which then streams.
+// Before, they were refused until prefpush restarted.
+TEST(NatNetLoopback, ARestartedMotiveIsSeenAndANewHandshakeStreamsItsPose) {
   FakeNatNetServer server({});
   server.set_next_frame_number(2'000'000);  // Motive has run for hours
   NatNetClient client(client_for(server));
   client.start();
   ASSERT_TRUE(eventually([&] { return client.frames() >= 3; }));
   ASSERT_GE(client.latest()->frame, 2'000'000);
+  EXPECT_FALSE(client.server_restarted());
   server.set_next_frame_number(0);  // restarted
-  ASSERT_TRUE(eventually([&] { return client.latest()->frame < 2'000'000; }))
-      << "the restarted server's frames are still refused";
-  EXPECT_EQ(client.server_restarts(), 1u);
-  const auto at = client.latest()->received;
-  ASSERT_TRUE(eventually([&] { return client.latest()->received > at; }));  // and it streams on
+  ASSERT_TRUE(eventually([&] { return client.server_restarted(); }));
+  const auto stale = client.latest()->received;
+  std::this_thread::sleep_for(100ms);
+  EXPECT_EQ(client.latest()->received, stale);  // refused until a new handshake
+  EXPECT_GE(client.latest()->frame, 2'000'000);
+  client.stop();
+  NatNetClient again(client_for(server));
+  again.start();
+  ASSERT_TRUE(eventually([&] { return again.frames() >= 3; }));
+  EXPECT_LT(again.latest()->frame, 2'000'000);
+  EXPECT_FALSE(again.server_restarted());
 }

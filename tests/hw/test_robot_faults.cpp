@@ -110,6 +110,22 @@ void expect_stopped(const FaultResult& r, const std::string& reason, double hold
 
 }  // namespace
 
+// Motive restarted between two pushes (frame numbers from 0 again): the next push does the
+// NatNet handshake again and runs. Before, the restarted server's frames were refused until
+// prefpush restarted, and every push stopped as a stale pose.
+TEST(RobotLoopback, AfterAMotiveRestartTheNextPushRunsOnANewHandshake) {
+  Cell cell;
+  cell.fake.natnet().set_next_frame_number(2'000'000);  // Motive has run for hours
+  cell.reset_and_confirm();
+  const Episode first = cell.backend->run(kGoodTau, 0);
+  ASSERT_EQ(first.status, EpisodeStatus::success) << first.stop_reason;
+  cell.fake.natnet().set_next_frame_number(0);  // restarted
+  std::this_thread::sleep_for(1s);              // 120 frames: the client sees the restart after 60
+  cell.reset_and_confirm();
+  const Episode second = cell.backend->run(kGoodTau, 0);
+  EXPECT_EQ(second.status, EpisodeStatus::success) << second.stop_reason;
+}
+
 TEST(RobotLoopback, StalePoseStops) {
   Cell cell;
   const auto r = push_with_fault(
