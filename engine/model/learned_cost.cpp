@@ -25,7 +25,7 @@ LearnedCost::LearnedCost(Space space, std::vector<Comparison> comparisons, Kerne
   EpFit ep = fit_ep(data_, kernel_, threshold_);
   if (ep.result.converged) {
     posterior_ = std::move(ep.posterior);
-    converged_ = true;
+    converged_ = from_ep_ = true;
     return;
   }
   LaplaceFit laplace = fit_laplace(data_, kernel_, threshold_);

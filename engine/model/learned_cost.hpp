@@ -44,6 +44,8 @@ class LearnedCost {
   double configured_threshold() const { return configured_threshold_; }
   double threshold() const { return threshold_; }  // the one in use (0 without ties)
   bool converged() const { return converged_; }
+  // The posterior the cost is read from: "ep", or "laplace" where EP did not converge.
+  const char* posterior() const { return from_ep_ ? "ep" : "laplace"; }
 
  private:
   Space space_;
@@ -53,6 +55,7 @@ class LearnedCost {
   PreferenceData data_;
   LatentPosterior posterior_;
   bool converged_ = false;
+  bool from_ep_ = false;
 };
 
 // Fits the hyperparameters on the comparisons (maximum of the Laplace evidence with the priors of

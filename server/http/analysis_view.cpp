@@ -218,7 +218,7 @@ json analysis_view(const analysis::CampaignAnalysis& a,
                 {"outputscale", l.model->kernel().outputscale},
                 {"tie_threshold", l.model->threshold()}};
     o["learned"] = {
-        {"model", "laplace"},
+        {"model", l.model ? json(l.model->posterior()) : json(nullptr)},
         {"scale", "latent"},
         {"folds", a.plan.folds},
         {"kernel", kernel},
