@@ -24,7 +24,7 @@ struct OptimizerState {
   Eigen::VectorXd lengthscales;  // unit-box units
   double outputscale = 0.0;
   int hyper_fitted_at = -1;     // number of data when the hyperparameters were last fitted
-  Eigen::VectorXd latent_warm;  // last MAP latent over the unique points (Laplace warm start)
+  Eigen::VectorXd latent_warm;  // last Laplace beta, one per distinct pair (its warm start)
   Eigen::VectorXd chain_state;  // last skew-GP chain state (warm start of the sampler)
   Eigen::VectorXd incumbent;    // winner-stays methods: current first point (caller's units)
 };

@@ -53,14 +53,19 @@ struct Analysed {
   analysis::CampaignAnalysis analysis;
 };
 
-Analysed analysed(store::Store& store, const store::ExpertRow& caller, std::int64_t campaign_id,
-                  const analysis::AnalysisRequest& req) {
+void check_caller_and_request(const store::ExpertRow& caller,
+                              const analysis::AnalysisRequest& req) {
   require_role(caller, {"admin", "expert"});
   try {
     req.check();
   } catch (const std::invalid_argument& e) {
     throw invalid(e.what());
   }
+}
+
+Analysed analysed(store::Store& store, const store::ExpertRow& caller, std::int64_t campaign_id,
+                  const analysis::AnalysisRequest& req) {
+  check_caller_and_request(caller, req);
   auto [campaign, data] = store.read([&](store::Repo& r) {
     CampaignData c = load_campaign(r, campaign_id);
     check_visible(caller, c.row);
@@ -76,6 +81,12 @@ Analysed analysed(store::Store& store, const store::ExpertRow& caller, std::int6
 }
 
 }  // namespace
+
+void Analyses::check(const store::ExpertRow& caller, std::int64_t campaign_id,
+                     const analysis::AnalysisRequest& req) {
+  check_caller_and_request(caller, req);
+  store_.read([&](store::Repo& r) { check_visible(caller, load_campaign(r, campaign_id).row); });
+}
 
 analysis::CampaignAnalysis Analyses::analyse(const store::ExpertRow& caller,
                                              std::int64_t campaign_id,

@@ -132,6 +132,7 @@ struct Api {
   }
   void analysis(Call& c) {
     const auto q = parse_analysis_query(c.req);
+    s.analyses.check(c.caller, c.id(), q);  // 403, 404 and 400 before 429
     const auto lease = info.analysis_runs->try_acquire(c.caller.id);
     if (!lease)
       throw ApiError(429, "too_many_runs",

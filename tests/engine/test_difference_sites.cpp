@@ -154,8 +154,8 @@ TEST(EpOnPairs, TwoVotesOnOnePairAreCloseToTheExactEvidence) {
 }
 
 // The learned cost of issue 12 from many experts' votes on a campaign's duels is the same model
-// as before pairs: the hyperparameter fit and the frozen posterior give the costs the votes-wise
-// fit gives (same kernel, here fixed).
+// as before pairs: its frozen posterior (for a given kernel; the hyperparameter fit reads the
+// Laplace evidence, checked above) gives the costs of the vote-by-vote fit.
 TEST(LearnedCostOnPairs, CostsEqualTheVoteByVoteModel) {
   const PreferenceData data = repeated_votes(12, 9, 80, 5);
   Space space;

@@ -94,6 +94,8 @@ TEST_F(Analysis, CountsAgainstTheDesignedCostWithTiesApart) {
   EXPECT_NEAR(s["j1"].get<double>() + s["j2"].get<double>() + s["j3"].get<double>(), 1.0, 1e-12);
   EXPECT_EQ(a["learned"]["folds"], 5);
   EXPECT_EQ(a["learned"]["scale"], "latent");
+  // The learned cost reads EP's posterior (engine/model/learned_cost.hpp); it said "laplace".
+  EXPECT_EQ(a["learned"]["model"], "ep");
   EXPECT_EQ(a["learned"]["heldout"]["tie"], 1);
   EXPECT_EQ(a["fitted_linear"]["duels_used"], 8);
   EXPECT_FALSE(a["fitted_linear"]["weights"].is_null());
@@ -113,6 +115,7 @@ TEST_F(Analysis, EmptyCampaignAndOneVoteGiveClearAnswers) {
   EXPECT_TRUE(r.body["designed"]["share"].is_null());
   EXPECT_EQ(r.body["fitted_linear"]["unavailable"], "no votes");
   EXPECT_EQ(r.body["learned"]["unavailable"], "no votes");
+  EXPECT_TRUE(r.body["learned"]["model"].is_null());
   EXPECT_TRUE(r.body["learned"]["heldout_share"].is_null());
   expect_error(c.post(path(id, "/analysis:bo"), srv.admin, json::object()), 409, "conflict");
   // One vote: in-sample figures, no held-out ones.
@@ -218,22 +221,36 @@ TEST_F(Analysis, ASecondBoRunOfTheSameExpertIsRefusedWhileTheFirstGoes) {
 TEST_F(Analysis, ASecondAnalysisOfTheSameExpertIsRefusedWhileTheFirstIsComputed) {
   const auto id = voted_campaign(40, {4, 9, 17, 30}, {});
   const std::string slow = path(id, "/analysis?folds=40");  // 41 fits of the learned cost
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
   std::atomic<int> first_status{0};
   std::atomic<bool> first_done{false};
   std::thread first([&] {
     auto own = srv.client();
-    first_status = own.get(slow, srv.admin).status;
+    do {  // a probe below may hold the place for a moment
+      first_status = own.get(slow, srv.admin).status;
+    } while (first_status == 429 && std::chrono::steady_clock::now() < deadline);
     first_done = true;
   });
-  std::this_thread::sleep_for(std::chrono::milliseconds(300));
-  const auto second = c.get(path(id, "/analysis"), srv.admin);
-  const bool overlapped = !first_done;
-  // Another expert is not held up by the first one's analysis.
+  // Quick analyses of the same expert until one is refused while the first one goes.
+  std::optional<test::Reply> refused;
+  while (!refused && !first_done && std::chrono::steady_clock::now() < deadline) {
+    auto r = c.get(path(id, "/analysis?folds=2"), srv.admin);
+    if (r.status == 429) refused = std::move(r);
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  // While it goes, the same expert's request for a campaign that does not exist is told so, not
+  // 429 (before, the place was asked for first); another expert's analysis runs.
+  const auto missing = c.get(path(9999, "/analysis"), srv.admin);
+  const auto bad = c.get(path(id, "/analysis?folds=1"), srv.admin);
   const auto other = c.get(path(id, "/analysis"), make_expert("eve", "expert"));
+  const bool still_going = !first_done;
   first.join();
   EXPECT_EQ(first_status, 200);
-  ASSERT_TRUE(overlapped) << "the first analysis ended within 300 ms: make it longer";
-  expect_error(second, 429, "too_many_runs");
+  ASSERT_TRUE(refused) << "no second analysis was refused while the first went";
+  expect_error(*refused, 429, "too_many_runs");
+  ASSERT_TRUE(still_going) << "the first analysis ended before the checks: make it longer";
+  expect_error(missing, 404);
+  expect_error(bad, 400);
   EXPECT_EQ(other.status, 200) << other.text;
   EXPECT_EQ(c.get(path(id, "/analysis"), srv.admin).status, 200);  // once it has ended
 }

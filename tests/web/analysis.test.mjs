@@ -48,9 +48,19 @@ const chartData = (page, sel) =>
     return o.series.map((x) => ({ name: x.name, data: x.data, marks: x.markArea ? x.markArea.data.map((d) => (d[0].xAxis + d[1].xAxis) / 2) : [] }));
   }, sel);
 
+// The analysis through the API, as the page's own requests may hold the expert's one analysis at
+// a time (429 too_many_runs): retried for up to 10 s.
+async function analysisApi(query = '') {
+  for (let t = 0; ; t++) {
+    const r = await api(server, server.admin, 'GET', `/campaigns/${cid}/analysis${query}`);
+    if (r.status !== 429 || t >= 50) return r;
+    await new Promise((res) => setTimeout(res, 200));
+  }
+}
+
 test('the analysis page shows what the API computes', async () => {
   assert.ok(await hasRoute(server, 'GET', `/campaigns/${cid}/analysis`), 'GET /campaigns/{id}/analysis is not on this server');
-  const r = await api(server, server.admin, 'GET', `/campaigns/${cid}/analysis`);
+  const r = await analysisApi();
   assert.equal(r.status, 200, JSON.stringify(r.body));
   const an = r.body;
   assert.equal(an.duels, DUELS);
@@ -138,7 +148,7 @@ test('new weights recompute, and bad ones are refused at the field', async () =>
   const p = u.page;
   await p.goto(`${server.url}/#/analysis/${cid}`);
   await p.waitForSelector('#an-exp-table');
-  const want = await api(server, server.admin, 'GET', `/campaigns/${cid}/analysis?weights=0,1,0`);
+  const want = await analysisApi('?weights=0,1,0');
   assert.equal(want.status, 200, JSON.stringify(want.body));
   await p.fill('#w-a1', '0');
   await p.fill('#w-a2', '1');
@@ -157,6 +167,8 @@ test('new weights recompute, and bad ones are refused at the field', async () =>
 // The server computes one analysis of an expert at a time and answers a second with 429: weights
 // sent again during a load wait for it, and the last ones typed are those shown.
 test('weights sent twice during a load go one at a time, the last ones win', async () => {
+  const want = await analysisApi('?weights=0,1,3'); // before the page, whose analyses it would hold up
+  assert.equal(want.status, 200, JSON.stringify(want.body));
   const u = await openPage(browser, server, { token: server.admin });
   const p = u.page;
   let open = 0;
@@ -187,8 +199,6 @@ test('weights sent twice during a load go one at a time, the last ones win', asy
   await p.press('#w-a3', 'Enter');
   await p.fill('#w-a3', '3');
   await p.press('#w-a3', 'Enter');
-  const want = await api(server, server.admin, 'GET', `/campaigns/${cid}/analysis?weights=0,1,3`);
-  assert.equal(want.status, 200, JSON.stringify(want.body));
   for (let t = 0; t < 100 && (asked.at(-1) !== '0,1,3' || open > 0); t++) await new Promise((r) => setTimeout(r, 100));
   await p.waitForFunction((n) => document.querySelector('#an-overall').textContent.includes(n), `share agreeing ${Number(want.body.designed.share.toPrecision(3))}`);
   assert.equal(most, 1, `${most} analyses were asked for at once`);
@@ -197,6 +207,32 @@ test('weights sent twice during a load go one at a time, the last ones win', asy
   // two were dropped: Enter in a form whose submit button is disabled does nothing.
   assert.deepEqual(asked.slice(own), ['0,1,0', '0,1,3']);
   assert.equal(await p.locator('#banner').isHidden(), true, 'an error banner is shown');
+  u.check();
+  await u.context.close();
+});
+
+// Every open analysis page reloads on a vote and the server computes two analyses at a time:
+// a page answered 429 waits its turn and says so, with no error banner.
+test('an analysis refused as busy (429) is retried, not shown as an error', async () => {
+  const u = await openPage(browser, server, { token: server.admin });
+  const p = u.page;
+  let refused = 0;
+  let asked = 0;
+  await p.route(/\/analysis(\?|$)/, async (route) => {
+    asked += 1;
+    if (refused < 2) {
+      refused += 1;
+      return route.fulfill({ status: 429, contentType: 'application/json', body: JSON.stringify({ error: 'too_many_runs', message: 'an analysis of yours, or two in all, is being computed; retry when it ends' }) });
+    }
+    return route.continue();
+  });
+  await p.goto(`${server.url}/#/analysis/${cid}`);
+  await p.waitForFunction(() => /computing other analyses/.test(document.querySelector('#an-status')?.textContent || ''));
+  assert.equal(await p.locator('#banner').isHidden(), true, 'a busy server is shown as an error');
+  await p.waitForSelector('#an-exp-table', { timeout: 15000 });
+  assert.equal(await p.locator('#an-status').textContent(), '');
+  assert.equal(await p.locator('#banner').isHidden(), true);
+  assert.ok(asked >= 3, `${asked} requests`);
   u.check();
   await u.context.close();
 });

@@ -56,9 +56,11 @@ export async function mount(root, params) {
     return el.__chart;
   };
   let destroyed = false;
+  let timer = null; // a reload after a vote, or after the server was busy
 
   const wIn = ['a1', 'a2', 'a3'].map((k) => h(`input#w-${k}`, { type: 'number', step: 'any', min: '0', inputmode: 'decimal', 'aria-label': `weight ${k}` }));
   const wErr = h('p.field-error#w-error', { role: 'alert' });
+  const anStatus = h('p.status-line#an-status', { role: 'status' });
   const recompute = h('button.btn.primary#w-apply', { type: 'submit' }, 'Recompute');
   const summary = h('div#an-summary');
   const consistency = h('div.table-wrap#an-consistency');
@@ -93,6 +95,7 @@ export async function mount(root, params) {
         recompute,
       ),
       wErr,
+      anStatus,
       summary,
       consistency,
     ),
@@ -156,14 +159,26 @@ export async function mount(root, params) {
       return;
     }
     recompute.setAttribute('aria-busy', 'true');
+    anStatus.textContent = 'Computing the analysis…';
     try {
       an = await get(`/campaigns/${cid}/analysis${q}`);
+      if (destroyed) return; // the view was left during the request: its charts are gone
+      anStatus.textContent = '';
       clearError();
       render();
     } catch (e) {
       if (destroyed) return;
-      if (e.status === 400) wErr.textContent = e.detail;
-      else showError(e, load);
+      if (e.status === 429) {
+        // The server computes two analyses at a time (of one expert, one): every open analysis
+        // page reloads on a vote, so this one waits its turn instead of showing an error.
+        anStatus.textContent = 'The server is computing other analyses; trying again in a moment…';
+        clearTimeout(timer);
+        timer = setTimeout(load, 1000 + Math.random() * 1000);
+      } else {
+        anStatus.textContent = '';
+        if (e.status === 400) wErr.textContent = e.detail;
+        else showError(e, load);
+      }
     } finally {
       recompute.removeAttribute('aria-busy');
     }
@@ -483,7 +498,6 @@ export async function mount(root, params) {
 
   const onResize = () => charts.forEach((c) => c.resize());
   window.addEventListener('resize', onResize);
-  let timer = null;
   const later = () => {
     clearTimeout(timer);
     timer = setTimeout(load, 400);
