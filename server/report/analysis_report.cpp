@@ -48,11 +48,12 @@ void consistency_table(HtmlPage& page, const Fields& f, const nlohmann::json& j)
       {"designed J = a·(J1, J2, J3)", weights_text(f, f.get(j, "weights", ""), "weights"),
        designed.is_null() ? "-" : share(f.number(designed, "share", "designed")),
        "- (nothing fitted)"},
-      {"fitted linear (" + fitted.value("link", std::string("?")) + ")",
+      {"fitted linear (" + f.string_or(fitted, "link", "?") + ")",
        weights_text(f, f.get(fitted, "weights", "fitted_linear"), "fitted_linear.weights"),
        share(f.number(fitted, "share", "fitted_linear")),
        share(f.number(fitted, "heldout_share", "fitted_linear"))},
-      {"learned (" + learned.value("model", std::string("GP")) + ")", "-",
+      // "model" is null where no cost could be learned (no votes).
+      {"learned (" + f.string_or(learned, "model", "GP") + ")", "-",
        share(f.number_or(learned, "in_sample_share", NAN)),
        share(f.number(learned, "heldout_share", "learned"))}};
   const std::string folds =

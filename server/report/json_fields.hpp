@@ -50,6 +50,13 @@ class Fields {
       out.push_back(as_number(a[i], join(path, key) + "[" + std::to_string(i) + "]"));
     return out;
   }
+  // A string, or `fallback` where the key is missing or null.
+  std::string string_or(const nlohmann::json& j, const std::string& key,
+                        const std::string& fallback) const {
+    if (!j.is_object() || !j.contains(key) || j.at(key).is_null()) return fallback;
+    if (!j.at(key).is_string()) fail(key, "is not a string");
+    return j.at(key).get<std::string>();
+  }
   std::string string(const nlohmann::json& j, const std::string& key,
                      const std::string& path) const {
     const auto& v = get(j, key, path);

@@ -232,8 +232,12 @@ TEST(AnalysisReport, OptionalPartsMayBeAbsentAndEmptyCampaignsDraw) {
                    {"disagreements", nlohmann::json::array()}};
   j["experiments"] = nlohmann::json::array();
   j["fitted_linear"]["share"] = nullptr;
+  // No learned cost: the server names no model (null). The report read it with a default that
+  // only a missing key gets, and threw on the null.
+  j["learned"]["model"] = nullptr;
   ASSERT_NO_THROW(html = analysis_report_html(j));
   EXPECT_NE(html.find("id=\"agreement\""), std::string::npos);
+  EXPECT_NE(html.find("learned (GP)"), std::string::npos);
 }
 
 TEST(AnalysisReport, ACampaignWithoutCostWeightsDrawsTheLearnedCostOnly) {
