@@ -43,6 +43,13 @@ void FakeNatNetServer::set_next_frame_number(std::int32_t frame) {
   frame_number_ = frame - 1;  // stream_frame counts first
 }
 
+void FakeNatNetServer::restart() {
+  std::lock_guard lock(mutex_);
+  frame_number_ = -1;
+  current_version_ = config_.version;  // a Bitstream request is forgotten too
+  if (!config_.multicast) client_.reset();
+}
+
 NatNetFaults FakeNatNetServer::faults() const {
   std::lock_guard lock(mutex_);
   return faults_;

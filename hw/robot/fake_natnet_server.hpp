@@ -55,8 +55,11 @@ class FakeNatNetServer {
   Endpoint command_endpoint() const { return command_.local(); }
   void set_pose(const BodyPose& pose);
   void set_faults(const NatNetFaults& faults);
-  // The number of the next frame: a Motive that has run for hours, or one restarted (0).
+  // The number of the next frame: a Motive that has run for hours, say.
   void set_next_frame_number(std::int32_t frame);
+  // As Motive restarted: frames count from 0 again, and a unicast client must connect again
+  // (until then the frames go nowhere).
+  void restart();
   NatNetFaults faults() const;
   std::uint64_t frames_sent() const { return frames_sent_.load(); }
   std::uint64_t keepalives() const { return keepalives_.load(); }

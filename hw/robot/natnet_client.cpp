@@ -69,6 +69,7 @@ void NatNetClient::start() {
     data_.emplace(Endpoint{"0.0.0.0", port}, true);
     data_->join_multicast(config_.multicast_group, config_.local_address);
   }
+  last_heard_ = std::chrono::steady_clock::now();  // the handshake's answers
   running_ = true;
   thread_ = std::thread([this] { run(); });
 }
@@ -77,6 +78,11 @@ void NatNetClient::stop() {
   running_ = false;
   if (thread_.joinable()) thread_.join();
   data_.reset();
+}
+
+bool NatNetClient::needs_handshake() const {
+  return restarted_ ||
+         std::chrono::steady_clock::now() - last_heard_.load() >= config_.silence_for_handshake;
 }
 
 std::optional<PoseSample> NatNetClient::latest() const {
@@ -108,6 +114,7 @@ void NatNetClient::run() {
       ++foreign_packets_;  // anyone on the network could otherwise steer the push with a pose
       continue;
     }
+    last_heard_ = std::chrono::steady_clock::now();
     handle(std::span(buffer_.data(), got->size));
   }
 }

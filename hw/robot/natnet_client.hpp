@@ -28,6 +28,9 @@ struct NatNetClientConfig {
   natnet::Version bitstream{0, 0, 0, 0};  // unicast: ask for this layout; 0.0.0.0 = the server's
   std::chrono::milliseconds handshake_timeout{1000};
   std::chrono::milliseconds keepalive_period{1000};
+  // No datagram from the server for this long: needs_handshake() (a Motive restarted in unicast
+  // streams to its new clients only; a server gone away answers the new handshake, or not).
+  std::chrono::milliseconds silence_for_handshake{2000};
 };
 
 struct PoseSample {
@@ -69,9 +72,11 @@ class NatNetClient {
   // A restart of Motive was seen by its frame numbers (robot/frame_order.hpp). Its frames are
   // refused from then on, so the pose goes stale: the body's id and the frame layout agreed in
   // the handshake may have changed, so a new client, with a new handshake, takes over
-  // (RobotBackend::connect at the next push). Before, its frames were refused for good, until
+  // (RobotBackend::connect before a push). Before, its frames were refused for good, until
   // prefpush restarted.
   bool server_restarted() const { return restarted_.load(); }
+  // server_restarted(), or no datagram from the server for config.silence_for_handshake.
+  bool needs_handshake() const;
 
  private:
   std::optional<natnet::Packet> wait_for(natnet::MessageId id,
@@ -94,6 +99,7 @@ class NatNetClient {
   std::atomic<bool> running_{false};
   std::atomic<std::uint64_t> frames_{0}, decode_errors_{0}, foreign_packets_{0};
   std::atomic<bool> restarted_{false};
+  std::atomic<std::chrono::steady_clock::time_point> last_heard_{};  // any datagram of the server
   std::thread thread_;
 };
 

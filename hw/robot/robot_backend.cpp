@@ -95,8 +95,9 @@ void RobotBackend::connect() {
   std::unique_ptr<NatNetClient> restarted;
   {
     std::lock_guard lock(mutex_);
-    if (natnet_ && !natnet_->server_restarted()) return;
-    // Motive restarted: a new handshake (the body's id, the frame layout), by a new client.
+    if (natnet_ && !natnet_->needs_handshake()) return;
+    // Motive restarted, or went silent: a new handshake (the body's id, the frame layout), by a
+    // new client.
     restarted = std::move(natnet_);
   }
   restarted.reset();  // joins its receiver thread, whose callback takes mutex_
@@ -289,22 +290,25 @@ RobotRun RobotBackend::run_detailed(const Tau& tau) {
     live_.stop_time.reset();
     live_.control_step = 0;
   }
-  const auto connect_until =
-      Clock::now() + std::chrono::duration_cast<Clock::duration>(
-                         std::chrono::duration<double>(rig_.connect_timeout_s));
-  // The robot's RSI session must be streaming (RSI_ON) and the block seen before the push.
-  // The pose must also be newer than the reset (a frame in flight may still show the last push).
-  const auto wait_start = Clock::now();
-  auto ready = [&] {
-    const auto st = rsi_->status();
-    const auto pose = natnet_->latest();
-    return st.streaming && st.actual && pose &&
-           pose->received > wait_start + std::chrono::milliseconds(20);
-  };
-  while (Clock::now() < connect_until && !ready())
-    std::this_thread::sleep_for(std::chrono::milliseconds(2));
-  Snapshot s = measure();
+  Snapshot s;
   try {
+    connect();  // again: Motive may have restarted or gone silent during the reset
+    const auto connect_until =
+        Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                           std::chrono::duration<double>(rig_.connect_timeout_s));
+    // The robot's RSI session must be streaming (RSI_ON) and the block seen before the push.
+    // The pose must also be newer than the reset (a frame in flight may still show the last
+    // push).
+    const auto wait_start = Clock::now();
+    auto ready = [&] {
+      const auto st = rsi_->status();
+      const auto pose = natnet_->latest();
+      return st.streaming && st.actual && pose &&
+             pose->received > wait_start + std::chrono::milliseconds(20);
+    };
+    while (Clock::now() < connect_until && !ready())
+      std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    s = measure();
     if (!rsi_->status().streaming)
       throw std::runtime_error("push not started: no RSI packets from the robot");
     check_start(s);

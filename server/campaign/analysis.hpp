@@ -28,9 +28,10 @@ class Analyses {
   Analyses(store::Store& store, const backends::Registry& backends)
       : store_(store), backends_(backends) {}
 
-  // The checks of analyse() without the analysis (cheap): a caller refused, or a request bad,
-  // is told so before it waits for a place among the analyses going (routes.cpp). Throws
-  // DomainError as analyse() does.
+  // The checks of analyse() that need no dataset (role, visibility, the campaign, the request's
+  // own fields): a caller refused, or a request bad, is told so before it waits for a place among
+  // the analyses going (routes.cpp). Experts named who cast no vote are found by analyse() only.
+  // Throws DomainError as analyse() does.
   void check(const store::ExpertRow& caller, std::int64_t campaign_id,
              const analysis::AnalysisRequest& req);
   // Throws DomainError: not_found (campaign), forbidden (remote experts), invalid (request).

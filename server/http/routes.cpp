@@ -141,6 +141,7 @@ struct Api {
   }
   void analysis_bo(Call& c) {
     const auto [q, settings] = parse_bo_body(parse_body(c.req, true));
+    s.analyses.check(c.caller, c.id(), q);  // 403, 404 and 400 before 429
     const auto lease = info.bo_runs->try_acquire(c.caller.id);
     if (!lease)
       throw ApiError(429, "too_many_runs",

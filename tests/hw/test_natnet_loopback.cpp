@@ -287,3 +287,18 @@ TEST(NatNetLoopback, ARestartedMotiveIsSeenAndANewHandshakeStreamsItsPose) {
   EXPECT_LT(again.latest()->frame, 2'000'000);
   EXPECT_FALSE(again.server_restarted());
 }
+
+// A Motive restarted in unicast streams to its new clients only: the old one hears nothing, and
+// after silence_for_handshake asks for a new handshake (RobotBackend::connect before a push).
+TEST(NatNetLoopback, ASilentServerAsksForANewHandshake) {
+  FakeNatNetServer server({});
+  NatNetClientConfig config = client_for(server);
+  config.silence_for_handshake = 300ms;
+  NatNetClient client(config);
+  client.start();
+  ASSERT_TRUE(eventually([&] { return client.frames() >= 3; }));
+  EXPECT_FALSE(client.needs_handshake());
+  server.restart();  // forgets its unicast client
+  ASSERT_TRUE(eventually([&] { return client.needs_handshake(); }));
+  EXPECT_FALSE(client.server_restarted());  // no frame came to tell
+}

@@ -110,20 +110,25 @@ void expect_stopped(const FaultResult& r, const std::string& reason, double hold
 
 }  // namespace
 
-// Motive restarted between two pushes (frame numbers from 0 again): the next push does the
-// NatNet handshake again and runs. Before, the restarted server's frames were refused until
-// prefpush restarted, and every push stopped as a stale pose.
+// Motive restarted between two pushes: it counts its frames from 0 again and streams to no one
+// until a client connects again. The next push does the NatNet handshake again and runs.
+// Before, the old client waited for frames for good (and refused them by number when they came,
+// as multicast sends them), so every push stopped until prefpush restarted.
 TEST(RobotLoopback, AfterAMotiveRestartTheNextPushRunsOnANewHandshake) {
   Cell cell;
   cell.fake.natnet().set_next_frame_number(2'000'000);  // Motive has run for hours
   cell.reset_and_confirm();
   const Episode first = cell.backend->run(kGoodTau, 0);
   ASSERT_EQ(first.status, EpisodeStatus::success) << first.stop_reason;
-  cell.fake.natnet().set_next_frame_number(0);  // restarted
-  std::this_thread::sleep_for(1s);              // 120 frames: the client sees the restart after 60
+  cell.fake.natnet().restart();
+  // The old client hears nothing now; after 2 s (silence_for_handshake) the next push connects
+  // again. A longer wait only makes the silence longer.
+  std::this_thread::sleep_for(2500ms);
   cell.reset_and_confirm();
   const Episode second = cell.backend->run(kGoodTau, 0);
   EXPECT_EQ(second.status, EpisodeStatus::success) << second.stop_reason;
+  ASSERT_TRUE(cell.backend->live_state().pose);
+  EXPECT_LT(cell.backend->live_state().pose->frame, 2'000'000);  // the restarted count
 }
 
 TEST(RobotLoopback, StalePoseStops) {

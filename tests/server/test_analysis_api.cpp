@@ -205,11 +205,14 @@ TEST_F(Analysis, ASecondBoRunOfTheSameExpertIsRefusedWhileTheFirstGoes) {
   });
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
   const auto second = c.post(path(id, "/analysis:bo"), srv.admin, {{"budget", 10}, {"seeds", 1}});
+  // A campaign that does not exist is told so, not 429 (the place was asked for first).
+  const auto missing = c.post(path(9999, "/analysis:bo"), srv.admin, {{"budget", 10}});
   const bool overlapped = !first_done;  // the first was still going when the second came
   first.join();
   EXPECT_EQ(first_status, 200);
   ASSERT_TRUE(overlapped) << "the first run ended within 300 ms: make it longer";
   expect_error(second, 429, "too_many_runs");
+  expect_error(missing, 404);
   // Once it has ended, the next one runs.
   EXPECT_EQ(c.post(path(id, "/analysis:bo"), srv.admin, {{"budget", 10}, {"seeds", 1}}).status,
             200);
@@ -228,6 +231,7 @@ TEST_F(Analysis, ASecondAnalysisOfTheSameExpertIsRefusedWhileTheFirstIsComputed)
     auto own = srv.client();
     do {  // a probe below may hold the place for a moment
       first_status = own.get(slow, srv.admin).status;
+      if (first_status == 429) std::this_thread::sleep_for(std::chrono::milliseconds(10));
     } while (first_status == 429 && std::chrono::steady_clock::now() < deadline);
     first_done = true;
   });

@@ -222,7 +222,7 @@ test('an analysis refused as busy (429) is retried, not shown as an error', asyn
     asked += 1;
     if (refused < 2) {
       refused += 1;
-      return route.fulfill({ status: 429, contentType: 'application/json', body: JSON.stringify({ error: 'too_many_runs', message: 'an analysis of yours, or two in all, is being computed; retry when it ends' }) });
+      return route.fulfill({ status: 429, contentType: 'application/json', body: JSON.stringify({ error: { code: 'too_many_runs', message: 'an analysis of yours, or two in all, is being computed; retry when it ends' } }) });
     }
     return route.continue();
   });
@@ -230,7 +230,7 @@ test('an analysis refused as busy (429) is retried, not shown as an error', asyn
   await p.waitForFunction(() => /computing other analyses/.test(document.querySelector('#an-status')?.textContent || ''));
   assert.equal(await p.locator('#banner').isHidden(), true, 'a busy server is shown as an error');
   await p.waitForSelector('#an-exp-table', { timeout: 15000 });
-  assert.equal(await p.locator('#an-status').textContent(), '');
+  await p.waitForFunction(() => document.querySelector('#an-status').textContent === ''); // a reload on the stream's opening may still run
   assert.equal(await p.locator('#banner').isHidden(), true);
   assert.ok(asked >= 3, `${asked} requests`);
   u.check();

@@ -150,11 +150,13 @@ export async function mount(root, params) {
   }
 
   async function loadOnce() {
+    clearTimeout(timer); // this load is the one a pending retry or reload would have made
     wErr.textContent = '';
     let q;
     try {
       q = weightsQuery();
     } catch (e) {
+      anStatus.textContent = '';
       wErr.textContent = e.message;
       return;
     }
