@@ -17,7 +17,7 @@ void BoSettings::check() const {
 }
 
 BoOnLearned bo_on_learned(const engine::LearnedCost& cost, const Dataset& campaign,
-                          const BoSettings& s, const std::function<bool()>& stop) {
+                          const BoSettings& s, const StopAsked& stop) {
   s.check();
   BoOnLearned out;
   out.settings = s;
@@ -44,7 +44,7 @@ BoOnLearned bo_on_learned(const engine::LearnedCost& cost, const Dataset& campai
     };
     // A guard against a method that keeps proposing known points.
     for (int duel = 0; static_cast<int>(b.size()) < s.budget && duel < 4 * s.budget; ++duel) {
-      if (stop && stop()) throw BoStopped("BO on the learned cost stopped");
+      stop_if_asked(stop, "BO on the learned cost");
       const engine::Duel d = opt.next_duel();
       const double ca = evaluate(d.a, d.a_is_known);
       const double cb = static_cast<int>(b.size()) < s.budget ? evaluate(d.b, d.b_is_known) : ca;

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "analysis/dataset.hpp"
+#include "analysis/stop.hpp"
 #include "model/learned_cost.hpp"
 
 namespace prefpush::analysis {
@@ -37,12 +38,8 @@ struct BoOnLearned {
   std::vector<double> seed_best;  // final best of each seed
 };
 
-// Thrown by bo_on_learned when its `stop` answers true (asked before every duel).
-struct BoStopped : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
-
+// Throws Stopped (analysis/stop.hpp) when `stop` answers true (asked before every duel).
 BoOnLearned bo_on_learned(const engine::LearnedCost& cost, const Dataset& campaign,
-                          const BoSettings& settings, const std::function<bool()>& stop = {});
+                          const BoSettings& settings, const StopAsked& stop = {});
 
 }  // namespace prefpush::analysis

@@ -91,12 +91,14 @@ LinearFit fit_linear_cost(const Dataset& d, const std::vector<const Vote*>& vote
 }
 
 LearnedFit fit_learned(const Dataset& d, const std::vector<const Vote*>& votes,
-                       const FoldPlan& plan, const engine::LearnedCostOptions& options) {
+                       const FoldPlan& plan, const engine::LearnedCostOptions& options,
+                       const StopAsked& stop) {
   LearnedFit out;
   if (votes.empty()) {
     out.unavailable = "no votes";
     return out;
   }
+  stop_if_asked(stop, "the analysis");
   out.model = engine::fit_learned_cost(d.space, comparisons_of(d, votes), options);
   Eigen::MatrixXd X(static_cast<Eigen::Index>(d.pushes.size()), d.space.dim());
   for (std::size_t i = 0; i < d.pushes.size(); ++i)
@@ -109,6 +111,7 @@ LearnedFit fit_learned(const Dataset& d, const std::vector<const Vote*>& votes,
     std::vector<const Vote*> train, test;
     for (std::size_t i = 0; i < votes.size(); ++i)
       (plan.fold_of(i) == f ? test : train).push_back(votes[i]);
+    stop_if_asked(stop, "the analysis");
     const engine::LearnedCost m =
         engine::fit_learned_cost(d.space, comparisons_of(d, train), options);
     std::vector<double> c(d.pushes.size(), kNaN);

@@ -8,7 +8,8 @@
 
 namespace prefpush::analysis {
 
-ExpertsAgreement experts_agreement(const Dataset& d, const engine::LearnedCostOptions& options) {
+ExpertsAgreement experts_agreement(const Dataset& d, const engine::LearnedCostOptions& options,
+                                   const StopAsked& stop) {
   ExpertsAgreement out;
   std::map<std::int64_t, std::map<std::int64_t, engine::Outcome>> by_duel;  // duel -> expert
   std::map<std::int64_t, std::vector<const Vote*>> by_expert;
@@ -46,6 +47,7 @@ ExpertsAgreement experts_agreement(const Dataset& d, const engine::LearnedCostOp
     for (const auto& v : d.votes)
       if (v.expert_id != id) others.push_back(&v);
     e.others_votes = static_cast<int>(others.size());
+    stop_if_asked(stop, "the analysis");
     const engine::LearnedCost m =
         engine::fit_learned_cost(d.space, comparisons_of(d, others), options);
     std::vector<double> c(d.pushes.size(), std::numeric_limits<double>::quiet_NaN());

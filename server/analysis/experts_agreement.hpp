@@ -8,6 +8,7 @@
 
 #include "analysis/consistency.hpp"
 #include "analysis/dataset.hpp"
+#include "analysis/stop.hpp"
 #include "model/learned_cost.hpp"
 
 namespace prefpush::analysis {
@@ -36,6 +37,8 @@ struct ExpertsAgreement {
 };
 
 // All active votes of the dataset count (method and pool duels alike).
-ExpertsAgreement experts_agreement(const Dataset& d, const engine::LearnedCostOptions& options);
+// Throws Stopped when `stop` answers true (asked before every fit).
+ExpertsAgreement experts_agreement(const Dataset& d, const engine::LearnedCostOptions& options,
+                                   const StopAsked& stop = {});
 
 }  // namespace prefpush::analysis

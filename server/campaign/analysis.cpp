@@ -64,7 +64,7 @@ void check_caller_and_request(const store::ExpertRow& caller,
 }
 
 Analysed analysed(store::Store& store, const store::ExpertRow& caller, std::int64_t campaign_id,
-                  const analysis::AnalysisRequest& req) {
+                  const analysis::AnalysisRequest& req, const analysis::StopAsked& stop) {
   check_caller_and_request(caller, req);
   auto [campaign, data] = store.read([&](store::Repo& r) {
     CampaignData c = load_campaign(r, campaign_id);
@@ -73,7 +73,7 @@ Analysed analysed(store::Store& store, const store::ExpertRow& caller, std::int6
     return std::pair{std::move(c), std::move(d)};
   });
   try {
-    auto a = analysis::analyse(campaign_id, data, req, campaign.weights);
+    auto a = analysis::analyse(campaign_id, data, req, campaign.weights, stop);
     return {std::move(campaign), std::move(a)};
   } catch (const std::invalid_argument& e) {
     throw invalid(e.what());
@@ -90,19 +90,20 @@ void Analyses::check(const store::ExpertRow& caller, std::int64_t campaign_id,
 
 analysis::CampaignAnalysis Analyses::analyse(const store::ExpertRow& caller,
                                              std::int64_t campaign_id,
-                                             const analysis::AnalysisRequest& req) {
-  return analysed(store_, caller, campaign_id, req).analysis;
+                                             const analysis::AnalysisRequest& req,
+                                             const analysis::StopAsked& stop) {
+  return analysed(store_, caller, campaign_id, req, stop).analysis;
 }
 
 BoResult Analyses::bo(const store::ExpertRow& caller, std::int64_t campaign_id,
                       const analysis::AnalysisRequest& req, const analysis::BoSettings& settings,
-                      const std::function<bool()>& stop) {
+                      const analysis::StopAsked& stop) {
   try {
     settings.check();
   } catch (const std::invalid_argument& e) {
     throw invalid(e.what());
   }
-  Analysed done = analysed(store_, caller, campaign_id, req);
+  Analysed done = analysed(store_, caller, campaign_id, req, stop);
   BoResult out{std::move(done.analysis), std::nullopt};
   auto& a = out.analysis;
   if (!a.learned.model)

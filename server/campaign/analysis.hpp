@@ -34,14 +34,16 @@ class Analyses {
   // Throws DomainError as analyse() does.
   void check(const store::ExpertRow& caller, std::int64_t campaign_id,
              const analysis::AnalysisRequest& req);
-  // Throws DomainError: not_found (campaign), forbidden (remote experts), invalid (request).
+  // Throws DomainError: not_found (campaign), forbidden (remote experts), invalid (request);
+  // analysis::Stopped when `stop` answers true between fits.
   analysis::CampaignAnalysis analyse(const store::ExpertRow& caller, std::int64_t campaign_id,
-                                     const analysis::AnalysisRequest& req);
+                                     const analysis::AnalysisRequest& req,
+                                     const analysis::StopAsked& stop = {});
   // The analysis with its "bo" member. Throws DomainError (conflict) without votes, and
-  // analysis::BoStopped when `stop` answers true between duels.
+  // analysis::Stopped when `stop` answers true between fits or duels.
   BoResult bo(const store::ExpertRow& caller, std::int64_t campaign_id,
               const analysis::AnalysisRequest& req, const analysis::BoSettings& settings,
-              const std::function<bool()>& stop = {});
+              const analysis::StopAsked& stop = {});
 
  private:
   store::Store& store_;

@@ -137,7 +137,11 @@ struct Api {
     if (!lease)
       throw ApiError(429, "too_many_runs",
                      "an analysis of yours, or two in all, is being computed; retry when it ends");
-    send_json(c.res, 200, analysis_view(s.analyses.analyse(c.caller, c.id(), q)));
+    try {
+      send_json(c.res, 200, analysis_view(s.analyses.analyse(c.caller, c.id(), q, client_gone)));
+    } catch (const analysis::Stopped&) {
+      client_left(c);
+    }
   }
   void analysis_bo(Call& c) {
     const auto [q, settings] = parse_bo_body(parse_body(c.req, true));
@@ -149,12 +153,16 @@ struct Api {
     try {
       const auto r = s.analyses.bo(c.caller, c.id(), q, settings, client_gone);
       send_json(c.res, 200, analysis_view(r.analysis, r.push));
-    } catch (const analysis::BoStopped&) {
-      // The client left (a closed page, a cancelled fetch): nobody reads the answer, so the run
-      // stops and frees its place. 499 as nginx logs it; the access log names the cause.
-      if (ConnectionState* conn = current_connection()) conn->close_after = true;
-      send_error(c.res, 499, "client_closed", "the client closed the connection; the run stopped");
+    } catch (const analysis::Stopped&) {
+      client_left(c);
     }
+  }
+  // The client left (a closed page, a cancelled fetch) during an analysis: nobody reads the
+  // answer, so the run stopped and freed its place. 499 as nginx logs it; the access log names
+  // the cause.
+  static void client_left(Call& c) {
+    if (ConnectionState* conn = current_connection()) conn->close_after = true;
+    send_error(c.res, 499, "client_closed", "the client closed the connection; the run stopped");
   }
   void export_campaign(Call& c) {
     const std::string format = c.req.has_param("format") ? c.req.get_param_value("format") : "json";

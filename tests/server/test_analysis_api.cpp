@@ -284,6 +284,40 @@ TEST_F(Analysis, ABoRunStopsWhenItsClientCloses) {
   EXPECT_EQ(status, 200) << "the abandoned run still holds its place after 10 s";
 }
 
+// An analysis whose client left stops at its next fit and frees its place: before, it went on
+// to the end, for nobody, and the same expert's next analysis got 429 until then.
+TEST_F(Analysis, AnAnalysisStopsWhenItsClientCloses) {
+  const auto id = voted_campaign(60, {4, 9, 17, 30, 51}, {});
+  const std::string slow = path(id, "/analysis?folds=30");  // 31 fits of the learned cost
+  const auto t0 = std::chrono::steady_clock::now();
+  {
+    const auto whole = c.get(slow, srv.admin);  // how long the whole analysis takes
+    ASSERT_EQ(whole.status, 200) << whole.text;
+  }
+  const double whole_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  ASSERT_GT(whole_s, 1.0) << "the analysis takes " << whole_s << " s: make it longer";
+  {
+    test::RawSocket s(srv.port);
+    ASSERT_TRUE(s.send("GET " + slow + " HTTP/1.1\r\nHost: x\r\nAuthorization: Bearer " +
+                       srv.admin + "\r\n\r\n"));
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+    expect_error(c.get(path(id, "/analysis"), srv.admin), 429, "too_many_runs");  // it goes
+  }  // the socket closes here
+  const auto closed = std::chrono::steady_clock::now();
+  int status = 429;
+  while (status == 429 && std::chrono::steady_clock::now() - closed < std::chrono::seconds(30)) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    status = c.get(path(id, "/analysis?folds=2"), srv.admin).status;
+  }
+  const double freed_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - closed).count();
+  EXPECT_EQ(status, 200);
+  // Freed within a fit or two, not after the rest of the analysis.
+  EXPECT_LT(freed_s, 0.5 * whole_s)
+      << "freed after " << freed_s << " s of a " << whole_s << " s analysis";
+}
+
 TEST_F(Analysis, BoOnTheLearnedCostRunsTheOptimumOnTheSimBackend) {
   const auto id = voted_campaign(6, {}, {});
   auto r = c.post(path(id, "/analysis:bo"), srv.admin, {{"budget", 10}, {"seeds", 2}});
