@@ -237,6 +237,31 @@ test('an analysis refused as busy (429) is retried, not shown as an error', asyn
   await u.context.close();
 });
 
+// The server computes one analysis of an expert at a time and stops one whose client has gone:
+// leaving the page aborts its request, so the place is freed. Before, the request went on after
+// the view was left (and the first load could not be left at all).
+test('leaving the analysis page aborts its request', async () => {
+  const u = await openPage(browser, server, { token: server.admin });
+  const p = u.page;
+  let held = null;
+  await p.route(/\/analysis(\?|$)/, async (route) => {
+    held = route;
+    await new Promise((r) => setTimeout(r, 1500));
+    await route.continue().catch(() => {}); // aborted by then
+  });
+  const failed = [];
+  p.on('requestfailed', (r) => /\/analysis/.test(r.url()) && failed.push(r.failure()?.errorText || ''));
+  await p.goto(`${server.url}/#/analysis/${cid}`);
+  for (let t = 0; t < 100 && !held; t++) await new Promise((r) => setTimeout(r, 50));
+  assert.ok(held, 'the analysis was asked for');
+  await p.evaluate(() => (location.hash = '#/campaigns'));
+  for (let t = 0; t < 40 && failed.length === 0; t++) await new Promise((r) => setTimeout(r, 50));
+  assert.equal(failed.length, 1, 'the analysis request was not aborted');
+  assert.match(failed[0], /ABORTED/i);
+  u.check();
+  await u.context.close();
+});
+
 test('BO on the learned cost runs on request with progress shown', async () => {
   const u = await openPage(browser, server, { token: server.admin, viewport: PHONE, hasTouch: true, isMobile: true });
   const p = u.page;

@@ -57,6 +57,9 @@ export async function mount(root, params) {
   };
   let destroyed = false;
   let timer = null; // a reload after a vote, or after the server was busy
+  // Aborted when the view is left: the server stops an analysis or a BO run whose client has
+  // gone and frees its place (one of an expert at a time).
+  const leaving = new AbortController();
 
   const wIn = ['a1', 'a2', 'a3'].map((k) => h(`input#w-${k}`, { type: 'number', step: 'any', min: '0', inputmode: 'decimal', 'aria-label': `weight ${k}` }));
   const wErr = h('p.field-error#w-error', { role: 'alert' });
@@ -163,7 +166,7 @@ export async function mount(root, params) {
     recompute.setAttribute('aria-busy', 'true');
     anStatus.textContent = 'Computing the analysis…';
     try {
-      an = await get(`/campaigns/${cid}/analysis${q}`);
+      an = await get(`/campaigns/${cid}/analysis${q}`, { signal: leaving.signal });
       if (destroyed) return; // the view was left during the request: its charts are gone
       anStatus.textContent = '';
       clearError();
@@ -472,7 +475,7 @@ export async function mount(root, params) {
       const body = { method: method(), budget, seeds };
       const w = weightsObject();
       if (w) body.weights = w;
-      const r = await post(`/campaigns/${cid}/analysis:bo`, body);
+      const r = await post(`/campaigns/${cid}/analysis:bo`, body, { signal: leaving.signal });
       if (destroyed) return;
       // The answer is the whole analysis with its "bo" member (the contract), or "bo" alone.
       if (r && r.designed) {
@@ -507,10 +510,11 @@ export async function mount(root, params) {
   // Events sent while the stream was down (refused at first, dropped) are missed: catch up when it
   // (re)opens.
   const events = campaignEvents(cid, { 'vote-recorded': later, 'vote-undone': later, 'vote-restored': later }, (state) => state === 'open' && later());
-  await load();
+  load(); // not awaited: the view can be left during the first load, which then is aborted
 
   return () => {
     destroyed = true;
+    leaving.abort();
     clearTimeout(timer);
     clearInterval(boTimer);
     events.close();
