@@ -132,11 +132,9 @@ struct Api {
   }
   void analysis(Call& c) {
     const auto q = parse_analysis_query(c.req);
-    s.analyses.check(c.caller, c.id(), q);  // 403, 404 and 400 before 429
-    const auto lease = info.analysis_runs->try_acquire(c.caller.id);
-    if (!lease)
-      throw ApiError(429, "too_many_runs",
-                     "an analysis of yours, or two in all, is being computed; retry when it ends");
+    const auto place = place_for_analysis(c, q, info.analysis_runs,
+                                          "an analysis of yours, or two in all, is being "
+                                          "computed; retry when it ends");
     try {
       send_json(c.res, 200, analysis_view(s.analyses.analyse(c.caller, c.id(), q, client_gone)));
     } catch (const analysis::Stopped&) {
@@ -145,17 +143,24 @@ struct Api {
   }
   void analysis_bo(Call& c) {
     const auto [q, settings] = parse_bo_body(parse_body(c.req, true));
-    s.analyses.check(c.caller, c.id(), q);  // 403, 404 and 400 before 429
-    const auto lease = info.bo_runs->try_acquire(c.caller.id);
-    if (!lease)
-      throw ApiError(429, "too_many_runs",
-                     "an analysis:bo run of yours, or two in all, is going; retry when it ends");
+    const auto place = place_for_analysis(
+        c, q, info.bo_runs,
+        "an analysis:bo run of yours, or two in all, is going; retry when it ends");
     try {
       const auto r = s.analyses.bo(c.caller, c.id(), q, settings, client_gone);
       send_json(c.res, 200, analysis_view(r.analysis, r.push));
     } catch (const analysis::Stopped&) {
       client_left(c);
     }
+  }
+  // A place among the analyses going at once (one of an expert, two in all), held until the
+  // answer is sent; else 429. A caller refused or a request bad is told so first (403, 404, 400).
+  std::shared_ptr<void> place_for_analysis(Call& c, const analysis::AnalysisRequest& q,
+                                           PerExpertCaps* caps, const char* refused) {
+    s.analyses.check(c.caller, c.id(), q);
+    auto place = caps->try_acquire(c.caller.id);
+    if (!place) throw ApiError(429, "too_many_runs", refused);
+    return place;
   }
   // The client left (a closed page, a cancelled fetch) during an analysis: nobody reads the
   // answer, so the run stopped and freed its place. 499 as nginx logs it; the access log names
