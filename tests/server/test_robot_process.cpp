@@ -183,9 +183,6 @@ TEST(RobotProcess, WholeCampaignOnTheFakesWithTheOracle) {
 TEST(RobotProcess, ReferenceRunnerDrivesTheFakesForABackendNoneCampaign) {
   ServerAndRunner w;
   ASSERT_GT(w.id, 0) << w.server.first_lines;
-  const std::string& dir = w.dir;
-  const Child &s = w.server, &runner = w.runner;
-  Reaper& reaper = w.reaper;
   test::Client& c = *w.client;
   const std::int64_t id = w.id;
   // The expert: votes for the cheaper push once the runner has reported both.
@@ -214,7 +211,7 @@ TEST(RobotProcess, ReferenceRunnerDrivesTheFakesForABackendNoneCampaign) {
       if (a["status"] == "reported" && b["status"] == "reported") break;
       std::this_thread::sleep_for(std::chrono::milliseconds(200));
     }
-    ASSERT_EQ(a["status"], "reported") << a << slurp(dir + "/runner.err");
+    ASSERT_EQ(a["status"], "reported") << a << slurp(w.dir + "/runner.err");
     ASSERT_EQ(b["status"], "reported") << b;
     for (const json* e : {&a, &b}) {
       EXPECT_TRUE((*e)["has_trajectory"]) << *e;
@@ -229,13 +226,13 @@ TEST(RobotProcess, ReferenceRunnerDrivesTheFakesForABackendNoneCampaign) {
   }
   EXPECT_EQ(votes, 2);
   auto camp = c.get("/api/v1/campaigns/" + std::to_string(id), kAdmin);
-  EXPECT_EQ(camp.body["status"], "completed") << camp.text << slurp(dir + "/runner.err");
-  reaper.pids.clear();
-  ::kill(runner.pid, SIGTERM);
-  wait_exit(runner.pid);
-  ::kill(s.pid, SIGTERM);
-  EXPECT_EQ(wait_exit(s.pid), 0);
-  std::filesystem::remove_all(dir);
+  EXPECT_EQ(camp.body["status"], "completed") << camp.text << slurp(w.dir + "/runner.err");
+  w.reaper.pids.clear();
+  ::kill(w.runner.pid, SIGTERM);
+  wait_exit(w.runner.pid);
+  ::kill(w.server.pid, SIGTERM);
+  EXPECT_EQ(wait_exit(w.server.pid), 0);
+  std::filesystem::remove_all(w.dir);
 }
 
 // Ctrl-C on a runner in the middle of a push used to leave the experiment claimed ("running")
@@ -243,9 +240,6 @@ TEST(RobotProcess, ReferenceRunnerDrivesTheFakesForABackendNoneCampaign) {
 TEST(RobotProcess, AnInterruptedRunnerHandsItsClaimedPushBack) {
   ServerAndRunner w;
   ASSERT_GT(w.id, 0) << w.server.first_lines;
-  const std::string& dir = w.dir;
-  const Child &s = w.server, &runner = w.runner;
-  Reaper& reaper = w.reaper;
   test::Client& c = *w.client;
   const std::int64_t id = w.id;
   const std::string exps = "/api/v1/campaigns/" + std::to_string(id) + "/experiments";
@@ -258,18 +252,18 @@ TEST(RobotProcess, AnInterruptedRunnerHandsItsClaimedPushBack) {
   const auto until = std::chrono::steady_clock::now() + std::chrono::minutes(1);
   while (claimed() == 0 && std::chrono::steady_clock::now() < until)
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  ASSERT_EQ(claimed(), 1) << c.get(exps, kAdmin).text << slurp(dir + "/runner.err");
+  ASSERT_EQ(claimed(), 1) << c.get(exps, kAdmin).text << slurp(w.dir + "/runner.err");
   std::this_thread::sleep_for(std::chrono::milliseconds(300));  // into the push
-  reaper.pids.erase(reaper.pids.begin());
-  ::kill(runner.pid, SIGINT);
-  EXPECT_EQ(wait_exit(runner.pid), 128 + SIGINT);
-  const std::string err = slurp(dir + "/runner.err");
+  w.reaper.pids.erase(w.reaper.pids.begin());
+  ::kill(w.runner.pid, SIGINT);
+  EXPECT_EQ(wait_exit(w.runner.pid), 128 + SIGINT);
+  const std::string err = slurp(w.dir + "/runner.err");
   EXPECT_NE(err.find("signal 2, stopping"), std::string::npos) << err;
   EXPECT_EQ(claimed(), 0) << c.get(exps, kAdmin).text << err;
   const json after = c.get(exps, kAdmin).body;
   for (const auto& e : after["experiments"])
     EXPECT_TRUE(e["status"] == "pending" || e["status"] == "reported") << e;
-  ::kill(s.pid, SIGTERM);
-  EXPECT_EQ(wait_exit(s.pid), 0);
-  std::filesystem::remove_all(dir);
+  ::kill(w.server.pid, SIGTERM);
+  EXPECT_EQ(wait_exit(w.server.pid), 0);
+  std::filesystem::remove_all(w.dir);
 }
