@@ -13,9 +13,13 @@ that lie on a face of the box (a parameter at its bound), and marks each row:
           (per seed: random's best of its first n pushes, n = the method's pushes in that run)
 With --against OTHER_DIR it also prints the geometric mean over common cells of this run's regret
 divided by OTHER_DIR's, for the best push and the recommendation, and how many cells got worse.
+With --takeno-runs RUNS_DIR (the output of tests/bench/takeno_reference.py, one RUNS_DIR/F-METHOD.jsonl
+per function and method, e.g. branin-HB-UCB.jsonl) it prints beside each Takeno et al. method the
+mean best regret ± s.e. of their code over the seeds in that file, and marks
+  S / s   at or below / above that mean.
 
   python3 tests/bench/regret_suite.py DIR [--methods a,b] [--functions f,g] [--iters 15]
-      [--seeds 30] [--noise 5%] [--options JSON] [--against OTHER_DIR]
+      [--seeds 30] [--noise 5%] [--options JSON] [--against OTHER_DIR] [--takeno-runs RUNS_DIR]
       [--bin build/release/server/prefpush]
 """
 import argparse
@@ -35,6 +39,9 @@ TAKENO = {'la-ei': (1.82, 2, 5.02, 17.2), 'ep-muc': (0.519, 0.776, 2.2, 7.76),
           'duel-ts': (0.211, 2.18, 2.67, 15.3), 'duel-ucb': (0.356, 1.37, 2.04, 11),
           'eiig': (0.342, 1.14, 3.14, 8.2), 'hb-ei': (0.191, 0.851, 1.59, 11.1),
           'hb-ucb': (0.124, 1.15, 0.811, 11.6)}
+# Our method names -> theirs (takeno_reference.py's --method).
+TAKENO_NAMES = {'la-ei': 'LA-EI', 'ep-muc': 'EP-MUC', 'duel-ts': 'DuelTS', 'duel-ucb': 'DuelUCB',
+                'eiig': 'EIIG', 'hb-ei': 'HB-EI', 'hb-ucb': 'HB-UCB'}
 ALL = 'random,eubo,la-ei,ep-muc,duel-ts,duel-ucb,eiig,hb-ei,hb-ucb,bo-ei'
 
 
@@ -48,6 +55,7 @@ def parse():
     p.add_argument('--noise', default=None)
     p.add_argument('--options', default=None)
     p.add_argument('--against', default=None)
+    p.add_argument('--takeno-runs', default=None)
     p.add_argument('--bin', default='build/release/server/prefpush')
     return p.parse_args()
 
@@ -97,6 +105,22 @@ def random_at_equal_pushes(cell, random_cell):
     return sum(vals) / len(vals)
 
 
+def takeno_runs(a, fn, method):
+    """(mean, s.e., seeds) of the best regret of Takeno et al.'s code, or None without a file."""
+    if not a.takeno_runs or method not in TAKENO_NAMES:
+        return None
+    path = os.path.join(a.takeno_runs, f'{fn}-{TAKENO_NAMES[method]}.jsonl')
+    if not os.path.exists(path):
+        return None
+    rows = [json.loads(line) for line in open(path) if line.startswith('{')]
+    last = [r['regret_best'][min(a.iters, len(r['regret_best']) - 1)] for r in rows]
+    if not last:
+        return None
+    mean = sum(last) / len(last)
+    var = sum((v - mean) ** 2 for v in last) / max(len(last) - 1, 1)
+    return mean, math.sqrt(var / len(last)), len(last)
+
+
 def mark(a, fn, method, res):
     cell = res[(fn, method)]
     best = cell.best
@@ -106,6 +130,9 @@ def mark(a, fn, method, res):
         s += 'T' if best <= mean - se else 't'
     elif not a.noise and a.iters == 15 and method in TAKENO and fn in TAKENO_FUNCTIONS:
         s += 'T' if best <= TAKENO[method][TAKENO_FUNCTIONS.index(fn)] else 't'
+    theirs = None if a.noise else takeno_runs(a, fn, method)
+    if theirs:
+        s += 'S' if best <= theirs[0] else 's'
     if method != 'random' and (fn, 'random') in res:
         s += 'R' if best < res[(fn, 'random')].best else 'r'
         s += 'P' if best < random_at_equal_pushes(cell, res[(fn, 'random')]) else 'p'
@@ -140,8 +167,10 @@ def main():
     below = {'R': 0, 'P': 0}
     compared = 0
     for fn in functions:
+        their_column = ' their code |' if a.takeno_runs else ''
         print(f'\n{fn}\n\n| method | best regret | recommendation regret | pushes | '
-              'median ms/duel | median outputscale | on a face | |\n|---|---|---|---|---|---|---|---|')
+              f'median ms/duel | median outputscale | on a face |{their_column} |\n'
+              f'|---|---|---|---|---|---|---|{"---|" if a.takeno_runs else ""}---|')
         for m in methods:
             c = res[(fn, m)]
             s = mark(a, fn, m, res)
@@ -152,10 +181,18 @@ def main():
                 below['R'] += 'R' in s
                 below['P'] += 'P' in s
             face = '–' if c.face is None else f'{100 * c.face:.0f} %'
+            theirs = ''
+            if a.takeno_runs:
+                t = takeno_runs(a, fn, m)
+                theirs = f' {t[0]:.3g} ± {t[1]:.2g} ({t[2]} seeds) |' if t else ' – |'
             print(f'| {m} | {c.best:.3g} ± {c.se:.2g} | {c.rec:.3g} | {c.pushes:.1f} | '
-                  f'{c.ms:.2f} | {c.scale:.3g} | {face} | {s} |')
+                  f'{c.ms:.2f} | {c.scale:.3g} | {face} |{theirs} {s} |')
     print(f'\npeer targets met: {met} of {total} (T met, t not; R below random, r not; P below '
           'random at equal pushes, p not)')
+    if a.takeno_runs:
+        level = [mark(a, fn, m, res) for fn in functions for m in methods]
+        print(f'at or below the mean of Takeno et al.\'s code over its seeds in {a.takeno_runs}: '
+              f'{sum("S" in x for x in level)} of {sum("S" in x or "s" in x for x in level)}')
     if compared:
         print(f'preference methods below random: {below["R"]} of {compared} cells by duel, '
               f'{below["P"]} at equal pushes')
