@@ -85,7 +85,17 @@ Analysed analysed(store::Store& store, const store::ExpertRow& caller, std::int6
 void Analyses::check(const store::ExpertRow& caller, std::int64_t campaign_id,
                      const analysis::AnalysisRequest& req) {
   check_caller_and_request(caller, req);
-  store_.read([&](store::Repo& r) { check_visible(caller, load_campaign(r, campaign_id).row); });
+  store_.read([&](store::Repo& r) {
+    const CampaignData c = load_campaign(r, campaign_id);
+    check_visible(caller, c.row);
+    if (req.experts.empty()) return;
+    // An expert named without a vote is a bad request, told before a place is asked for.
+    try {
+      analysis::select_votes(*load_dataset(r, c), req.experts);
+    } catch (const std::invalid_argument& e) {
+      throw invalid(e.what());
+    }
+  });
 }
 
 analysis::CampaignAnalysis Analyses::analyse(const store::ExpertRow& caller,

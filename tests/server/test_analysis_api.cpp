@@ -242,10 +242,12 @@ TEST_F(Analysis, ASecondAnalysisOfTheSameExpertIsRefusedWhileTheFirstIsComputed)
     if (r.status == 429) refused = std::move(r);
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
-  // While it goes, the same expert's request for a campaign that does not exist is told so, not
-  // 429 (before, the place was asked for first); another expert's analysis runs.
+  // While it goes, the same expert's request for a campaign that does not exist, or naming an
+  // expert without votes, is told so, not 429 (before, the place was asked for first); another
+  // expert's analysis runs.
   const auto missing = c.get(path(9999, "/analysis"), srv.admin);
   const auto bad = c.get(path(id, "/analysis?folds=1"), srv.admin);
+  const auto non_voter = c.get(path(id, "/analysis?experts=424242"), srv.admin);
   const auto other = c.get(path(id, "/analysis"), make_expert("eve", "expert"));
   const bool still_going = !first_done;
   first.join();
@@ -255,6 +257,7 @@ TEST_F(Analysis, ASecondAnalysisOfTheSameExpertIsRefusedWhileTheFirstIsComputed)
   ASSERT_TRUE(still_going) << "the first analysis ended before the checks: make it longer";
   expect_error(missing, 404);
   expect_error(bad, 400);
+  expect_error(non_voter, 400);  // before, 429: the expert was checked after the place
   EXPECT_EQ(other.status, 200) << other.text;
   EXPECT_EQ(c.get(path(id, "/analysis"), srv.admin).status, 200);  // once it has ended
 }
