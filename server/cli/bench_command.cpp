@@ -163,6 +163,12 @@ Run add_bench(CLI::App& parent) {
       add_command(parent, "bench", "Compares methods on a simulated oracle (JSON result).",
                   "--problem P --methods M1,M2 --seeds N --init K --iters T [options]");
   auto opt = std::make_shared<BenchOptions>();
+  const bench::BenchConfig defaults;  // what a run without the flag uses, shown in the help
+  const auto with_default = [](const std::string& what, const auto& value) {
+    std::ostringstream s;
+    s << what << " (default " << value << ")";
+    return s.str();
+  };
   // One option a line, in the order of the help.
   app->add_option(
          "--problem", opt->problem,
@@ -176,31 +182,41 @@ Run add_bench(CLI::App& parent) {
                   "comma-separated: random, bo-ei, la-ei, ep-muc, eubo, ... (see the README)")
       ->required()
       ->type_name("M1,M2");
-  app->add_option("--seeds", opt->seeds, "seeds 0..N-1 (the same for every method)")
+  app->add_option("--seeds", opt->seeds,
+                  with_default("seeds 0..N-1 (the same for every method)", defaults.seeds))
       ->type_name("N");
-  app->add_option("--init", opt->init,
-                  "K random initial duels (2K uniform points; other designs: --options "
-                  "'{\"initial_design\": \"knockout\"}' (K + 1 points) or \"halton\")")
+  app->add_option(
+         "--init", opt->init,
+         with_default("K random initial duels (2K uniform points; other designs: --options "
+                      "'{\"initial_design\": \"knockout\"}' (K + 1 points) or "
+                      "\"halton\")",
+                      defaults.init))
       ->type_name("K");
-  app->add_option("--iters", opt->iters, "T duels chosen by the method")->type_name("T");
+  app->add_option("--iters", opt->iters,
+                  with_default("T duels chosen by the method", defaults.iters))
+      ->type_name("T");
   app->add_option("--json", opt->json_file, "write the JSON result to FILE instead of stdout")
       ->type_name("FILE");
   app->add_option("--report", opt->report_file,
                   "also write an HTML report (best so far by duel and by push, mean +- s.e.)")
       ->type_name("FILE.html");
   app->add_option("--jobs", opt->jobs,
-                  "run (method, seed) pairs on N threads; results do not depend on N")
+                  with_default("run (method, seed) pairs on N threads; results do not depend on N",
+                               defaults.jobs))
       ->type_name("N");
   app->add_option("--oracle-noise", opt->oracle_noise,
-                  "probit noise of scale S on the cost difference (a noisy expert); S% is a "
-                  "share of the cost's range over the box")
+                  with_default("probit noise of scale S on the cost difference (a noisy expert); "
+                               "S% is a share of the cost's range over the box",
+                               defaults.oracle_noise))
       ->type_name("S");
   app->add_option("--oracle", opt->oracle,
-                  "cost (prefers the lower cost) or lexicographic (pusher: goal, then smoothness, "
-                  "then time; see analysis/simulated_expert.hpp)")
+                  with_default("cost (prefers the lower cost) or lexicographic (pusher: goal, then "
+                               "smoothness, then time; see analysis/simulated_expert.hpp)",
+                               defaults.oracle))
       ->type_name("O");
   app->add_option("--oracle-flip", opt->oracle_flip,
-                  "lexicographic oracle: probability of reversing an answer (default 0.1)")
+                  with_default("lexicographic oracle: probability of reversing an answer",
+                               defaults.oracle_flip))
       ->type_name("P");
   app->add_option("--options", opt->options, "method options, e.g. '{\"refit_every\": 5}'")
       ->type_name("JSON");

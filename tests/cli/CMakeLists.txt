@@ -9,7 +9,7 @@ add_dependencies(test_cli_bench prefpush)
 prefpush_test(test_regret_against_random LABEL slow SOURCES test_regret_against_random.cpp
   LIBS prefpush_cli)
 prefpush_test(test_bench_faces LABEL unit SOURCES test_bench_faces.cpp LIBS prefpush_cli)
-prefpush_test(test_cli_help LABEL unit SOURCES test_help_cli.cpp)
+prefpush_test(test_cli_help LABEL unit SOURCES test_help_cli.cpp LIBS nlohmann_json::nlohmann_json)
 target_compile_definitions(test_cli_help PRIVATE PREFPUSH_BINARY="$<TARGET_FILE:prefpush>")
 add_dependencies(test_cli_help prefpush)
 # The HTML reports read back: the charts' pixels against the JSON they were drawn from.

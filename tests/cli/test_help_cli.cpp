@@ -3,6 +3,8 @@
 // are read the same strict way by every command.
 #include <gtest/gtest.h>
 
+#include <nlohmann/json.hpp>
+#include <regex>
 #include <string>
 #include <vector>
 
@@ -43,6 +45,32 @@ TEST(HelpCli, EveryCommandHasHelpListingItsFlags) {
   EXPECT_EQ(top.code, 0);
   for (const char* c : {"serve", "simulate", "bench", "analyse", "learn-cost"})
     EXPECT_NE(top.out.find(c), std::string::npos) << top.out;
+}
+
+// bench --help gives each default, and the defaults it gives are the ones a run without the flag
+// uses (before, the help named none of them).
+TEST(HelpCli, BenchHelpGivesTheDefaultsARunUses) {
+  const Result help = cli_test::run_prefpush("bench", {"--help"});
+  ASSERT_EQ(help.code, 0);
+  // The default of a flag: the first "(default X)" after the flag's name.
+  const auto default_of = [&](const std::string& flag) -> std::string {
+    const auto at = help.out.find("  " + flag + " ");
+    if (at == std::string::npos) return "";
+    std::smatch m;
+    const std::string rest = help.out.substr(at);
+    return std::regex_search(rest, m, std::regex(R"(\(default ([^)]+)\))")) ? m[1].str() : "";
+  };
+  for (const char* flag : {"--jobs", "--oracle-noise", "--oracle", "--oracle-flip"})
+    EXPECT_FALSE(default_of(flag).empty()) << flag << " has no default in\n" << help.out;
+  const Result run =
+      cli_test::run_prefpush("bench", {"--problem", "forrester", "--methods", "random"});
+  ASSERT_EQ(run.code, 0) << run.err;
+  const auto j = nlohmann::json::parse(run.out);
+  EXPECT_EQ(default_of("--seeds"), std::to_string(j.at("seeds").size()));
+  EXPECT_EQ(default_of("--init"), std::to_string(j.at("init").get<int>()));
+  EXPECT_EQ(default_of("--iters"), std::to_string(j.at("iters").get<int>()));
+  EXPECT_EQ(default_of("--oracle"), j.at("oracle").get<std::string>());
+  EXPECT_EQ(std::stod(default_of("--oracle-noise")), j.at("oracle_noise").get<double>());
 }
 
 TEST(HelpCli, BadInputIsOneLineAndExitCode2) {
