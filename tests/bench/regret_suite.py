@@ -17,6 +17,8 @@ With --takeno-runs RUNS_DIR (the output of tests/bench/takeno_reference.py, one 
 per function and method, e.g. branin-HB-UCB.jsonl) it prints beside each Takeno et al. method the
 mean best regret ± s.e. of their code over the seeds in that file, and marks
   S / s   at or below / above that mean.
+When that file was run with --initial-from (their method from our run's initial duels), it also
+prints the mean over seeds of our best regret minus theirs ± s.e. ("paired").
 
   python3 tests/bench/regret_suite.py DIR [--methods a,b] [--functions f,g] [--iters 15]
       [--seeds 30] [--noise 5%] [--options JSON] [--against OTHER_DIR] [--takeno-runs RUNS_DIR]
@@ -106,19 +108,32 @@ def random_at_equal_pushes(cell, random_cell):
 
 
 def takeno_runs(a, fn, method):
-    """(mean, s.e., seeds) of the best regret of Takeno et al.'s code, or None without a file."""
+    """(mean, s.e., seeds, {seed: regret}, paired) of the best regret of Takeno et al.'s code, or
+    None without a file."""
     if not a.takeno_runs or method not in TAKENO_NAMES:
         return None
     path = os.path.join(a.takeno_runs, f'{fn}-{TAKENO_NAMES[method]}.jsonl')
     if not os.path.exists(path):
         return None
     rows = [json.loads(line) for line in open(path) if line.startswith('{')]
-    last = [r['regret_best'][min(a.iters, len(r['regret_best']) - 1)] for r in rows]
-    if not last:
+    by_seed = {r['seed']: r['regret_best'][min(a.iters, len(r['regret_best']) - 1)] for r in rows}
+    if not by_seed:
         return None
-    mean = sum(last) / len(last)
-    var = sum((v - mean) ** 2 for v in last) / max(len(last) - 1, 1)
-    return mean, math.sqrt(var / len(last)), len(last)
+    mean, se = mean_se(list(by_seed.values()))
+    return mean, se, len(by_seed), by_seed, all(r.get('initial_from_bench') for r in rows)
+
+
+def mean_se(values):
+    mean = sum(values) / len(values)
+    var = sum((v - mean) ** 2 for v in values) / max(len(values) - 1, 1)
+    return mean, math.sqrt(var / len(values))
+
+
+def paired_difference(cell, by_seed):
+    """Mean over common seeds of our best regret minus theirs, its s.e., the seeds."""
+    diffs = [cell.runs[s]['best_cost'][-1] - cell.minimum - v for s, v in by_seed.items()
+             if s in cell.runs]
+    return (*mean_se(diffs), len(diffs)) if diffs else None
 
 
 def mark(a, fn, method, res):
@@ -184,7 +199,11 @@ def main():
             theirs = ''
             if a.takeno_runs:
                 t = takeno_runs(a, fn, m)
-                theirs = f' {t[0]:.3g} ± {t[1]:.2g} ({t[2]} seeds) |' if t else ' – |'
+                theirs = f' {t[0]:.3g} ± {t[1]:.2g} ({t[2]} seeds)' if t else ' –'
+                pair = paired_difference(c, t[3]) if t and t[4] else None
+                if pair:
+                    theirs += f'; paired: ours − theirs {pair[0]:+.3g} ± {pair[1]:.2g}'
+                theirs += ' |'
             print(f'| {m} | {c.best:.3g} ± {c.se:.2g} | {c.rec:.3g} | {c.pushes:.1f} | '
                   f'{c.ms:.2f} | {c.scale:.3g} | {face} |{theirs} {s} |')
     print(f'\npeer targets met: {met} of {total} (T met, t not; R below random, r not; P below '

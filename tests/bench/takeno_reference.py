@@ -18,6 +18,8 @@ iteration the duel of `next_input`. Per seed it prints one JSON line: the regret
 x1 at each iteration (what their script records; x1 is the current best or the training point of
 highest posterior mean) and of the best point evaluated so far (initial points included, what the
 peer figures and our bench report), and the seconds it took. At the end: the mean ± s.e. of both.
+With --initial-from, the initial duels of each seed are those of one of our bench runs, so their
+method and ours start from the same 24 points and can be compared seed by seed.
 
 Needs python3-numpy and python3-scipy (Debian packages). For example:
   python3 tests/bench/takeno_reference.py ~/preferentialBO --function branin --method HB-UCB \
@@ -154,7 +156,17 @@ def load_their_package(checkout):
     return importlib.import_module('takeno_src.preferential_bayesian_opt')
 
 
-def run_seed(bo, function, method, seed, duels, iters):
+def initial_points_of(bench_json):
+    """seed -> the 2K points of the initial duels of a `prefpush bench` run (a, b of each)."""
+    d = json.load(open(bench_json))
+    out = {}
+    for run in d['methods'][0]['runs']:
+        out[run['seed']] = np.array([p for du in run['duels'] if not du['by_method']
+                                     for p in (du['a'], du['b'])], dtype=float)
+    return d['problem'], out
+
+
+def run_seed(bo, function, method, seed, duels, iters, given=None):
     cost, lo, hi, minimum = FUNCTIONS[function]
     utility = lambda x: -cost(np.atleast_2d(x)).reshape(-1, 1)  # their functions are maximised
     d = lo.size
@@ -163,6 +175,8 @@ def run_seed(bo, function, method, seed, duels, iters):
     kernel_bounds = np.array([interval * 1e-1, interval / 2.0])
     np.random.seed(seed)
     x_init = np.random.rand(2 * duels, d) * interval + lo
+    if given is not None:  # the same draws are made, so what follows draws the same numbers
+        x_init = given
     y_init = utility(x_init)
     order = np.argsort(y_init.reshape(duels, 2, 1), axis=1)
     x_sorted = np.take_along_axis(x_init.reshape(duels, 2, d), order, axis=1)[:, ::-1, :]
@@ -191,7 +205,8 @@ def run_seed(bo, function, method, seed, duels, iters):
             optimiser.GPmodel.model_selection()
         print(f'  seed {seed}: duel {i + 1}/{iters}', file=sys.stderr, flush=True)
     return {'function': function, 'method': method, 'seed': seed, 'regret_x1': regret_x1,
-            'regret_best': regret_best, 'seconds': time.time() - start}
+            'regret_best': regret_best, 'seconds': time.time() - start,
+            'initial_from_bench': given is not None}
 
 
 def seed_range(text):
@@ -223,9 +238,21 @@ def main():
     p.add_argument('--seeds', type=seed_range, default=seed_range('0-29'))
     p.add_argument('--duels', type=int, default=12, help='initial duels (default 12)')
     p.add_argument('--iters', type=int, default=15, help='duels after them (default 15)')
+    p.add_argument('--initial-from', metavar='BENCH_JSON',
+                   help='take each seed\'s initial duels from this `prefpush bench --json` result '
+                        'of the same function (a paired comparison with our method), instead of '
+                        'drawing them as their script does')
     a = p.parse_args()
     if a.duels < 1 or a.iters < 0:
         p.error('--duels must be at least 1 and --iters at least 0')
+    given = {}
+    if a.initial_from:
+        problem, given = initial_points_of(a.initial_from)
+        if problem != a.function:
+            p.error(f'--initial-from holds a run of {problem}, not of {a.function}')
+        for seed in a.seeds:
+            if seed not in given or given[seed].shape != (2 * a.duels, FUNCTIONS[a.function][1].size):
+                p.error(f'--initial-from has no {a.duels} initial duels for seed {seed}')
     # Their code divides by zero in far tails and draws 20 d Sobol points (not a power of 2);
     # numpy's and scipy's warnings about it would bury the progress lines.
     np.seterr(all='ignore')
@@ -233,7 +260,7 @@ def main():
     bo = load_their_package(a.checkout)
     x1, best = [], []
     for seed in a.seeds:
-        r = run_seed(bo, a.function, a.method, seed, a.duels, a.iters)
+        r = run_seed(bo, a.function, a.method, seed, a.duels, a.iters, given.get(seed))
         print(json.dumps(r), flush=True)
         x1.append(r['regret_x1'][-1])
         best.append(r['regret_best'][-1])
