@@ -31,6 +31,9 @@ void MethodOptions::check() const {
           "must be in [1, 64]");
   require(std::isfinite(face_margin) && face_margin >= 0 && face_margin <= 0.25, "face_margin",
           str(face_margin), "must be in [0, 0.25]");
+  require(std::isfinite(fixed_outputscale) &&
+              (fixed_outputscale == 0 || (fixed_outputscale >= 0.05 && fixed_outputscale <= 1e6)),
+          "fixed_outputscale", str(fixed_outputscale), "must be 0 (learned) or in [0.05, 1e6]");
   require(raw_samples >= 0 && raw_samples <= 100000, "raw_samples", str(raw_samples),
           "must be in [0, 100000]");
   require(restarts >= 0 && restarts <= 256, "restarts", str(restarts), "must be in [0, 256]");

@@ -50,6 +50,10 @@ struct MethodOptions {
   // the reference implementations"). Requiring P(inside better) >= 0.9 instead of the mean
   // comparison left the rule inert on the pusher.
   double face_margin = 0;
+  // The model's confidence in a vote (the kernel outputscale; the probit noise is 1). 0 (default):
+  // learned from the votes (see model/hyperparameters.hpp). > 0: fixed at this value, the
+  // lengthscales fitted at it, as Takeno et al.'s code fixes 1 / 0.01^2 = 10,000 for every voter.
+  double fixed_outputscale = 0;
   // Acquisition optimisation: quasi-random raw samples and local restarts (0 = method default).
   int raw_samples = 0;
   int restarts = 0;

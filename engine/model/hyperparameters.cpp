@@ -80,7 +80,8 @@ Kernel theta_to_kernel(KernelType type, const Eigen::VectorXd& theta) {
 HyperFitResult fit_preference_hyperparameters(const PreferenceData& data, const Kernel& current,
                                               double threshold, int starts, Rng& rng,
                                               const Eigen::VectorXd& warm_beta,
-                                              OutputscaleEvidence evidence) {
+                                              OutputscaleEvidence evidence,
+                                              double fixed_outputscale) {
   const int d = static_cast<int>(data.X.cols());
   const HyperBounds b;
   std::vector<double> lower(d + 1), upper(d + 1);
@@ -88,8 +89,9 @@ HyperFitResult fit_preference_hyperparameters(const PreferenceData& data, const 
     lower[j] = std::log(b.lengthscale_min);
     upper[j] = std::log(b.lengthscale_max);
   }
-  lower[d] = std::log(b.outputscale_min);
-  upper[d] = std::log(b.outputscale_max);
+  const bool fixed = fixed_outputscale > 0;
+  lower[d] = std::log(fixed ? fixed_outputscale : b.outputscale_min);
+  upper[d] = std::log(fixed ? fixed_outputscale : b.outputscale_max);
 
   std::vector<Eigen::VectorXd> start_points;
   if (current.lengthscales.size() == d) start_points.push_back(kernel_to_theta(current));
@@ -131,7 +133,8 @@ HyperFitResult fit_preference_hyperparameters(const PreferenceData& data, const 
   const bool has_current = current.lengthscales.size() == d && current.outputscale > 0;
   if (!std::isfinite(best.log_posterior))
     best.kernel = has_current ? current : default_kernel(current.type, d);
-  if (evidence == OutputscaleEvidence::laplace) return best;
+  if (fixed) best.kernel.outputscale = fixed_outputscale;  // exactly, whatever the bounds' exp-log
+  if (fixed || evidence == OutputscaleEvidence::laplace) return best;
   // The outputscale by the EP evidence, climbing from the last choice on a warm refit.
   Kernel k = best.kernel;
   if (has_current && starts <= 1) k.outputscale = current.outputscale;

@@ -46,10 +46,12 @@ enum class OutputscaleEvidence {
             // la_ei_strategy.hpp)
 };
 
-// `current` (may have empty lengthscales) is always one of the starts.
+// `current` (may have empty lengthscales) is always one of the starts. `fixed_outputscale` > 0:
+// the outputscale is that value and only the lengthscales are fitted (no `evidence` step).
 HyperFitResult fit_preference_hyperparameters(
     const PreferenceData& data, const Kernel& current, double threshold, int starts, Rng& rng,
-    const Eigen::VectorXd& warm_beta, OutputscaleEvidence evidence = OutputscaleEvidence::ep);
+    const Eigen::VectorXd& warm_beta, OutputscaleEvidence evidence = OutputscaleEvidence::ep,
+    double fixed_outputscale = 0);
 
 Eigen::VectorXd kernel_to_theta(const Kernel& k);
 Kernel theta_to_kernel(KernelType type, const Eigen::VectorXd& theta);

@@ -59,6 +59,7 @@ json options_to_json(const MethodOptions& o) {
               {"refit_late_after", o.refit_late_after},
               {"hyper_starts", o.hyper_starts},
               {"face_margin", o.face_margin},
+              {"fixed_outputscale", o.fixed_outputscale},
               {"raw_samples", o.raw_samples},
               {"restarts", o.restarts},
               {"eubo_posterior", o.eubo_posterior},
@@ -88,6 +89,7 @@ MethodOptions options_from_json(const json& j, MethodOptions o) {
   read_opt(j, "refit_late_after", o.refit_late_after);
   read_opt(j, "hyper_starts", o.hyper_starts);
   read_opt(j, "face_margin", o.face_margin);
+  read_opt(j, "fixed_outputscale", o.fixed_outputscale);
   read_opt(j, "raw_samples", o.raw_samples);
   read_opt(j, "restarts", o.restarts);
   read_opt(j, "eubo_posterior", o.eubo_posterior);

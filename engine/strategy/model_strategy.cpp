@@ -29,9 +29,10 @@ const FittedModel& ModelStrategy::model(OptimizerState& state) {
     const bool warm =
         state.lengthscales.size() == d && (m % 10 != 0 || m > state.options.refit_late_after);
     const int starts = warm ? 1 : state.options.hyper_starts;
-    kernel = fit_preference_hyperparameters(f.data, kernel, f.threshold, starts, rng,
-                                            state.latent_warm, outputscale_evidence())
-                 .kernel;
+    kernel =
+        fit_preference_hyperparameters(f.data, kernel, f.threshold, starts, rng, state.latent_warm,
+                                       outputscale_evidence(), state.options.fixed_outputscale)
+            .kernel;
     state.lengthscales = kernel.lengthscales;
     state.outputscale = kernel.outputscale;
     state.hyper_fitted_at = m;

@@ -2,7 +2,7 @@
 prefpush_test(test_engine_math LABEL unit SOURCES test_normal.cpp test_kernel.cpp test_likelihood.cpp
               LIBS prefpush_engine)
 prefpush_test(test_engine_laplace LABEL unit SOURCES test_laplace.cpp test_hyperprior.cpp
-              LIBS prefpush_engine)
+              LIBS prefpush_engine prefpush_engine_json)
 prefpush_test(test_skew_unit LABEL unit
               SOURCES test_skew_truncated_normal.cpp test_skew_posterior.cpp test_skew_sampler.cpp
                       test_skew_sample_path.cpp

@@ -5,10 +5,13 @@
 
 #include <cmath>
 
+#include "method_options.hpp"
 #include "model/hyperparameters.hpp"
+#include "model/laplace.hpp"
 #include "model/lengthscale_prior.hpp"
 #include "model/outputscale_selection.hpp"
 #include "rng.hpp"
+#include "serialise/optimizer_json.hpp"
 
 namespace prefpush::engine {
 namespace {
@@ -128,6 +131,48 @@ TEST(OutputscaleEvidence, TheHillClimbOfAWarmRefitFindsTheFullSearchsChoice) {
       k.outputscale = start;
       EXPECT_DOUBLE_EQ(select_outputscale(data, k, 0.0, false), full) << flip << " " << start;
     }
+  }
+}
+
+// options.fixed_outputscale: the fit keeps that confidence and fits the lengthscales at it. The
+// check of the lengthscales is independent of the optimiser: the Laplace evidence plus the prior,
+// evaluated directly, is not higher at the six neighbours 5 % away in one or both lengthscales.
+TEST(FixedOutputscale, TheFitKeepsItAndFitsTheLengthscalesAtIt) {
+  for (double fixed : {0.5, 10000.0}) {
+    const PreferenceData data = votes(0.0, 5);
+    Rng rng(3);
+    const Kernel k = fit_preference_hyperparameters(data, default_kernel(KernelType::se, 2), 0.0, 4,
+                                                    rng, {}, OutputscaleEvidence::ep, fixed)
+                         .kernel;
+    EXPECT_EQ(k.outputscale, fixed);
+    auto log_posterior = [&](const Kernel& c) {
+      return fit_laplace(data, c, 0.0).result.log_evidence +
+             log_hyperprior(kernel_to_theta(c), nullptr);
+    };
+    const double at_fit = log_posterior(k);
+    for (int j = 0; j < 2; ++j)
+      for (double step : {-0.05, 0.05}) {
+        Kernel c = k;
+        c.lengthscales[j] *= std::exp(step);
+        if (c.lengthscales[j] < 0.05 || c.lengthscales[j] > 10) continue;  // outside the bounds
+        EXPECT_LE(log_posterior(c), at_fit + 1e-3) << fixed << " " << j << " " << step;
+      }
+    for (double diag : {-0.05, 0.05}) {
+      Kernel c = k;
+      c.lengthscales *= std::exp(diag);
+      if (c.lengthscales.minCoeff() < 0.05 || c.lengthscales.maxCoeff() > 10) continue;
+      EXPECT_LE(log_posterior(c), at_fit + 1e-3) << fixed << " " << diag;
+    }
+  }
+  // Learned by default; 0 or a value in [0.05, 1e6]; round trips through JSON.
+  EXPECT_EQ(MethodOptions{}.fixed_outputscale, 0.0);
+  EXPECT_EQ(options_from_json(options_to_json(options_from_json({{"fixed_outputscale", 1e4}})))
+                .fixed_outputscale,
+            1e4);
+  for (const double bad : {-1.0, 0.01, 2e6, 1e308, std::nan("")}) {
+    MethodOptions o;
+    o.fixed_outputscale = bad;
+    EXPECT_THROW(o.check(), std::invalid_argument) << bad;
   }
 }
 
