@@ -191,7 +191,7 @@ def run_seed(bo, function, method, seed, duels, iters, given=None):
     start = time.time()
     for i in range(iters + 1):
         x1, x2 = optimiser.next_input(first_acq=first, second_acq=second)
-        regret_x1.append(float(utility(x1)[0, 0] * -1 - minimum))
+        regret_x1.append(float(cost(np.atleast_2d(x1))[0] - minimum))
         regret_best.append(-best - minimum)
         if i == iters:
             break
