@@ -113,10 +113,19 @@ def takeno_runs(a, fn, method):
     if not a.takeno_runs or method not in TAKENO_NAMES:
         return None
     path = os.path.join(a.takeno_runs, f'{fn}-{TAKENO_NAMES[method]}.jsonl')
+    if (path, a.iters) not in _TAKENO_READ:  # read once: the marks and the table both ask
+        _TAKENO_READ[(path, a.iters)] = read_takeno_runs(path, a.iters)
+    return _TAKENO_READ[(path, a.iters)]
+
+
+_TAKENO_READ = {}
+
+
+def read_takeno_runs(path, iters):
     if not os.path.exists(path):
         return None
     rows = [json.loads(line) for line in open(path) if line.startswith('{')]
-    by_seed = {r['seed']: r['regret_best'][min(a.iters, len(r['regret_best']) - 1)] for r in rows}
+    by_seed = {r['seed']: r['regret_best'][min(iters, len(r['regret_best']) - 1)] for r in rows}
     if not by_seed:
         return None
     mean, se = mean_se(list(by_seed.values()))
