@@ -96,6 +96,7 @@ nlohmann::json to_json(const bench::BenchResult& r) {
           {"oracle", r.config.oracle},
           {"oracle_flip", r.config.oracle == "lexicographic" ? nlohmann::json(r.config.oracle_flip)
                                                              : nlohmann::json(nullptr)},
+          {"options", engine::options_to_json(r.config.options)},
           {"methods", methods}};
 }
 

@@ -18,9 +18,18 @@ int main(int argc, char** argv) {
   const Run analyse = add_analyse(app);
   const Run learn_cost = add_learn_cost(app);
   const Run runner = add_runner(app);
-  if (argc == 2 && std::string(argv[1]) == "help") {
-    std::cout << app.help();
-    return 0;
+  if (argc >= 2 && std::string(argv[1]) == "help") {
+    if (argc == 2) {
+      std::cout << app.help();
+      return 0;
+    }
+    // "prefpush help bench" is "prefpush bench --help".
+    for (const CLI::App* sub : app.get_subcommands({}))
+      if (argc == 3 && sub->get_name() == argv[2]) {
+        std::cout << sub->help("prefpush");
+        return 0;
+      }
+    return usage_error("", "help: unknown command '" + std::string(argv[2]) + "'");
   }
   std::string command;
   try {
@@ -43,15 +52,28 @@ int main(int argc, char** argv) {
                                : "unknown command '" + std::string(argv[1]) + "'");
   }
   command = app.get_subcommands().front()->get_name();
+  int code = 1;
   try {
-    if (command == "serve") return serve();
-    if (command == "simulate") return simulate();
-    if (command == "analyse") return analyse();
-    if (command == "learn-cost") return learn_cost();
-    if (command == "runner") return runner();
-    return bench();
+    if (command == "serve")
+      code = serve();
+    else if (command == "simulate")
+      code = simulate();
+    else if (command == "analyse")
+      code = analyse();
+    else if (command == "learn-cost")
+      code = learn_cost();
+    else if (command == "runner")
+      code = runner();
+    else
+      code = bench();
   } catch (const std::exception& e) {
     std::cerr << "prefpush " << command << ": " << e.what() << "\n";
     return 1;
   }
+  // A result printed to a full disk or a closed stdout is lost: say so, and do not exit 0.
+  if (!std::cout.flush()) {
+    std::cerr << "prefpush " << command << ": cannot write standard output\n";
+    return code == 0 ? 1 : code;
+  }
+  return code;
 }

@@ -17,10 +17,17 @@
 namespace prefpush::cli {
 
 inline bool writable(const std::string& file) {
+  namespace fs = std::filesystem;
   std::error_code ec;
-  const bool existed = std::filesystem::exists(file, ec);
+  const bool existed = fs::exists(file, ec);
+  // Through a dangling link the open creates the file it names: that one goes, the link stays.
+  fs::path created = file;
+  if (fs::is_symlink(fs::symlink_status(file, ec))) {
+    const fs::path target = fs::read_symlink(file, ec);
+    created = target.is_absolute() ? target : fs::path(file).parent_path() / target;
+  }
   const bool ok = static_cast<bool>(std::ofstream(file, std::ios::app));
-  if (ok && !existed) std::filesystem::remove(file, ec);
+  if (ok && !existed) fs::remove(created, ec);
   return ok;
 }
 
@@ -31,6 +38,14 @@ inline bool same_file(const std::string& a, const std::string& b) {
   const auto ca = std::filesystem::weakly_canonical(std::filesystem::absolute(a, ea), ea),
              cb = std::filesystem::weakly_canonical(std::filesystem::absolute(b, eb), eb);
   return ea || eb ? a == b : ca == cb;
+}
+
+// The input itself or one of the files SQLite keeps beside a database: overwriting its -wal
+// loses what a running server has not yet checkpointed, and SQLite deletes it on close anyway.
+inline bool names_input(const std::string& file, const std::string& input) {
+  for (const char* suffix : {"", "-wal", "-shm", "-journal"})
+    if (same_file(input + suffix, file)) return true;
+  return false;
 }
 
 using NamedFiles = std::vector<std::pair<std::string, std::string>>;  // (flag, file as given)
@@ -46,7 +61,7 @@ inline void check_outputs(const CLI::App& app, const NamedFiles& outputs,
       if (!outputs[k].second.empty() && same_file(outputs[k].second, file))
         throw std::invalid_argument(outputs[k].first + " and " + flag + " name the same file");
     for (const auto& [in_flag, in_file] : inputs)
-      if (!in_file.empty() && same_file(in_file, file))
+      if (!in_file.empty() && names_input(file, in_file))
         throw std::invalid_argument(flag + " names the file of " + in_flag +
                                     ": it would be overwritten");
     if (!writable(file)) throw std::invalid_argument(flag + ": cannot write " + file);

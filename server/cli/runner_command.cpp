@@ -18,6 +18,7 @@
 #include <iostream>
 #include <memory>
 #include <optional>
+#include <regex>
 #include <string>
 #include <thread>
 
@@ -83,6 +84,27 @@ namespace {
 
 int runner_usage_error(const std::string& msg) {
   return cli::usage_error("runner", msg);
+}
+
+// stop's value when stdin closed while resets need confirming (signals give their number).
+constexpr int kStdinClosed = -1;
+
+// scheme://host[:port], as serve's banner prints it (a trailing slash is no path); httplib's
+// client takes no path, and an unparsable address failed later as "cannot reach: Connection".
+std::string server_address(const std::string& given) {
+  std::string url = given;
+  while (!url.empty() && url.back() == '/') url.pop_back();
+  static const std::regex form(
+      R"(^https?://(\[[0-9A-Fa-f:.]+\]|[A-Za-z0-9._-]+)(:([0-9]{1,5}))?$)");
+  std::smatch m;
+  const bool ok = std::regex_match(url, m, form) &&
+                  (!m[3].matched || (std::stoi(m[3].str()) >= 1 && std::stoi(m[3].str()) <= 65535));
+  if (!ok)
+    throw std::invalid_argument(
+        "--url: give the server as http://HOST:PORT (or https://), "
+        "without a path; got '" +
+        given + "'");
+  return url;
 }
 
 class Api {
@@ -233,15 +255,21 @@ int run_runner(RunnerOptions& opt) {
   } catch (const std::invalid_argument& e) {
     return runner_usage_error(e.what());
   }
-  if (opt.url.rfind("http://", 0) != 0 && opt.url.rfind("https://", 0) != 0)
-    return runner_usage_error("--url: must start with http:// or https://, got '" + opt.url + "'");
+  std::string url;
+  try {
+    url = server_address(opt.url);
+  } catch (const std::invalid_argument& e) {
+    return runner_usage_error(e.what());
+  }
   if (!opt.fake_rig && !opt.rig_file) return runner_usage_error("give --fake-rig or --rig FILE");
   std::string token;
   {
     std::ifstream f(opt.token_file);
-    if (!f || !std::getline(f, token))
-      return runner_usage_error("--token-file: cannot read " + opt.token_file);
+    if (!f) return runner_usage_error("--token-file: cannot read " + opt.token_file);
+    std::getline(f, token);
     while (!token.empty() && (token.back() == '\r' || token.back() == ' ')) token.pop_back();
+    if (token.empty())
+      return runner_usage_error("--token-file: no token on the first line of " + opt.token_file);
   }
   std::unique_ptr<backends::RobotBackendEntry> robot;
   // Ctrl-C or SIGTERM: stop the push, hand its claim back (:fail) and exit; a claim kept by a
@@ -264,14 +292,34 @@ int run_runner(RunnerOptions& opt) {
   if (robot->rig().require_reset_confirmation) {
     std::cerr << "prefpush runner: put the block at its start pose and press Enter before each "
                  "push\n";
-    operator_thread = std::thread([&robot] {
+    operator_thread = std::thread([&robot, &stop] {
       std::string line;
       while (std::getline(std::cin, line)) robot->confirm_reset();
+      // Without stdin no reset can ever be confirmed: waiting would hang with the claim held.
+      stop = kStdinClosed;
+      robot->abort("standard input closed: no reset can be confirmed");
     });
     operator_thread.detach();
   }
-  Api api(opt.url, token);
+  Api api(url, token);
   int reported = 0;
+  if (only) {  // a campaign the runner can never serve is an error, not an idle wait
+    auto [st, list] = api.call("GET", "/api/v1/campaigns");
+    if (st != 200) {
+      std::cerr << "prefpush runner: campaigns: " << st << " " << message_of(list) << "\n";
+      return 1;
+    }
+    const json campaigns = list.value("campaigns", json::array());  // found points into it
+    const json* found = nullptr;
+    for (const auto& c : campaigns)
+      if (c.value("id", std::int64_t{0}) == *only) found = &c;
+    if (!found)
+      return runner_usage_error("--campaign " + std::to_string(*only) + ": no such campaign");
+    if (found->value("backend", "") != "none")
+      return runner_usage_error("--campaign " + std::to_string(*only) + ": its backend is " +
+                                found->value("backend", "?") +
+                                "; the runner runs the pushes of backend none campaigns");
+  }
   auto idle_since = std::chrono::steady_clock::now();
   try {  // a JSON object of other fields than the API's: another server at --url
     while (!stop && (max_pushes == 0 || reported < max_pushes)) {
@@ -318,6 +366,10 @@ int run_runner(RunnerOptions& opt) {
   }
   signals.close();
   std::cout << json{{"reported", reported}}.dump() << "\n";
+  if (stop == kStdinClosed) {
+    std::cerr << "prefpush runner: standard input closed: no reset can be confirmed, stopped\n";
+    return 1;
+  }
   return stop ? 128 + stop : 0;
 }
 

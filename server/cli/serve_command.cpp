@@ -18,8 +18,10 @@
 #include "campaign/tokens.hpp"
 #include "cli/commands.hpp"
 #include "cli/numbers.hpp"
+#include "cli/output_files.hpp"
 #include "cli/rig_option.hpp"
 #include "cli/stop_signals.hpp"
+#include "store/store.hpp"
 
 namespace prefpush::cli {
 namespace {
@@ -155,6 +157,24 @@ int run_serve(ServeOptions& opt) {
   if (cfg.http.web_dir && !std::filesystem::is_directory(*cfg.http.web_dir))
     return serve_usage_error("--web: not a directory: " + *cfg.http.web_dir);
   if (!cfg.http.web_dir) cfg.http.web_dir = find_web_dir();
+  // Another program's SQLite file would get prefpush's tables; an empty or new file is created.
+  std::error_code ec;
+  if (cfg.db_path.empty()) return serve_usage_error("--db: empty file name");
+  if (std::filesystem::is_directory(cfg.db_path, ec))
+    return serve_usage_error("--db: '" + cfg.db_path + "' is a folder, not a file");
+  if (std::filesystem::is_regular_file(cfg.db_path, ec) &&
+      std::filesystem::file_size(cfg.db_path, ec) > 0 && !store::holds_prefpush_schema(cfg.db_path))
+    return serve_usage_error("--db: '" + cfg.db_path + "' is not a prefpush database");
+  // The log is appended to and the token file may be created: neither may be the database.
+  for (const auto& [flag, file] :
+       {std::pair<std::string, std::string>{"--log", *cfg.http.access_log},
+        {"--admin-token-file", admin_token_file.value_or("")}}) {
+    if (file.empty() || file == "-") continue;
+    if (names_input(file, cfg.db_path))
+      return serve_usage_error(flag + " names the file of --db: it would be overwritten");
+  }
+  if (*cfg.http.access_log != "-" && !writable(*cfg.http.access_log))
+    return serve_usage_error("--log: cannot write " + *cfg.http.access_log);
   // SIGINT/SIGTERM end the server in order; blocked before any thread starts (the robot's too).
   StopSignals signals;
 

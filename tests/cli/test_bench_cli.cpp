@@ -178,6 +178,23 @@ TEST(BenchCli, OptionsChooseTheKnockoutInitialDesign) {
     for (const auto& run : m["runs"]) EXPECT_EQ(run["experiments"][0], 3);  // 2 duels, 3 points
 }
 
+// The options a run used are in its JSON, every one of them (a run with --options looked like
+// one without, a CLI review found).
+TEST(BenchCli, TheJsonRecordsTheOptionsTheRunUsed) {
+  std::vector<std::string> args = kSmall;
+  args.insert(args.end(), {"--options", "{\"refit_every\": 5, \"face_margin\": 0.02}"});
+  const Result with = bench(args), without = bench(kSmall);
+  ASSERT_EQ(with.code, 0) << with.err;
+  ASSERT_EQ(without.code, 0) << without.err;
+  const nlohmann::json a = nlohmann::json::parse(with.out)["options"],
+                       b = nlohmann::json::parse(without.out)["options"];
+  EXPECT_EQ(a["refit_every"], 5);
+  EXPECT_EQ(a["face_margin"], 0.02);
+  EXPECT_EQ(b["face_margin"], 0.0);
+  EXPECT_EQ(a.size(), b.size());
+  EXPECT_GT(a.size(), 10u);  // all of them, not only the ones given
+}
+
 TEST(BenchCli, EuboKeepingOneSideRunsAtMostOnePushPerDuel) {
   // Free EUBO proposes two new points a duel (fewer only when one lands on a stored push).
   auto increments = [](const std::vector<std::string>& extra) {
@@ -252,6 +269,7 @@ TEST(BenchCli, BadArgumentsAreRefused) {
       {"--problem", "learned:/tmp", "--methods", "eubo"},
       // Settings that were ignored without a word.
       {"--problem", "branin", "--methods", "random,"},
+      {"--problem", "branin", "--methods", "random,eubo,random"},  // ran random twice
       {"--problem", "branin", "--methods", "random", "--oracle-flip", "0.7"},
       {"--problem", "branin", "--methods", "random", "--options", "{\"initial_random_duels\": 50}"},
       {"--problem", "branin", "--methods", "random", "--json", "/tmp/prefpush-no-such-out.json",

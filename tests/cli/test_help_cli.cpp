@@ -1,7 +1,13 @@
 // One parser for every subcommand (issue 9, item 6): `--help` of each lists all its flags on
 // stdout with exit 0; bad input is one line "prefpush CMD: ..." on stderr with exit 2; numbers
 // are read the same strict way by every command.
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <gtest/gtest.h>
+
+#include <cstdio>
+#include <cstdlib>
 
 #include <nlohmann/json.hpp>
 #include <regex>
@@ -45,6 +51,35 @@ TEST(HelpCli, EveryCommandHasHelpListingItsFlags) {
   EXPECT_EQ(top.code, 0);
   for (const char* c : {"serve", "simulate", "bench", "analyse", "learn-cost"})
     EXPECT_NE(top.out.find(c), std::string::npos) << top.out;
+}
+
+// "prefpush help bench" was "--problem is required" with exit 2 (a CLI review).
+TEST(HelpCli, HelpWithACommandIsThatCommandsHelp) {
+  for (const char* command : {"serve", "simulate", "bench", "analyse", "learn-cost", "runner"}) {
+    const Result via_help = cli_test::run_prefpush("help", {command});
+    const Result direct = cli_test::run_prefpush(command, {"--help"});
+    EXPECT_EQ(via_help.code, 0) << command << ": " << via_help.err;
+    EXPECT_EQ(via_help.out, direct.out) << command;
+  }
+  const Result unknown = cli_test::run_prefpush("help", {"nope"});
+  EXPECT_EQ(unknown.code, 2);
+  EXPECT_NE(unknown.err.find("unknown command 'nope'"), std::string::npos) << unknown.err;
+}
+
+// A result printed to a full disk or a closed stdout was lost with exit 0 (a CLI review).
+TEST(HelpCli, AResultThatCannotBeWrittenIsAFailure) {
+  const std::string bin = PREFPUSH_BINARY;
+  for (const std::string to : {"> /dev/full", ">&-"}) {
+    const std::string err = "/tmp/prefpush-help-cli-err-" + std::to_string(::getpid());
+    const int status =
+        std::system((bin + " simulate --tau 2,2,1,1 --noiseless " + to + " 2>" + err).c_str());
+    ASSERT_TRUE(WIFEXITED(status)) << to;
+    EXPECT_EQ(WEXITSTATUS(status), 1) << to;
+    EXPECT_NE(cli_test::slurp(err).find("prefpush simulate: cannot write standard output"),
+              std::string::npos)
+        << to << ": " << cli_test::slurp(err);
+    std::remove(err.c_str());
+  }
 }
 
 // bench --help gives each default, and the defaults it gives are the ones a run without the flag

@@ -83,5 +83,41 @@ TEST(OutputFiles, AFailedWriteLeavesThePreviousContentAndNoTemporaryFile) {
   fs::remove_all(d);
 }
 
+// A CLI review: `analyse --json DB-wal` passed the check, wrote the live server's WAL over and
+// reported success (SQLite deleted the file on close); and the writability check through a
+// dangling link removed the link and left an empty file where it pointed.
+TEST(OutputFiles, TheFilesSqliteKeepsBesideADatabaseAreItsFileToo) {
+  const fs::path d = fresh_dir();
+  const std::string db = (d / "p.db").string();
+  CLI::App app;
+  std::string json_flag;
+  app.add_option("--json", json_flag);
+  for (const char* suffix : {"", "-wal", "-shm", "-journal"}) {
+    try {
+      check_outputs(app, {{"--json", db + suffix}}, {{"--db", db}});
+      ADD_FAILURE() << "accepted " << db << suffix;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("--json names the file of --db"), std::string::npos)
+          << e.what();
+    }
+  }
+  EXPECT_NO_THROW(check_outputs(app, {{"--json", db + ".json"}}, {{"--db", db}}));
+  fs::remove_all(d);
+}
+
+TEST(OutputFiles, TheCheckThroughADanglingLinkLeavesTheLinkAndNoFile) {
+  const fs::path d = fresh_dir();
+  fs::create_symlink(d / "target.json", d / "link.json");
+  EXPECT_TRUE(writable((d / "link.json").string()));
+  EXPECT_TRUE(fs::is_symlink(fs::symlink_status(d / "link.json")));
+  EXPECT_FALSE(fs::exists(d / "target.json"));
+  fs::create_directories(d / "sub");
+  fs::create_symlink("../target2.json", d / "sub" / "rel.json");  // relative to the link's folder
+  EXPECT_TRUE(writable((d / "sub" / "rel.json").string()));
+  EXPECT_TRUE(fs::is_symlink(fs::symlink_status(d / "sub" / "rel.json")));
+  EXPECT_FALSE(fs::exists(d / "target2.json"));
+  fs::remove_all(d);
+}
+
 }  // namespace
 }  // namespace prefpush::cli

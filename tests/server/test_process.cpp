@@ -1,6 +1,7 @@
 // The real binary as a child process on a free loopback port: bad flags, acknowledged votes
 // surviving SIGKILL, the oracle script running a whole campaign, HTTPS.
 #include <signal.h>
+#include <sqlite3.h>
 
 #include <chrono>
 #include <filesystem>
@@ -47,6 +48,37 @@ TEST(Process, BadFlagsExitWith2) {
       test::run_command(bin + " serve --port 0 --host 127.0.0.1.example.com 2>&1 >/dev/null", &err),
       2);
   EXPECT_NE(err.find("refusing plain HTTP"), std::string::npos) << err;
+}
+
+// A CLI review: --log naming the database (or its -wal) appended log lines to it, an
+// --admin-token-file naming it took the SQLite header for a token, an unwritable --log logged
+// nothing without a word, and another program's SQLite file got prefpush's tables.
+TEST(Process, ServeRefusesFilesThatWouldHarmTheDatabase) {
+  const std::string bin = PREFPUSH_BINARY;
+  const std::string dir = test::temp_dir();
+  const std::string db = dir + "/p.db";
+  sqlite3* other = nullptr;
+  ASSERT_EQ(sqlite3_open((dir + "/other.db").c_str(), &other), SQLITE_OK);
+  ASSERT_EQ(sqlite3_exec(other, "CREATE TABLE t (x)", nullptr, nullptr, nullptr), SQLITE_OK);
+  sqlite3_close(other);
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"--db " + db + " --log " + db, "--log names the file of --db"},
+      {"--db " + db + " --log " + db + "-wal", "--log names the file of --db"},
+      {"--db " + db + " --admin-token-file " + dir + "/./p.db",
+       "--admin-token-file names the file of --db"},
+      {"--db " + db + " --log " + dir + "/no/such/dir/access.log", "--log: cannot write"},
+      {"--db ''", "--db: empty file name"},
+      {"--db " + dir, "is a folder"},
+      {"--db " + dir + "/other.db", "is not a prefpush database"},
+  };
+  for (const auto& [flags, message] : cases) {
+    std::string err;
+    EXPECT_EQ(test::run_command(bin + " serve --port 0 " + flags + " 2>&1 >/dev/null", &err), 2)
+        << flags;
+    EXPECT_NE(err.find(message), std::string::npos) << flags << ": " << err;
+  }
+  EXPECT_FALSE(std::filesystem::exists(db));  // nothing started
+  std::filesystem::remove_all(dir);
 }
 
 TEST(Process, FirstStartSavesTheAdminTokenReadableByTheOwnerOnly) {

@@ -267,3 +267,57 @@ TEST(RobotProcess, AnInterruptedRunnerHandsItsClaimedPushBack) {
   EXPECT_EQ(wait_exit(w.server.pid), 0);
   std::filesystem::remove_all(w.dir);
 }
+
+// A CLI review found three ways the runner waited or failed for the wrong reason: the address as
+// serve's banner prints it (a trailing slash) failed as "cannot reach the server", a campaign it
+// can never serve (none such, or another backend) was an idle wait with exit 0, and with stdin
+// closed a cell whose resets need confirming hung before its first push.
+TEST(RobotProcess, TheRunnerRefusesWhatItCanNeverServe) {
+  const std::string bin = PREFPUSH_BINARY;
+  const std::string dir = test::temp_dir();
+  const std::string tok = write_token(dir);
+  Child s = test::start_prefpush({"serve", "--port", "0", "--db", dir + "/r.db",
+                                  "--admin-token-file", tok, "--log", dir + "/access.log"},
+                                 true);
+  Reaper reaper{{s.pid}};
+  ASSERT_GT(s.port, 0) << s.first_lines;
+  test::Client c("127.0.0.1", s.port);
+  const std::int64_t none = make_backend_none_campaign(c);
+  ASSERT_GT(none, 0);
+  const hw::PusherParams box;
+  json space = json::array();
+  for (std::size_t i = 0; i < 4; ++i)
+    space.push_back(
+        {{"name", hw::kTauNames[i]}, {"low", box.tau_min[i]}, {"high", box.tau_max[i]}});
+  auto sim = c.post("/api/v1/campaigns", kAdmin,
+                    {{"name", "sim"}, {"backend", "sim"}, {"method", "random"}, {"space", space}});
+  ASSERT_EQ(sim.status, 201) << sim.text;
+  const std::string url = "http://127.0.0.1:" + std::to_string(s.port);
+  const std::string runner = "timeout 60 " + bin + " runner --token-file " + tok + " --fake-rig ";
+  std::string err;
+  EXPECT_EQ(test::run_command(runner + "--url " + url + "/ --campaign 999 2>&1", &err), 2);
+  EXPECT_NE(err.find("--campaign 999: no such campaign"), std::string::npos) << err;
+  EXPECT_EQ(test::run_command(runner + "--url " + url + " --campaign " +
+                                  std::to_string(sim.body["id"].get<std::int64_t>()) + " 2>&1",
+                              &err),
+            2);
+  EXPECT_NE(err.find("its backend is sim"), std::string::npos) << err;
+  for (const std::string& bad :
+       std::vector<std::string>{url + "/api/v1", url + "0000000", "http://[::1"}) {
+    EXPECT_EQ(test::run_command(runner + "--url '" + bad + "' 2>&1", &err), 2) << bad;
+    EXPECT_NE(err.find("--url: give the server as http://HOST:PORT"), std::string::npos) << err;
+  }
+  std::ofstream(dir + "/confirm.json") << R"({"require_reset_confirmation": true})";
+  EXPECT_EQ(test::run_command(runner + "--url " + url + " --rig " + dir + "/confirm.json" +
+                                  " --campaign " + std::to_string(none) + " < /dev/null 2>&1",
+                              &err),
+            1);
+  EXPECT_NE(err.find("standard input closed: no reset can be confirmed"), std::string::npos) << err;
+  const json exps =
+      c.get("/api/v1/campaigns/" + std::to_string(none) + "/experiments", kAdmin).body;
+  for (const auto& e : exps["experiments"]) EXPECT_EQ(e["status"], "pending") << e;
+  reaper.pids.clear();
+  ::kill(s.pid, SIGTERM);
+  EXPECT_EQ(wait_exit(s.pid), 0);
+  std::filesystem::remove_all(dir);
+}

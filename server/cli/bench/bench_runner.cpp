@@ -247,6 +247,9 @@ void BenchConfig::check_settings() const {
       for (const auto& n : engine::method_names()) list += (list.empty() ? "" : ", ") + n;
       throw std::invalid_argument("--methods: unknown method '" + m + "' (known: " + list + ")");
     }
+  for (std::size_t i = 0; i < methods.size(); ++i)  // a second run of a method is the same run
+    if (std::find(methods.begin(), methods.begin() + i, methods[i]) != methods.begin() + i)
+      throw std::invalid_argument("--methods: '" + methods[i] + "' is given twice");
   if (seeds < 1 || seeds > 1000) throw std::invalid_argument("--seeds: must be in [1, 1000]");
   if (init < 1 || init > 1000) throw std::invalid_argument("--init: must be in [1, 1000]");
   if (iters < 0 || iters > 1000) throw std::invalid_argument("--iters: must be in [0, 1000]");
