@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "http/errors.hpp"
+#include "http/security_headers.hpp"
 
 namespace prefpush::http {
 namespace {
@@ -195,9 +196,10 @@ class GuardedStream final : public httplib::Stream {
 std::string raw_error(int status, const char* reason, const std::string& code,
                       const std::string& message) {
   const std::string body = error_body(code, message);
-  return "HTTP/1.1 " + std::to_string(status) + " " + reason +
-         "\r\nContent-Type: application/json\r\nConnection: close\r\nContent-Length: " +
-         std::to_string(body.size()) + "\r\n\r\n" + body;
+  std::string head = "HTTP/1.1 " + std::to_string(status) + " " + reason +
+                     "\r\nContent-Type: application/json\r\nConnection: close\r\n";
+  for (const auto& [name, value] : security_headers()) head += name + ": " + value + "\r\n";
+  return head + "Content-Length: " + std::to_string(body.size()) + "\r\n\r\n" + body;
 }
 
 // One thread per connection, created when all are busy, up to a maximum; httplib's own pool has

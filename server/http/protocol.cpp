@@ -7,6 +7,7 @@
 #include "http/access_log.hpp"
 #include "http/errors.hpp"
 #include "http/guarded_server.hpp"
+#include "http/security_headers.hpp"
 
 namespace prefpush::http {
 namespace {
@@ -55,6 +56,19 @@ bool takes_body(const std::string& method) {
 void close_after(httplib::Response& res) {
   if (ConnectionState* c = current_connection()) c->close_after = true;
   res.set_header("Connection", "close");
+}
+
+// No Content-Length, or one value of 1-18 digits (however often it is repeated).
+bool one_plain_length(const httplib::Request& req) {
+  const std::size_t n = req.get_header_value_count("Content-Length");
+  if (n == 0) return true;
+  const std::string first = req.get_header_value("Content-Length", 0);
+  if (first.empty() || first.size() > 18 ||
+      first.find_first_not_of("0123456789") != std::string::npos)
+    return false;
+  for (std::size_t i = 1; i < n; ++i)
+    if (req.get_header_value("Content-Length", i) != first) return false;
+  return true;
 }
 
 bool has_body(const httplib::Request& req) {
@@ -121,6 +135,9 @@ void describe_error(const httplib::Request& req, httplib::Response& res) {
     message = "HTTP " + std::to_string(status);
   }
   send_json_error(res, status, code_for_status(status), message);
+  // httplib makes some errors (414, 431) before the default headers are set.
+  for (const auto& [name, value] : security_headers())
+    if (!res.has_header(name)) res.set_header(name, value);
 }
 
 }  // namespace
@@ -160,6 +177,29 @@ void install_protocol_handlers(httplib::Server& server, RouteTable routes) {
                       "a request body needs a Content-Length (chunked transfer is not taken)");
       return httplib::Server::HandlerResponse::Handled;
     }
+    if (!one_plain_length(req)) {
+      // httplib reads "abc" as 0 and "1e3" as 1, and takes the first of two lengths where a
+      // proxy in front may take the last: the two would split the stream into different
+      // requests (request smuggling).
+      close_after(res);
+      send_json_error(res, 400, "bad_request",
+                      "Content-Length must be one decimal number (given once, or repeated equal)");
+      return httplib::Server::HandlerResponse::Handled;
+    }
+    if (req.has_header("Content-Encoding") &&
+        req.get_header_value("Content-Encoding") != "identity") {
+      // httplib unpacks a compressed body whole, past the body limit and before any token is
+      // checked (2 GB of zeros from 1.9 MB of gzip); the API's bodies are small JSON documents.
+      close_after(res);  // the body is left unread
+      send_json_error(res, 415, "unsupported_media_type",
+                      "request bodies are not taken compressed (Content-Encoding)");
+      return httplib::Server::HandlerResponse::Handled;
+    }
+    // Answers are whole: httplib cut any answer to the ranges asked for, a JSON document into
+    // invalid JSON under 200, and built a part for each of 2,500 ranges "0-" (320 MB from the
+    // 128 KB openapi.json). Ignoring Range is what RFC 9110 allows a server.
+    req.ranges.clear();
+    req.headers.erase("Range");
     const std::string type = req.get_header_value("Content-Type");
     if (type.rfind("multipart/", 0) == 0) {
       close_after(res);  // the body is left unread

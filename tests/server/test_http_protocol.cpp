@@ -183,6 +183,80 @@ TEST_F(HttpProtocol, AChunkedBodyIsRefusedBeforeItIsReadAndTheConnectionCloses) 
   EXPECT_EQ(s.read_all(), "");
 }
 
+// An attack probe: httplib unpacked a gzip body whole (2 GB from 1.9 MB on the wire) before the
+// token was checked, past the body limit. A compressed body is refused unread.
+TEST_F(HttpProtocol, ACompressedBodyIsRefusedBeforeItIsRead) {
+  RawSocket s(srv.port, 5);
+  ASSERT_TRUE(s.ok());
+  ASSERT_TRUE(
+      s.send("POST /api/v1/experts HTTP/1.1\r\nHost: x\r\nContent-Encoding: gzip\r\n"
+             "Content-Type: application/json\r\nContent-Length: 1000000\r\n\r\n"));
+  const std::string r = s.read_response();  // no body sent: the answer must not wait for it
+  EXPECT_EQ(test::status_of(r), 415) << r;
+  EXPECT_EQ(error_body(r).value("code", ""), "unsupported_media_type");
+  EXPECT_EQ(test::header_of(r, "Connection"), "close") << r;
+}
+
+// An attack probe: httplib read Content-Length "abc" as 0 (the body then served as the next
+// request), "1e3" as 1, "+2" as 2, and of two lengths the first, where a proxy may take the last
+// and see another request in the same bytes (request smuggling).
+TEST_F(HttpProtocol, ContentLengthIsOneDecimalNumber) {
+  const std::string me =
+      "GET /api/v1/me HTTP/1.1\r\nHost: x\r\nAuthorization: Bearer " + srv.admin + "\r\n\r\n";
+  for (const std::string& lengths : std::vector<std::string>{
+           "Content-Length: abc", "Content-Length: 1e3", "Content-Length: +2", "Content-Length: -1",
+           "Content-Length: 0\r\nContent-Length: " + std::to_string(me.size())}) {
+    RawSocket s(srv.port, 5);
+    ASSERT_TRUE(s.ok());
+    ASSERT_TRUE(s.send("POST /api/v1/health HTTP/1.1\r\nHost: x\r\n" + lengths + "\r\n\r\n" + me));
+    const std::string r = s.read_all();
+    EXPECT_EQ(test::status_of(r), 400) << lengths << "\n" << r;
+    EXPECT_NE(error_body(r).value("message", "").find("Content-Length"), std::string::npos) << r;
+    EXPECT_EQ(r.find("\"role\""), std::string::npos) << lengths << ": the hidden GET was served\n"
+                                                     << r;
+  }
+  // Repeated with the same value is one length.
+  const std::string ok = exchange(
+      "POST /api/v1/experts HTTP/1.1\r\nHost: x\r\nContent-Length: 2\r\nContent-Length: 2\r\n"
+      "Authorization: Bearer " +
+      srv.admin + "\r\nConnection: close\r\n\r\n{}");
+  EXPECT_NE(test::status_of(ok), 500) << ok;
+  EXPECT_EQ(error_body(ok).value("message", "").find("Content-Length"), std::string::npos) << ok;
+}
+
+// An attack probe: httplib cut any answer to the ranges asked for: GET /me with "bytes=0-10" was
+// a 200 with invalid JSON, and 2,500 ranges "0-" made a 320 MB answer of the 128 KB openapi.json.
+TEST_F(HttpProtocol, RangeIsIgnoredAndEveryAnswerIsWhole) {
+  const std::string me = exchange("GET /api/v1/me HTTP/1.1\r\nHost: x\r\nAuthorization: Bearer " +
+                                  srv.admin + "\r\nRange: bytes=0-10\r\nConnection: close\r\n\r\n");
+  EXPECT_EQ(test::status_of(me), 200) << me;
+  EXPECT_TRUE(json::parse(test::body_of(me), nullptr, false).is_object()) << me;
+  EXPECT_EQ(test::header_of(me, "Content-Range"), "") << me;
+  std::string many = "bytes=0-";
+  for (int i = 0; i < 2500; ++i) many += ",0-";
+  RawSocket s(srv.port, 20);
+  ASSERT_TRUE(s.ok());
+  ASSERT_TRUE(s.send("GET /api/v1/openapi.json HTTP/1.1\r\nHost: x\r\nRange: " + many +
+                     "\r\nConnection: close\r\n\r\n"));
+  const std::string spec = s.read_all(64u << 20);
+  EXPECT_EQ(test::status_of(spec), 200) << spec.substr(0, 300);
+  EXPECT_TRUE(json::parse(test::body_of(spec), nullptr, false).is_object());
+  EXPECT_LT(spec.size(), 1u << 20);
+}
+
+// Errors made before any route (431 from httplib, 408 and 431 written by the guarded stream)
+// carried none of the security headers every other answer has.
+TEST_F(HttpProtocol, ErrorsMadeBeforeRoutingCarryTheSecurityHeaders) {
+  const std::string too_large = exchange(
+      "GET /api/v1/health HTTP/1.1\r\nHost: x\r\nX-Big: " + std::string(20000, 'a') + "\r\n\r\n");
+  const std::string too_long = exchange("GET /" + std::string(70000, 'a') + " HTTP/1.1\r\n\r\n");
+  for (const std::string* r : {&too_large, &too_long}) {
+    EXPECT_GE(test::status_of(*r), 400) << r->substr(0, 300);
+    EXPECT_EQ(test::header_of(*r, "X-Content-Type-Options"), "nosniff") << r->substr(0, 500);
+    EXPECT_EQ(test::header_of(*r, "X-Frame-Options"), "DENY") << r->substr(0, 500);
+  }
+}
+
 // `curl -d` sends JSON as application/x-www-form-urlencoded; httplib parsed such a body as a form
 // and refused one over 8 KiB with 413. It is read as the JSON it is; multipart is refused.
 TEST_F(HttpProtocol, AJsonBodySentAsAFormIsReadAsJsonWhateverItsSize) {
