@@ -132,6 +132,9 @@ CampaignSummary Campaigns::set_remote(const store::ExpertRow& caller, std::int64
     auto row = r.campaign(id);
     if (!row) throw not_found("campaign " + std::to_string(id) + " does not exist");
     require_owner(caller, *row);
+    // A closed campaign takes no votes: opening it showed remote.open true to nobody's use.
+    if (row->status == "closed" && s.open)
+      throw conflict("campaign " + std::to_string(id) + " is closed; closing is final");
     r.update_campaign_remote(id, s.open, s.budget.value_or(row->remote_budget));
   });
   ctx_.trigger(id);

@@ -10,17 +10,18 @@
 namespace prefpush::campaign {
 
 DuelDetail duel_detail(store::Repo& r, const store::DuelRow& d, const engine::Space& space,
-                       std::optional<std::int64_t> viewer) {
+                       const store::ExpertRow& caller) {
   DuelDetail out{d,
                  space,
                  *r.experiment(d.a_experiment_id),
                  *r.experiment(d.b_experiment_id),
                  {},
-                 viewer,
+                 caller.id,
                  std::nullopt,
                  std::nullopt};
   for (const auto& v : r.votes_of_duel(d.id))
-    if (v.kind == "vote" && v.active) out.votes.push_back(v);
+    if (v.kind == "vote" && v.active && (!is_remote(caller) || v.expert_id == caller.id))
+      out.votes.push_back(v);
   return out;
 }
 
@@ -148,7 +149,7 @@ DuelDetail Duels::get(const store::ExpertRow& caller, std::int64_t duel_id, bool
     check_visible(caller, *c);
     if (is_remote(caller) && !r.is_assigned(duel_id, caller.id))
       throw forbidden("duel " + std::to_string(duel_id) + " was not given to you");
-    DuelDetail out = duel_detail(r, *d, campaign_data(*c).space, caller.id);
+    DuelDetail out = duel_detail(r, *d, campaign_data(*c).space, caller);
     if (trajectories) {
       out.trajectory_a = r.trajectory_json(d->a_experiment_id);
       out.trajectory_b = r.trajectory_json(d->b_experiment_id);
@@ -164,7 +165,7 @@ std::vector<DuelDetail> Duels::list(const store::ExpertRow& caller, std::int64_t
     std::vector<DuelDetail> out;
     for (const auto& d : r.duels(campaign_id)) {
       if (is_remote(caller) && !r.is_assigned(d.id, caller.id)) continue;
-      out.push_back(duel_detail(r, d, c.space, caller.id));
+      out.push_back(duel_detail(r, d, c.space, caller));
     }
     return out;
   });

@@ -43,8 +43,9 @@ class Duels {
   Context& ctx_;
 };
 
-// The detail of one duel row (store lock held by the caller).
+// The detail of one duel row as the caller may see it (store lock held by the caller): a remote
+// expert sees only their own vote, as in /votes, the export and the event stream.
 DuelDetail duel_detail(store::Repo& r, const store::DuelRow& d, const engine::Space& space,
-                       std::optional<std::int64_t> viewer);
+                       const store::ExpertRow& caller);
 
 }  // namespace prefpush::campaign

@@ -295,8 +295,11 @@ std::string export_csv(const campaign::ExportData& e) {
   const auto& space = e.campaign.data.space;
   std::ostringstream out;
   out.precision(17);
+  // A user's text is quoted; one that begins like a formula gets a leading ' (OWASP's advice), or
+  // a spreadsheet opening the file would run an expert named "=HYPERLINK(...)".
   auto csv = [](const std::string& s) {
-    std::string q = "\"";
+    std::string q =
+        !s.empty() && std::string("=+-@\t\r").find(s[0]) != std::string::npos ? "\"'" : "\"";
     for (char ch : s) q += ch == '"' ? std::string("\"\"") : std::string(1, ch);
     return q + "\"";
   };

@@ -544,6 +544,21 @@ TEST_F(Api, ParameterNamesArePrintableAndQuotedInTheCsvExport) {
   EXPECT_EQ(h.size(), 13u + 2 * 2 + 2) << header;
   EXPECT_EQ(fields(row).size(), h.size()) << row;
   EXPECT_NE(std::find(h.begin(), h.end(), "a_x,\"y\""), h.end()) << header;
+  // An expert's name that begins like a formula is not one in a spreadsheet (an attack probe):
+  // its cell starts with a quote mark.
+  for (const std::string name : {"=HYPERLINK(\"x\")", "+1", "-1", "@SUM(A1)"}) {
+    const auto tok = make_expert(name);
+    const auto own = make_campaign(none_campaign(2, 1), tok);
+    const auto duel = next(own, tok)["duel"]["id"].get<std::int64_t>();
+    ASSERT_EQ(vote(duel, tok, "a", "f1").status, 201);
+    const auto out = c.get("/api/v1/campaigns/" + std::to_string(own) + "/export?format=csv", tok);
+    ASSERT_EQ(out.status, 200) << out.text;
+    std::istringstream rows(out.text);
+    std::string head, first;
+    ASSERT_TRUE(std::getline(rows, head));
+    ASSERT_TRUE(std::getline(rows, first));
+    EXPECT_EQ(fields(first).at(4), "'" + name) << first;
+  }
 }
 
 // A model slice over the widest space the server takes: width * index overflowed to inf, and
@@ -658,6 +673,22 @@ TEST_F(Api, ARemoteExpertSeesNoOtherExpertsVotesAnywhere) {
   const auto data = received.find("data: ", at);
   const json first = json::parse(received.substr(data + 6, received.find('\n', data) - data - 6));
   EXPECT_EQ(first["expert"], "rita") << received;
+
+  // The duel rita got is one the lab voted on: its votes, listed or read alone, are hers only
+  // (an attack probe found the lab's vote, name and all, in both).
+  const auto listed = c.get(base + "/duels", rita);
+  ASSERT_EQ(listed.status, 200) << listed.text;
+  ASSERT_EQ(listed.body["duels"].size(), 1u) << listed.text;
+  const auto one = c.get("/api/v1/duels/" + std::to_string(mine) + "?trajectories=false", rita);
+  ASSERT_EQ(one.status, 200) << one.text;
+  for (const json& d : {listed.body["duels"][0], one.body}) {
+    ASSERT_EQ(d["votes"].size(), 1u) << d;
+    EXPECT_EQ(d["votes"][0]["expert_id"], c.get("/api/v1/me", rita).body["id"]) << d;
+  }
+  EXPECT_GE(c.get("/api/v1/duels/" + std::to_string(mine) + "?trajectories=false", srv.admin)
+                .body["votes"]
+                .size(),
+            2u);  // the lab sees the lab's vote and hers
 
   const auto ex = c.get(base + "/export", rita);
   ASSERT_EQ(ex.status, 200) << ex.text;

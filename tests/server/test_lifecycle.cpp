@@ -234,6 +234,10 @@ TEST_F(Lifecycle, PausedAndClosedCampaignsTakeNoVotes) {
       c.call("DELETE", "/api/v1/votes/" + std::to_string(v.body["id"].get<int>()), srv.admin), 409);
   expect_error(c.post(path(id, ":resume"), srv.admin, json::object()), 409);  // final
   expect_error(c.post(path(id, ":pause"), srv.admin, {{"x", 1}}), 400);
+  // Opening it to remote voting was a 200 that showed remote.open true (an attack probe).
+  expect_error(c.post(path(id, ":remote"), srv.admin, {{"open", true}}), 409);
+  EXPECT_EQ(c.get(path(id), srv.admin).body["remote"]["open"], false);
+  EXPECT_EQ(c.post(path(id, ":remote"), srv.admin, {{"open", false}}).status, 200);
 }
 
 TEST_F(Lifecycle, OnlyItsCreatorOrAnAdminPausesClosesOrOpensACampaign) {
