@@ -5,12 +5,44 @@ namespace prefpush::campaign {
 Services::Services(store::Store& store, EventHub& events, const backends::Registry& backends,
                    int worker_threads)
     : ctx{store, events, backends, {}, {}},
-      worker_(worker_threads, [this](std::int64_t c) { proposer.step(c); }) {
+      cell_worker_(1, [this](std::int64_t c) { proposer.step(c); }),
+      worker_(worker_threads, [this](std::int64_t c) {
+        if (on_cell(c))
+          cell_worker_.trigger(c);
+        else
+          proposer.step(c);
+      }) {
   ctx.trigger = [this](std::int64_t c) { worker_.trigger(c); };
 }
 
 Services::~Services() {
+  stop();
+}
+
+bool Services::on_cell(std::int64_t campaign) {
+  {
+    std::lock_guard lk(cell_mutex_);
+    if (auto it = on_cell_.find(campaign); it != on_cell_.end()) return it->second;
+  }
+  const auto row = ctx.store.read([&](store::Repo& r) { return r.campaign(campaign); });
+  const backends::BackendEntry* b = row ? ctx.backends.find(row->backend) : nullptr;
+  const bool cell = b && b->live_state().has_value();
+  std::lock_guard lk(cell_mutex_);
+  if (row) on_cell_[campaign] = cell;  // an unknown id may be created later
+  return cell;
+}
+
+void Services::wait_idle() {
+  // The shared worker hands steps to the cell's, whose steps trigger the shared one again.
+  do {
+    worker_.wait_idle();
+    cell_worker_.wait_idle();
+  } while (!worker_.idle());
+}
+
+void Services::stop() {
   worker_.stop();
+  cell_worker_.stop();
 }
 
 void Services::resume_all() {

@@ -1,7 +1,12 @@
 #pragma once
 // The campaign services of one server, wired to one store, event hub and backend registry, with
-// the background worker that runs the Proposer. Every write is committed before a call returns.
+// the background workers that run the Proposer. Every write is committed before a call returns.
+// A campaign on a physical cell (backend robot) is stepped by the cell's own thread: its push
+// holds the thread while it waits for the cell or for the operator's reset, and on the shared
+// threads two such campaigns held them all and no other campaign got a duel (an attack probe).
 #include <cstdint>
+#include <map>
+#include <mutex>
 
 #include "campaign/analysis.hpp"
 #include "campaign/campaigns.hpp"
@@ -27,8 +32,8 @@ class Services {
 
   // Queues a step for every campaign (resume after a restart).
   void resume_all();
-  void wait_idle() { worker_.wait_idle(); }
-  void stop() { worker_.stop(); }
+  void wait_idle();
+  void stop();
 
   Context ctx;
   Experts experts{ctx};
@@ -42,7 +47,13 @@ class Services {
   Analyses analyses{ctx.store, ctx.backends};
 
  private:
-  Worker worker_;  // last: its threads use the members above
+  // Does the campaign's backend have a physical cell? (A campaign's backend never changes.)
+  bool on_cell(std::int64_t campaign);
+  std::mutex cell_mutex_;
+  std::map<std::int64_t, bool> on_cell_;
+  // Last: their threads use the members above; the shared worker hands cell campaigns on.
+  Worker cell_worker_;
+  Worker worker_;
 };
 
 }  // namespace prefpush::campaign

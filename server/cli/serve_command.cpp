@@ -118,7 +118,9 @@ Run add_serve(CLI::App& parent) {
                 "OptiTrack server and KUKA RSI robot around a simulated block); with --rig, the "
                 "fakes take that file's transforms and limits")
       ->disable_flag_override();
-  app->add_option("--workers", opt->workers, "background model threads (2)")->type_name("N");
+  app->add_option("--workers", opt->workers,
+                  "background model threads (2); a robot cell has a thread of its own")
+      ->type_name("N");
   app->add_option("--log", cfg.http.access_log,
                   "access log: one line per request and every error cause, appended to FILE "
                   "(default: stderr)")

@@ -212,6 +212,20 @@ TEST_F(RobotApi, PausingFreesTheCellAndTakesNoReset) {
   ASSERT_EQ(c.call("POST", path(id, "/robot:abort"), srv.admin, "").status, 200);
 }
 
+// An attack probe: one robot campaign waiting for its reset and another waiting for the cell
+// held both shared worker threads, and a sim campaign got no duel until a push ended.
+TEST_F(RobotApi, CampaignsWaitingForTheCellLeaveTheOthersTheirDuels) {
+  const auto first = make_campaign(srv.admin);
+  ASSERT_TRUE(wait_for(first, waiting));
+  make_campaign(srv.admin);  // its push waits for the cell
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  const auto sim = make_campaign(srv.admin, "sim");
+  const auto n = c.call("POST", path(sim, "/duels:next?wait=30"), srv.admin, "");
+  ASSERT_EQ(n.status, 200) << n.text;
+  EXPECT_EQ(n.body["status"], "ready") << n.text;
+  EXPECT_TRUE(state(first)["waiting_for_reset"]);  // the cell still waits, untouched
+}
+
 TEST_F(RobotApi, StartPoseIsCheckedBeforeThePush) {
   const hw::PusherParams p;
   // The operator's reset leaves the block 3 cm off its start (tolerance 1 cm).
