@@ -2,9 +2,24 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <stdexcept>
 
 namespace prefpush::engine {
+namespace {
+
+// The shortest text that reads back as v: std::to_string gave 2e-9 and 1e-9 both as 0.000000.
+std::string shortest(double v) {
+  char buf[32];
+  for (int digits = 1; digits <= 17; ++digits) {
+    std::snprintf(buf, sizeof buf, "%.*g", digits, v);
+    if (std::strtod(buf, nullptr) == v) break;
+  }
+  return buf;
+}
+
+}  // namespace
 
 void Space::check() const {
   if (params.empty()) throw std::invalid_argument("space: needs at least one parameter");
@@ -23,8 +38,8 @@ void Space::check() const {
     if (!std::isfinite(p.low) || !std::isfinite(p.high))
       throw std::invalid_argument(field + " (" + p.name + "): bounds must be finite numbers");
     if (!(p.low < p.high))
-      throw std::invalid_argument(field + " (" + p.name + "): low (" + std::to_string(p.low) +
-                                  ") must be below high (" + std::to_string(p.high) + ")");
+      throw std::invalid_argument(field + " (" + p.name + "): low (" + shortest(p.low) +
+                                  ") must be below high (" + shortest(p.high) + ")");
     // The unit box divides by the width: it must be a finite number that leaves room for
     // distinct points (-1e308..1e308 overflows to inf and made every proposal NaN).
     const double width = p.high - p.low;

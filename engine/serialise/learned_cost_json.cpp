@@ -1,6 +1,7 @@
 #include "serialise/learned_cost_json.hpp"
 
 #include <cmath>
+#include <initializer_list>
 #include <stdexcept>
 
 #include "serialise/json_vectors.hpp"
@@ -16,6 +17,18 @@ const json& field(const json& j, const char* key) {
   if (!j.is_object() || !j.contains(key))
     throw std::invalid_argument(std::string("learned cost: ") + key + ": missing");
   return j.at(key);
+}
+
+// A key the format does not have is an edit that does nothing (a "scale" of "cost" was read as
+// the latent scale it is not, a CLI review found): refused by name, as rig files and options are.
+void only_keys(const json& j, std::initializer_list<const char*> keys, const std::string& where) {
+  if (!j.is_object()) return;  // field() says what is missing
+  for (auto it = j.begin(); it != j.end(); ++it) {
+    bool known = false;
+    for (const char* k : keys) known = known || it.key() == k;
+    if (!known)
+      throw std::invalid_argument("learned cost: " + where + "unknown field '" + it.key() + "'");
+  }
 }
 
 }  // namespace
@@ -38,6 +51,9 @@ json to_json(const LearnedCost& c) {
 }
 
 LearnedCost learned_cost_from_json(const json& j) {
+  only_keys(j, {"format", "space", "kernel", "tie_threshold", "scale", "comparisons"}, "");
+  if (j.contains("scale") && j["scale"] != "latent")
+    throw std::invalid_argument("learned cost: scale: must be \"latent\" (the model's own scale)");
   const json& format = field(j, "format");
   if (!format.is_string() || format.get<std::string>() != kLearnedCostFormat)
     throw std::invalid_argument(std::string("learned cost: format: must be \"") +
@@ -56,6 +72,7 @@ LearnedCost learned_cost_from_json(const json& j) {
       throw std::invalid_argument("learned cost: space: " + p.name + ": its width is not finite");
   const Eigen::Index d = space.dim();
   const json& kj = field(j, "kernel");
+  only_keys(kj, {"type", "lengthscales", "outputscale"}, "kernel: ");
   Kernel k;
   try {
     k.type = kernel_type_from_string(field(kj, "type").get<std::string>());
@@ -78,6 +95,7 @@ LearnedCost learned_cost_from_json(const json& j) {
     throw std::invalid_argument("learned cost: comparisons: a non-empty array");
   std::vector<Comparison> comps;
   for (const auto& c : cj) {
+    only_keys(c, {"a", "b", "outcome"}, "comparisons: ");
     Comparison x;
     x.a = vector_from(field(c, "a"), "comparisons.a", d);
     x.b = vector_from(field(c, "b"), "comparisons.b", d);

@@ -93,6 +93,8 @@ std::vector<std::int64_t> parse_ids_text(const std::string& text, const std::str
     }
     if (s.empty() || used != s.size() || v < 1 || s[0] == '+' || s[0] == ' ')
       throw std::invalid_argument(what + ": '" + s + "' is not a positive integer id");
+    if (std::find(out.begin(), out.end(), v) != out.end())  // each expert once (a CLI review)
+      throw std::invalid_argument(what + ": expert " + s + " is given twice");
     out.push_back(v);
   }
   return out;

@@ -205,7 +205,7 @@ bool bool_param(const httplib::Request& req, const char* key, bool def) {
   const std::string v = req.get_param_value(key);
   if (v == "true" || v == "1") return true;
   if (v == "false" || v == "0") return false;
-  throw bad_request(std::string(key) + ": must be true or false, got '" + v + "'");
+  throw bad_request(std::string(key) + ": must be true or false (or 1 or 0), got '" + v + "'");
 }
 
 }  // namespace prefpush::http

@@ -267,6 +267,7 @@ TEST(BenchCli, BadArgumentsAreRefused) {
       // A CLI review found these: a folder as the learned cost (an iostream error, exit 1), and
       // two spellings of an output file that does not exist yet (the report replaced the JSON).
       {"--problem", "learned:/tmp", "--methods", "eubo"},
+      {"--problem", "learned:/dev/zero", "--methods", "eubo"},  // was read until memory ran out
       // Settings that were ignored without a word.
       {"--problem", "branin", "--methods", "random,"},
       {"--problem", "branin", "--methods", "random,eubo,random"},  // ran random twice

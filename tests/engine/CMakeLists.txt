@@ -14,7 +14,7 @@ prefpush_test(test_engine_chained_acquisitions LABEL unit SOURCES test_chained_a
               LIBS prefpush_engine)
 prefpush_test(test_engine_acquisitions LABEL slow SOURCES test_acquisitions.cpp LIBS prefpush_engine)
 prefpush_test(test_engine_optimizer LABEL unit SOURCES test_optimizer.cpp test_method_behaviour.cpp
-              test_face_margin.cpp
+              test_face_margin.cpp test_space.cpp
               LIBS prefpush_engine prefpush_engine_json)
 # Issue 12: the fitted linear cost (probit with w >= 0) and the frozen learned cost.
 prefpush_test(test_engine_cost_models LABEL unit SOURCES test_probit_regression.cpp

@@ -143,4 +143,22 @@ TEST(LearnedCost, MalformedJsonIsRefusedWithTheField) {
   j = good;
   j["comparisons"][0]["a"] = {1e6, 0.0};
   expect_field(j, "a point outside the space");
+  // Accepted and ignored before (a CLI review): a scale the file is not in, and unknown keys.
+  for (const nlohmann::json& scale : {nlohmann::json("cost"), nlohmann::json(3)}) {
+    j = good;
+    j["scale"] = scale;
+    expect_field(j, "scale");
+  }
+  j = good;
+  j["comment"] = "x";
+  expect_field(j, "unknown field 'comment'");
+  j = good;
+  j["kernel"]["variance"] = 1;
+  expect_field(j, "kernel: unknown field 'variance'");
+  j = good;
+  j["comparisons"][0]["weight"] = 2;
+  expect_field(j, "comparisons: unknown field 'weight'");
+  j = good;
+  j.erase("scale");  // the one optional key
+  EXPECT_NO_THROW(learned_cost_from_json(j));
 }

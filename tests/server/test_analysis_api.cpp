@@ -171,7 +171,7 @@ TEST_F(Analysis, BadInputIs4xx) {
   for (const char* q :
        {"weights=1,2", "weights=-1,1,1", "weights=nan,1,1", "weights=0,0,0", "weights=1e400,1,1",
         "weights=,1,1", "weights=0x10,1,1", "weights=%201,1,1", "folds=1", "folds=x", "folds=51",
-        "experts=abc", "experts=999", "experts=0", "experts="})
+        "experts=abc", "experts=999", "experts=0", "experts=", "experts=1,1"})
     expect_error(c.get(path(id, std::string("/analysis?") + q), srv.admin), 400);
   expect_error(c.get(path(999, "/analysis"), srv.admin), 404);
   expect_error(c.get(path(id, "/analysis"), ""), 401);
