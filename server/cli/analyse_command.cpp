@@ -38,6 +38,8 @@ store::ExpertRow cli_caller() {
 // The file must exist and be prefpush's: opening a missing one would create an empty database,
 // and opening another program's would add prefpush's tables to it.
 void check_db(const std::string& path) {
+  if (std::filesystem::is_directory(path))
+    throw std::invalid_argument("--db: '" + path + "' is a folder, not a database file");
   if (!std::filesystem::is_regular_file(path))
     throw std::invalid_argument("--db: no database file '" + path + "'");
   if (!store::holds_prefpush_schema(path))

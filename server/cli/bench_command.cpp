@@ -253,6 +253,8 @@ int run_bench(const BenchOptions& opt, const CLI::App& app) {
       nlohmann::json j;
       try {
         j = parse_json_refusing_duplicate_keys(opt.options);
+      } catch (const nlohmann::json::out_of_range&) {  // 1e400 was "not valid JSON"
+        throw std::invalid_argument("--options: a number too large for a double");
       } catch (const nlohmann::json::exception&) {
         throw std::invalid_argument("--options: not valid JSON");
       } catch (const DuplicateJsonKey& e) {

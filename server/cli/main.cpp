@@ -39,6 +39,12 @@ int main(int argc, char** argv) {
     return 0;
   } catch (const CLI::ParseError& e) {
     const auto chosen = app.get_subcommands();
+    // CLI11 checks required flags before it names an unknown one: "simulate -t 1,2,3,4" said
+    // only "--tau is required" (a CLI review).
+    if (!chosen.empty() && dynamic_cast<const CLI::RequiredError*>(&e) &&
+        !chosen.front()->remaining().empty())
+      return usage_error(chosen.front()->get_name(),
+                         "unknown option '" + chosen.front()->remaining().front() + "'");
     if (!chosen.empty()) return usage_error(chosen.front()->get_name(), e.what());
     if (argc < 2) {
       std::cerr << app.help();

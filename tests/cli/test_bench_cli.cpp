@@ -252,6 +252,7 @@ TEST(BenchCli, BadArgumentsAreRefused) {
       {"--problem", "branin", "--methods", "eubo", "--seeds", "two"},
       {"--problem", "branin", "--methods", "eubo", "--seeds", "0"},
       {"--problem", "branin", "--methods", "eubo", "--iters", "-1"},
+      {"--problem", "branin", "--methods", "eubo", "--init", "201"},  // minutes in a silent fit
       {"--problem", "branin", "--methods", "eubo", "--oracle-noise", "nan"},
       {"--problem", "branin", "--methods", "eubo", "--oracle-noise", "%"},
       {"--problem", "branin", "--methods", "eubo", "--oracle-noise", "-5%"},

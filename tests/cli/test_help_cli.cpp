@@ -161,6 +161,13 @@ TEST(HelpCli, MessagesNameTheFlagAndWhatIsWrongWithIt) {
            {"bench",
             {"--problem", "branin", "--methods", "eubo", "--iters", "99999999999"},
             "--iters: an integer in [-2147483648, 2147483647], got 99999999999"},
+           // A CLI review: an unknown option was "--tau is required", 1e400 in --options "not
+           // valid JSON", and a folder as --db "no database file".
+           {"simulate", {"-t", "2,2,1,1"}, "unknown option '-t'"},
+           {"bench",
+            {"--problem", "branin", "--methods", "random", "--options", "{\"refit_every\": 1e400}"},
+            "--options: a number too large for a double"},
+           {"analyse", {"--db", "/tmp", "--campaign", "1"}, "--db: '/tmp' is a folder"},
        }) {
     const Result r = cli_test::run_prefpush(c.command, c.args);
     EXPECT_EQ(r.code, 2) << c.command;

@@ -251,7 +251,8 @@ void BenchConfig::check_settings() const {
     if (std::find(methods.begin(), methods.begin() + i, methods[i]) != methods.begin() + i)
       throw std::invalid_argument("--methods: '" + methods[i] + "' is given twice");
   if (seeds < 1 || seeds > 1000) throw std::invalid_argument("--seeds: must be in [1, 1000]");
-  if (init < 1 || init > 1000) throw std::invalid_argument("--init: must be in [1, 1000]");
+  // 400 initial points fit in seconds; 2,000 took minutes in one silent fit (a CLI review).
+  if (init < 1 || init > 200) throw std::invalid_argument("--init: must be in [1, 200]");
   if (iters < 0 || iters > 1000) throw std::invalid_argument("--iters: must be in [0, 1000]");
   if (jobs < 1 || jobs > 256) throw std::invalid_argument("--jobs: must be in [1, 256]");
   if (!(oracle_noise >= 0) || !std::isfinite(oracle_noise))
