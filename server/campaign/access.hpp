@@ -25,6 +25,19 @@ inline void check_visible(const store::ExpertRow& caller, const store::CampaignR
     throw forbidden("campaign " + std::to_string(c.id) + " is not open to remote voting");
 }
 
+// A remote expert sees only their own votes, in every answer (/duels, /duels/{id}, /history,
+// /votes, the export, the event stream): an attack probe found the lab's votes in the first two.
+inline bool sees_vote(const store::ExpertRow& caller, const store::VoteRow& v) {
+  return !is_remote(caller) || v.expert_id == caller.id;
+}
+
+// A duel row as the caller may see it: a remote expert is not told which lab expert it was given
+// to (with the votes hidden, assigned_expert_id still named who voted).
+inline store::DuelRow as_seen_by(const store::ExpertRow& caller, store::DuelRow d) {
+  if (is_remote(caller) && d.assigned_expert_id != caller.id) d.assigned_expert_id.reset();
+  return d;
+}
+
 // Pausing, closing or opening a campaign to remote voting, and aborting its robot push, are for
 // its creator or an admin.
 inline void require_owner(const store::ExpertRow& caller, const store::CampaignRow& row) {

@@ -11,7 +11,7 @@ namespace prefpush::campaign {
 
 DuelDetail duel_detail(store::Repo& r, const store::DuelRow& d, const engine::Space& space,
                        const store::ExpertRow& caller) {
-  DuelDetail out{d,
+  DuelDetail out{as_seen_by(caller, d),
                  space,
                  *r.experiment(d.a_experiment_id),
                  *r.experiment(d.b_experiment_id),
@@ -20,8 +20,7 @@ DuelDetail duel_detail(store::Repo& r, const store::DuelRow& d, const engine::Sp
                  std::nullopt,
                  std::nullopt};
   for (const auto& v : r.votes_of_duel(d.id))
-    if (v.kind == "vote" && v.active && (!is_remote(caller) || v.expert_id == caller.id))
-      out.votes.push_back(v);
+    if (v.kind == "vote" && v.active && sees_vote(caller, v)) out.votes.push_back(v);
   return out;
 }
 

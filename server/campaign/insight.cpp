@@ -18,13 +18,13 @@ History Insight::history(const store::ExpertRow& caller, std::int64_t campaign_i
     for (const auto& e : exps) by_id[e.id] = &e;
     std::map<std::int64_t, std::vector<store::VoteRow>> votes;
     for (auto& v : r.votes_of_campaign(campaign_id))
-      if (v.kind == "vote") votes[v.duel_id].push_back(std::move(v));
+      if (v.kind == "vote" && sees_vote(caller, v)) votes[v.duel_id].push_back(std::move(v));
     std::int64_t max_exp = 0;
     std::optional<double> best;
     for (const auto& d : r.duels(campaign_id)) {
       if (is_remote(caller) && !r.is_assigned(d.id, caller.id)) continue;
       HistoryRow row;
-      row.duel = d;
+      row.duel = as_seen_by(caller, d);
       const auto& ea = *by_id.at(d.a_experiment_id);
       const auto& eb = *by_id.at(d.b_experiment_id);
       row.a = parse_point(ea.params_json);
@@ -146,9 +146,10 @@ ExportData Insight::export_all(const store::ExpertRow& caller, std::int64_t camp
     }
     // A remote expert exports what /duels and /votes show them: their duels and their votes.
     for (auto& d : r.duels(campaign_id))
-      if (!is_remote(caller) || r.is_assigned(d.id, caller.id)) out.duels.push_back(std::move(d));
+      if (!is_remote(caller) || r.is_assigned(d.id, caller.id))
+        out.duels.push_back(as_seen_by(caller, std::move(d)));
     for (auto& v : r.votes_of_campaign(campaign_id))
-      if (!is_remote(caller) || v.expert_id == caller.id) out.votes.push_back(std::move(v));
+      if (sees_vote(caller, v)) out.votes.push_back(std::move(v));
     return out;
   });
 }

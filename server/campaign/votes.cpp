@@ -131,7 +131,7 @@ std::vector<store::VoteRow> Votes::list(const store::ExpertRow& caller, std::int
     check_visible(caller, load_campaign(r, campaign_id).row);
     std::vector<store::VoteRow> out;
     for (auto& v : r.votes_of_campaign(campaign_id))
-      if (!is_remote(caller) || v.expert_id == caller.id) out.push_back(std::move(v));
+      if (sees_vote(caller, v)) out.push_back(std::move(v));
     return out;
   });
 }

@@ -76,8 +76,9 @@ int main(int argc, char** argv) {
     std::cerr << "prefpush " << command << ": " << e.what() << "\n";
     return 1;
   }
-  // A result printed to a full disk or a closed stdout is lost: say so, and do not exit 0.
-  if (!std::cout.flush()) {
+  // A result printed to a full disk or a closed stdout is lost: say so, and do not exit 0. (serve
+  // prints only its banner, and says so at start; its exit status is the server's.)
+  if (command != "serve" && !std::cout.flush()) {
     std::cerr << "prefpush " << command << ": cannot write standard output\n";
     return code == 0 ? 1 : code;
   }

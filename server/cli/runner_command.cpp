@@ -94,15 +94,15 @@ constexpr int kStdinClosed = -1;
 std::string server_address(const std::string& given) {
   std::string url = given;
   while (!url.empty() && url.back() == '/') url.pop_back();
-  static const std::regex form(
-      R"(^https?://(\[[0-9A-Fa-f:.]+\]|[A-Za-z0-9._-]+)(:([0-9]{1,5}))?$)");
+  // An IPv6 address as httplib 0.11's client reads one: digits and colons only ([::1]).
+  static const std::regex form(R"(^https?://(\[[0-9:]+\]|[A-Za-z0-9._-]+)(:([0-9]{1,5}))?$)");
   std::smatch m;
   const bool ok = std::regex_match(url, m, form) &&
                   (!m[3].matched || (std::stoi(m[3].str()) >= 1 && std::stoi(m[3].str()) <= 65535));
   if (!ok)
     throw std::invalid_argument(
-        "--url: give the server as http://HOST:PORT (or https://), "
-        "without a path; got '" +
+        "--url: give the server as http://HOST:PORT (or https://), without a path, an IPv6 "
+        "address only of digits ([::1]); got '" +
         given + "'");
   return url;
 }
@@ -271,11 +271,13 @@ int run_runner(RunnerOptions& opt) {
     if (token.empty())
       return runner_usage_error("--token-file: no token on the first line of " + opt.token_file);
   }
-  std::unique_ptr<backends::RobotBackendEntry> robot;
+  // Shared with the operator's thread, which is detached (it may block on stdin for good).
+  std::shared_ptr<backends::RobotBackendEntry> robot;
   // Ctrl-C or SIGTERM: stop the push, hand its claim back (:fail) and exit; a claim kept by a
   // runner that is gone held its push from every other runner. Blocked before the robot's threads.
   StopSignals signals;
-  std::atomic<int> stop{0};
+  const auto stop_flag = std::make_shared<std::atomic<int>>(0);
+  std::atomic<int>& stop = *stop_flag;
   try {
     robot = make_robot(opt.rig_file, opt.fake_rig, /*auto_reset=*/true);
   } catch (const std::invalid_argument& e) {
@@ -292,12 +294,19 @@ int run_runner(RunnerOptions& opt) {
   if (robot->rig().require_reset_confirmation) {
     std::cerr << "prefpush runner: put the block at its start pose and press Enter before each "
                  "push\n";
-    operator_thread = std::thread([&robot, &stop] {
+    operator_thread = std::thread([robot, stop_flag] {
       std::string line;
       while (std::getline(std::cin, line)) robot->confirm_reset();
-      // Without stdin no reset can ever be confirmed: waiting would hang with the claim held.
-      stop = kStdinClosed;
-      robot->abort("standard input closed: no reset can be confirmed");
+      // Without stdin no reset can ever be confirmed: the runner stops, and a push that waits
+      // for its reset is cancelled (it would wait for good with its claim held); a push under
+      // way runs to its end. (Polled: the push may reach its wait after stdin closed.)
+      int none = 0;
+      stop_flag->compare_exchange_strong(none, kStdinClosed);
+      for (;;) {
+        if (const auto live = robot->live_state(); live && live->phase == "waiting_for_reset")
+          robot->abort("standard input closed: no reset can be confirmed");
+        std::this_thread::sleep_for(std::chrono::milliseconds(100));
+      }
     });
     operator_thread.detach();
   }

@@ -237,7 +237,11 @@ int run_serve(ServeOptions& opt) {
   } else {
     std::cout << "  admin token: shown at first start; to set a new one use --admin-token-file\n";
   }
-  std::cout.flush();
+  if (!std::cout.flush())
+    std::cerr << "prefpush serve: cannot write standard output: the lines above are lost"
+              << (created && !admin_token_file ? " (the new admin token is in " + token_file + ")"
+                                               : std::string())
+              << "\n";
 
   signals.on_signal([&app](int sig) {
     std::cerr << "prefpush serve: signal " << sig << ", stopping\n";

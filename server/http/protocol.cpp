@@ -168,6 +168,12 @@ void install_protocol_handlers(httplib::Server& server, RouteTable routes) {
     // httplib passes its own (mutable) request as const; the missing length is filled in here,
     // before it would read a body that never comes.
     auto& req = const_cast<httplib::Request&>(creq);
+    // Answers are whole: httplib cut any answer to the ranges asked for, a JSON document into
+    // invalid JSON under 200, and built a part for each of 2,500 ranges "0-" (320 MB from the
+    // 128 KB openapi.json). Ignoring Range is what RFC 9110 allows a server (first, so
+    // the error answers below are whole too; httplib itself answers a Range it cannot parse 416).
+    req.ranges.clear();
+    req.headers.erase("Range");
     if (req.has_header("Transfer-Encoding")) {
       // httplib buffers a chunked body whole, past the body limit and before any token is
       // checked (300 MiB from a client without one), and a bad chunk left the rest of the stream
@@ -195,11 +201,6 @@ void install_protocol_handlers(httplib::Server& server, RouteTable routes) {
                       "request bodies are not taken compressed (Content-Encoding)");
       return httplib::Server::HandlerResponse::Handled;
     }
-    // Answers are whole: httplib cut any answer to the ranges asked for, a JSON document into
-    // invalid JSON under 200, and built a part for each of 2,500 ranges "0-" (320 MB from the
-    // 128 KB openapi.json). Ignoring Range is what RFC 9110 allows a server.
-    req.ranges.clear();
-    req.headers.erase("Range");
     const std::string type = req.get_header_value("Content-Type");
     if (type.rfind("multipart/", 0) == 0) {
       close_after(res);  // the body is left unread

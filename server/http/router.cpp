@@ -3,10 +3,14 @@
 
 #include <httplib.h>
 
+#include <cctype>
+#include <set>
+
 #include "campaign/errors.hpp"
 #include "http/access_log.hpp"
 #include "http/bearer.hpp"
 #include "http/errors.hpp"
+#include "http/openapi.hpp"
 
 namespace prefpush::http {
 namespace {
@@ -41,6 +45,38 @@ int status_of(campaign::ErrorKind k) {
       return 409;
   }
   return 500;
+}
+
+// The query parameters the API description gives a route: the one list the server takes
+// (a misspelt ?trajectory= on a duel was ignored, and of a key given twice the first won).
+std::set<std::string> query_keys(const std::string& method, const std::string& tmpl) {
+  static const json doc = json::parse(openapi_document());
+  std::set<std::string> keys;
+  auto take = [&](const json& params) {
+    for (const auto& p : params)
+      if (p.is_object() && p.value("in", "") == "query") keys.insert(p.value("name", ""));
+  };
+  const auto path = doc["paths"].find(tmpl);
+  if (path == doc["paths"].end()) return keys;
+  if (path->contains("parameters")) take((*path)["parameters"]);
+  std::string m = method;
+  for (char& ch : m) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
+  if (path->contains(m) && (*path)[m].contains("parameters")) take((*path)[m]["parameters"]);
+  return keys;
+}
+
+void check_query(const httplib::Request& req, const std::set<std::string>& keys,
+                 const std::string& tmpl) {
+  for (auto it = req.params.begin(); it != req.params.end(); ++it) {
+    if (!keys.count(it->first)) {
+      std::string known;
+      for (const auto& k : keys) known += (known.empty() ? "" : ", ") + k;
+      throw bad_request("unknown query parameter '" + it->first + "' on " + tmpl + " (it takes " +
+                        (known.empty() ? std::string("none") : known) + ")");
+    }
+    if (req.params.count(it->first) > 1)
+      throw bad_request("query parameter '" + it->first + "' is given more than once");
+  }
 }
 
 bool allowed(Access access, const std::string& role) {
@@ -95,8 +131,10 @@ std::string code_for_status(int status) {
 void Router::add(const std::string& method, const std::string& tmpl, Access access, Handler h) {
   routes_.push_back(RouteInfo{method, tmpl});
   campaign::Experts* experts = &experts_;
-  auto wrapped = [experts, access, h, tmpl](const httplib::Request& req, httplib::Response& res) {
+  auto wrapped = [experts, access, h, tmpl, keys = query_keys(method, tmpl)](
+                     const httplib::Request& req, httplib::Response& res) {
     try {
+      check_query(req, keys, tmpl);
       Call call{req, res, {}, {}, {}};
       for (std::size_t i = 1; i < req.matches.size(); ++i) {
         try {

@@ -561,6 +561,27 @@ TEST_F(Api, ParameterNamesArePrintableAndQuotedInTheCsvExport) {
   }
 }
 
+// An attack probe: a misspelt query key (?trajectories= on an experiment, which takes
+// ?trajectory=) was ignored, and of a key given twice the first won. The keys a route takes are
+// those the API description gives it.
+TEST_F(Api, AQueryKeyARouteDoesNotTakeOrTakesTwiceIs400) {
+  const auto id = make_campaign(none_campaign(3, 1));
+  const std::string base = "/api/v1/campaigns/" + std::to_string(id);
+  auto said = [&](const std::string& path, const std::string& what) {
+    const auto r = c.get(path, srv.admin);
+    expect_error(r, 400);
+    EXPECT_NE(r.text.find(what), std::string::npos) << path << ": " << r.text;
+  };
+  said("/api/v1/me?x=1", "unknown query parameter 'x' on /api/v1/me (it takes none)");
+  said(base + "/model?vary=x&n=5&n=6", "query parameter 'n' is given more than once");
+  said(base + "/export?format=csv&format=json", "'format' is given more than once");
+  const auto duel = next(id, srv.admin)["duel"];
+  said("/api/v1/experiments/" + std::to_string(duel["a"]["id"].get<int>()) + "?trajectories=false",
+       "unknown query parameter 'trajectories' on /api/v1/experiments/{id} (it takes trajectory)");
+  EXPECT_EQ(c.get(base + "/export?format=csv", srv.admin).status, 200);
+  EXPECT_EQ(c.get(base + "/model?vary=x&n=5", srv.admin).status, 200);
+}
+
 // A model slice over the widest space the server takes: width * index overflowed to inf, and
 // the slice was refused ("row 2 has a NaN").
 TEST_F(Api, AModelSliceOfTheWidestSpaceIsFinite) {
@@ -681,9 +702,15 @@ TEST_F(Api, ARemoteExpertSeesNoOtherExpertsVotesAnywhere) {
   ASSERT_EQ(listed.body["duels"].size(), 1u) << listed.text;
   const auto one = c.get("/api/v1/duels/" + std::to_string(mine) + "?trajectories=false", rita);
   ASSERT_EQ(one.status, 200) << one.text;
+  const auto history = c.get(base + "/history", rita);  // a review found the lab's vote there
+  ASSERT_EQ(history.status, 200) << history.text;
+  ASSERT_EQ(history.body["duels"].size(), 1u) << history.text;
+  ASSERT_EQ(history.body["duels"][0]["votes"].size(), 1u) << history.text;
+  EXPECT_EQ(history.body["duels"][0]["votes"][0]["expert"], "rita") << history.text;
   for (const json& d : {listed.body["duels"][0], one.body}) {
     ASSERT_EQ(d["votes"].size(), 1u) << d;
     EXPECT_EQ(d["votes"][0]["expert_id"], c.get("/api/v1/me", rita).body["id"]) << d;
+    EXPECT_TRUE(d["assigned_expert_id"].is_null()) << d;  // it named the lab expert who voted
   }
   EXPECT_GE(c.get("/api/v1/duels/" + std::to_string(mine) + "?trajectories=false", srv.admin)
                 .body["votes"]

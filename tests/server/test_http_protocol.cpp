@@ -172,10 +172,10 @@ TEST_F(HttpProtocol, AChunkedBodyIsRefusedBeforeItIsReadAndTheConnectionCloses) 
   ASSERT_TRUE(s.ok());
   ASSERT_TRUE(
       s.send("POST /api/v1/campaigns HTTP/1.1\r\nHost: x\r\nTransfer-Encoding: chunked\r\n"
-             "Content-Type: application/json\r\n\r\n"));
+             "Content-Type: application/json\r\nRange: bytes=0-5\r\n\r\n"));
   const std::string r = s.read_response();  // no chunk sent: the answer must not wait for one
   EXPECT_EQ(test::status_of(r), 411) << r;
-  EXPECT_EQ(error_body(r).value("code", ""), "length_required");
+  EXPECT_EQ(error_body(r).value("code", ""), "length_required");  // whole despite the Range
   EXPECT_EQ(test::header_of(r, "Connection"), "close") << r;
   // What follows on the socket is not served as another request.
   s.send("-1\r\nGET /api/v1/me HTTP/1.1\r\nHost: x\r\nAuthorization: Bearer " + srv.admin +
@@ -220,8 +220,8 @@ TEST_F(HttpProtocol, ContentLengthIsOneDecimalNumber) {
       "POST /api/v1/experts HTTP/1.1\r\nHost: x\r\nContent-Length: 2\r\nContent-Length: 2\r\n"
       "Authorization: Bearer " +
       srv.admin + "\r\nConnection: close\r\n\r\n{}");
-  EXPECT_NE(test::status_of(ok), 500) << ok;
-  EXPECT_EQ(error_body(ok).value("message", "").find("Content-Length"), std::string::npos) << ok;
+  EXPECT_EQ(test::status_of(ok), 400) << ok;  // the body's own error: it was read as one
+  EXPECT_NE(error_body(ok).value("message", "").find("body.name"), std::string::npos) << ok;
 }
 
 // An attack probe: httplib cut any answer to the ranges asked for: GET /me with "bytes=0-10" was
@@ -244,8 +244,8 @@ TEST_F(HttpProtocol, RangeIsIgnoredAndEveryAnswerIsWhole) {
   EXPECT_LT(spec.size(), 1u << 20);
 }
 
-// Errors made before any route (431 from httplib, 408 and 431 written by the guarded stream)
-// carried none of the security headers every other answer has.
+// Errors made before any route (414 and 431 from httplib or the guarded stream) carried none of
+// the security headers every other answer has.
 TEST_F(HttpProtocol, ErrorsMadeBeforeRoutingCarryTheSecurityHeaders) {
   const std::string too_large = exchange(
       "GET /api/v1/health HTTP/1.1\r\nHost: x\r\nX-Big: " + std::string(20000, 'a') + "\r\n\r\n");

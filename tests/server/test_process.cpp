@@ -81,6 +81,26 @@ TEST(Process, ServeRefusesFilesThatWouldHarmTheDatabase) {
   std::filesystem::remove_all(dir);
 }
 
+// A review: the check that a result reached stdout ran after the server stopped, so a server
+// started with stdout closed served its whole life and then exited 1 on an orderly SIGTERM. It
+// says at start that its banner is lost, and a stop is still exit 0.
+TEST(Process, ServeWithStdoutClosedSaysSoAtStartAndStopsWithExit0) {
+  const std::string bin = PREFPUSH_BINARY;
+  const std::string dir = test::temp_dir();
+  std::string out;
+  test::run_command("sh -c '" + bin + " serve --port 0 --db " + dir + "/x.db >&- 2>" + dir +
+                        "/err & pid=$!; sleep 1; kill -TERM $pid; wait $pid; echo $?'",
+                    &out);
+  EXPECT_EQ(out, "0\n");
+  const std::string err = test::slurp(dir + "/err");
+  EXPECT_NE(err.find("cannot write standard output: the lines above are lost (the new admin "
+                     "token is in " +
+                     dir + "/x.db.admin-token)"),
+            std::string::npos)
+      << err;
+  std::filesystem::remove_all(dir);
+}
+
 TEST(Process, FirstStartSavesTheAdminTokenReadableByTheOwnerOnly) {
   const std::string dir = test::temp_dir();
   const std::string db = dir + "/first.db";

@@ -302,8 +302,8 @@ TEST(RobotProcess, TheRunnerRefusesWhatItCanNeverServe) {
                               &err),
             2);
   EXPECT_NE(err.find("its backend is sim"), std::string::npos) << err;
-  for (const std::string& bad :
-       std::vector<std::string>{url + "/api/v1", url + "0000000", "http://[::1"}) {
+  for (const std::string& bad : std::vector<std::string>{url + "/api/v1", url + "0000000",
+                                                         "http://[::1", "http://[fe80::1]:8080"}) {
     EXPECT_EQ(test::run_command(runner + "--url '" + bad + "' 2>&1", &err), 2) << bad;
     EXPECT_NE(err.find("--url: give the server as http://HOST:PORT"), std::string::npos) << err;
   }
