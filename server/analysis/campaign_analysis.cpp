@@ -11,6 +11,10 @@ namespace prefpush::analysis {
 void AnalysisRequest::check() const {
   if (weights) weights->check("weights");
   if (folds < 2 || folds > 50) throw std::invalid_argument("folds: must be in [2, 50]");
+  for (std::size_t i = 0; i < experts.size(); ++i)  // each once (a CLI review and a review)
+    if (std::find(experts.begin(), experts.begin() + i, experts[i]) != experts.begin() + i)
+      throw std::invalid_argument("experts: expert " + std::to_string(experts[i]) +
+                                  " is given twice");
 }
 
 std::vector<const Vote*> select_votes(const Dataset& d, const std::vector<std::int64_t>& experts) {
@@ -93,8 +97,6 @@ std::vector<std::int64_t> parse_ids_text(const std::string& text, const std::str
     }
     if (s.empty() || used != s.size() || v < 1 || s[0] == '+' || s[0] == ' ')
       throw std::invalid_argument(what + ": '" + s + "' is not a positive integer id");
-    if (std::find(out.begin(), out.end(), v) != out.end())  // each expert once (a CLI review)
-      throw std::invalid_argument(what + ": expert " + s + " is given twice");
     out.push_back(v);
   }
   return out;

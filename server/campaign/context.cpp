@@ -33,8 +33,8 @@ std::vector<std::int64_t> Demand::pool_waiting(std::int64_t c) {
 void Demand::set_busy(std::int64_t c, bool busy) {
   std::lock_guard lk(mutex_);
   if (busy)
-    busy_.insert(c);
-  else
+    ++busy_[c];
+  else if (--busy_[c] <= 0)
     busy_.erase(c);
 }
 bool Demand::busy(std::int64_t c) {

@@ -37,7 +37,7 @@ class Demand {
   std::mutex mutex_;
   std::map<std::int64_t, std::set<std::int64_t>> live_;
   std::map<std::int64_t, std::vector<std::int64_t>> pool_;  // in order of arrival
-  std::set<std::int64_t> busy_;
+  std::map<std::int64_t, int> busy_;  // steps running (a cell campaign may run two at once)
   std::map<std::int64_t, std::string> errors_;
 };
 

@@ -49,7 +49,7 @@ struct Proposer::Plan {
   std::vector<std::int64_t> experts;  // pool: the remote experts to serve, in order
 };
 
-bool Proposer::plan(std::int64_t campaign_id, Plan& p) {
+bool Proposer::plan(std::int64_t campaign_id, Plan& p, Part part, bool& live_due) {
   const auto live_waiting = ctx_.demand.live_waiting(campaign_id);
   const auto pool_waiting = ctx_.demand.pool_waiting(campaign_id);
   return ctx_.store.read([&](store::Repo& r) {
@@ -68,10 +68,14 @@ bool Proposer::plan(std::int64_t campaign_id, Plan& p) {
       // One duel ahead when nobody holds one (the next expert gets it at once); more when
       // several experts are waiting at the same time.
       if ((open == 0 && unassigned == 0) || unassigned < waiting) {
-        p.kind = Plan::Kind::live;
-        return true;
+        if (part != Part::stored_pushes) {
+          p.kind = Plan::Kind::live;
+          return true;
+        }
+        live_due = true;
       }
     }
+    if (part == Part::live_duel) return false;
     for (std::int64_t e : pool_waiting) {
       // One pool duel ahead of the one the expert is looking at: the next appears at once after
       // the vote (it is chosen from the votes before the current one).
@@ -94,14 +98,15 @@ bool Proposer::plan(std::int64_t campaign_id, Plan& p) {
   });
 }
 
-void Proposer::step(std::int64_t campaign_id) {
+bool Proposer::step(std::int64_t campaign_id, Part part) {
   ctx_.demand.set_busy(campaign_id, true);
+  bool live_due = false;
   try {
     // Bounded: a campaign asks for at most a few duels at a time.
     int failed = 0;
     for (int i = 0; i < 64; ++i) {
       Plan p;
-      if (!plan(campaign_id, p)) break;
+      if (!plan(campaign_id, p, part, live_due)) break;
       if (p.kind == Plan::Kind::live && !propose_live(p) && ++failed >= kMaxFailedPushes)
         throw std::runtime_error(std::to_string(failed) +
                                  " pushes in a row stopped for safety; the duel waits (check "
@@ -119,6 +124,7 @@ void Proposer::step(std::int64_t campaign_id) {
     ctx_.events.publish(campaign_id, "error", json{{"message", e.what()}});
   }
   ctx_.demand.set_busy(campaign_id, false);
+  return live_due;
 }
 
 // Once the budget is spent no duel is proposed any more, so the recommendation is refitted here

@@ -14,11 +14,16 @@ namespace prefpush::campaign {
 class Proposer {
  public:
   explicit Proposer(Context& ctx) : ctx_(ctx) {}
-  void step(std::int64_t campaign_id);
+  // What one step does: everything the campaign's experts wait for, or everything but the next
+  // live duel (whose new pushes wait for a robot cell; the step then says one is due), or only
+  // that live duel (on the cell's thread, while the shared threads serve the rest).
+  enum class Part { all, stored_pushes, live_duel };
+  // True when a live duel is due that this part left.
+  bool step(std::int64_t campaign_id, Part part = Part::all);
 
  private:
   struct Plan;
-  bool plan(std::int64_t campaign_id, Plan& plan);
+  bool plan(std::int64_t campaign_id, Plan& plan, Part part, bool& live_due);
   // False when a new push failed (stored alone, no duel made).
   bool propose_live(const Plan& plan);
   void propose_pool(const Plan& plan);

@@ -5,12 +5,14 @@ namespace prefpush::campaign {
 Services::Services(store::Store& store, EventHub& events, const backends::Registry& backends,
                    int worker_threads)
     : ctx{store, events, backends, {}, {}},
-      cell_worker_(1, [this](std::int64_t c) { proposer.step(c); }),
+      cell_worker_(1, [this](std::int64_t c) { proposer.step(c, Proposer::Part::live_duel); }),
       worker_(worker_threads, [this](std::int64_t c) {
-        if (on_cell(c))
-          cell_worker_.trigger(c);
-        else
+        // A campaign on the cell: its pool duels and recommendation here, its live duel (new
+        // pushes) on the cell's thread.
+        if (!on_cell(c))
           proposer.step(c);
+        else if (proposer.step(c, Proposer::Part::stored_pushes))
+          cell_worker_.trigger(c);
       }) {
   ctx.trigger = [this](std::int64_t c) { worker_.trigger(c); };
 }
@@ -33,11 +35,8 @@ bool Services::on_cell(std::int64_t campaign) {
 }
 
 void Services::wait_idle() {
-  // The shared worker hands steps to the cell's, whose steps trigger the shared one again.
-  do {
-    worker_.wait_idle();
-    cell_worker_.wait_idle();
-  } while (!worker_.idle());
+  worker_.wait_idle();  // first: it hands live duels of the cell's campaigns to the cell's worker
+  cell_worker_.wait_idle();
 }
 
 void Services::stop() {

@@ -1,9 +1,10 @@
 #pragma once
 // The campaign services of one server, wired to one store, event hub and backend registry, with
 // the background workers that run the Proposer. Every write is committed before a call returns.
-// A campaign on a physical cell (backend robot) is stepped by the cell's own thread: its push
-// holds the thread while it waits for the cell or for the operator's reset, and on the shared
-// threads two such campaigns held them all and no other campaign got a duel (an attack probe).
+// The live duels of a campaign on a physical cell (backend robot) are made by the cell's own
+// thread: their pushes hold it while they wait for the cell or for the operator's reset, and on
+// the shared threads two such campaigns held them all and no other campaign got a duel (an attack
+// probe). Their pool duels and recommendations, from stored pushes, stay on the shared threads.
 #include <cstdint>
 #include <map>
 #include <mutex>
@@ -51,7 +52,7 @@ class Services {
   bool on_cell(std::int64_t campaign);
   std::mutex cell_mutex_;
   std::map<std::int64_t, bool> on_cell_;
-  // Last: their threads use the members above; the shared worker hands cell campaigns on.
+  // Last: their threads use the members above; the shared worker hands live cell duels on.
   Worker cell_worker_;
   Worker worker_;
 };

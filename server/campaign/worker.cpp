@@ -31,11 +31,6 @@ void Worker::wait_idle() {
   idle_cv_.wait(lk, [&] { return stopping_ || (queue_.empty() && running_ == 0); });
 }
 
-bool Worker::idle() {
-  std::lock_guard lk(mutex_);
-  return stopping_ || (queue_.empty() && running_ == 0);
-}
-
 void Worker::stop() {
   {
     std::lock_guard lk(mutex_);

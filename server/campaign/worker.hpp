@@ -24,8 +24,7 @@ class Worker {
   void trigger(std::int64_t campaign);
   // Waits until no job is queued or running (tests, orderly shutdown).
   void wait_idle();
-  // No job queued or running now.
-  bool idle();
+
   // Finishes the running jobs, drops queued ones, joins the threads.
   void stop();
 

@@ -5,6 +5,19 @@
 
 #include "cli/commands.hpp"
 
+namespace {
+
+// Prints text and flushes: a result (or help) printed to a full disk or a closed stdout is lost,
+// so that is said and the exit status is not 0.
+int printed(const std::string& text, const std::string& command, int code = 0) {
+  std::cout << text;
+  if (std::cout.flush()) return code;
+  std::cerr << "prefpush " << command << ": cannot write standard output\n";
+  return code == 0 ? 1 : code;
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
   using namespace prefpush::cli;
   CLI::App app{"Tunes a robot pusher controller from an expert's pairwise preferences.",
@@ -19,24 +32,21 @@ int main(int argc, char** argv) {
   const Run learn_cost = add_learn_cost(app);
   const Run runner = add_runner(app);
   if (argc >= 2 && std::string(argv[1]) == "help") {
-    if (argc == 2) {
-      std::cout << app.help();
-      return 0;
-    }
     // "prefpush help bench" is "prefpush bench --help".
+    if (argc > 3) return usage_error("", "help: one command at most");
+    const std::string about = argc == 3 ? argv[2] : "";
+    std::string text;
+    if (about.empty() || about == "-h" || about == "--help") text = app.help();
     for (const CLI::App* sub : app.get_subcommands({}))
-      if (argc == 3 && sub->get_name() == argv[2]) {
-        std::cout << sub->help("prefpush");
-        return 0;
-      }
-    return usage_error("", "help: unknown command '" + std::string(argv[2]) + "'");
+      if (sub->get_name() == about) text = sub->help("prefpush");
+    if (text.empty()) return usage_error("", "help: unknown command '" + about + "'");
+    return printed(text, "help");
   }
   std::string command;
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp&) {
-    std::cout << app.help();
-    return 0;
+    return printed(app.help(), "help");
   } catch (const CLI::ParseError& e) {
     const auto chosen = app.get_subcommands();
     // CLI11 checks required flags before it names an unknown one: "simulate -t 1,2,3,4" said
@@ -76,11 +86,7 @@ int main(int argc, char** argv) {
     std::cerr << "prefpush " << command << ": " << e.what() << "\n";
     return 1;
   }
-  // A result printed to a full disk or a closed stdout is lost: say so, and do not exit 0. (serve
-  // prints only its banner, and says so at start; its exit status is the server's.)
-  if (command != "serve" && !std::cout.flush()) {
-    std::cerr << "prefpush " << command << ": cannot write standard output\n";
-    return code == 0 ? 1 : code;
-  }
-  return code;
+  // serve prints only its banner, and says at start when it is lost; its exit status is the
+  // server's.
+  return command == "serve" ? code : printed("", command, code);
 }

@@ -20,11 +20,12 @@ inline bool writable(const std::string& file) {
   namespace fs = std::filesystem;
   std::error_code ec;
   const bool existed = fs::exists(file, ec);
-  // Through a dangling link the open creates the file it names: that one goes, the link stays.
+  // Through a dangling link (or a chain of them) the open creates the file at its end: that one
+  // goes, the links stay.
   fs::path created = file;
-  if (fs::is_symlink(fs::symlink_status(file, ec))) {
-    const fs::path target = fs::read_symlink(file, ec);
-    created = target.is_absolute() ? target : fs::path(file).parent_path() / target;
+  for (int hops = 0; hops < 40 && fs::is_symlink(fs::symlink_status(created, ec)); ++hops) {
+    const fs::path target = fs::read_symlink(created, ec);
+    created = target.is_absolute() ? target : created.parent_path() / target;
   }
   const bool ok = static_cast<bool>(std::ofstream(file, std::ios::app));
   if (ok && !existed) fs::remove(created, ec);

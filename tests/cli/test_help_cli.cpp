@@ -64,22 +64,32 @@ TEST(HelpCli, HelpWithACommandIsThatCommandsHelp) {
   const Result unknown = cli_test::run_prefpush("help", {"nope"});
   EXPECT_EQ(unknown.code, 2);
   EXPECT_NE(unknown.err.find("unknown command 'nope'"), std::string::npos) << unknown.err;
+  // A review: "help bench extra" named bench unknown, and "help -h" was an unknown command.
+  const Result extra = cli_test::run_prefpush("help", {"bench", "extra"});
+  EXPECT_EQ(extra.code, 2);
+  EXPECT_NE(extra.err.find("help: one command at most"), std::string::npos) << extra.err;
+  const Result dash = cli_test::run_prefpush("help", {"-h"});
+  EXPECT_EQ(dash.code, 0) << dash.err;
+  EXPECT_EQ(dash.out, cli_test::run_prefpush("--help", {}).out);
 }
 
 // A result printed to a full disk or a closed stdout was lost with exit 0 (a CLI review).
 TEST(HelpCli, AResultThatCannotBeWrittenIsAFailure) {
   const std::string bin = PREFPUSH_BINARY;
-  for (const std::string to : {"> /dev/full", ">&-"}) {
-    const std::string err = "/tmp/prefpush-help-cli-err-" + std::to_string(::getpid());
-    const int status =
-        std::system((bin + " simulate --tau 2,2,1,1 --noiseless " + to + " 2>" + err).c_str());
-    ASSERT_TRUE(WIFEXITED(status)) << to;
-    EXPECT_EQ(WEXITSTATUS(status), 1) << to;
-    EXPECT_NE(cli_test::slurp(err).find("prefpush simulate: cannot write standard output"),
-              std::string::npos)
-        << to << ": " << cli_test::slurp(err);
-    std::remove(err.c_str());
-  }
+  for (const std::string to : {"> /dev/full", ">&-"})
+    for (const auto& [args, who] : std::vector<std::pair<std::string, std::string>>{
+             {"simulate --tau 2,2,1,1 --noiseless", "simulate"},
+             {"bench --help", "help"},
+             {"help bench", "help"}}) {
+      const std::string err = "/tmp/prefpush-help-cli-err-" + std::to_string(::getpid());
+      const int status = std::system((bin + " " + args + " " + to + " 2>" + err).c_str());
+      ASSERT_TRUE(WIFEXITED(status)) << args << to;
+      EXPECT_EQ(WEXITSTATUS(status), 1) << args << to;
+      EXPECT_NE(cli_test::slurp(err).find("prefpush " + who + ": cannot write standard output"),
+                std::string::npos)
+          << args << to << ": " << cli_test::slurp(err);
+      std::remove(err.c_str());
+    }
 }
 
 // bench --help gives each default, and the defaults it gives are the ones a run without the flag

@@ -116,6 +116,11 @@ TEST(OutputFiles, TheCheckThroughADanglingLinkLeavesTheLinkAndNoFile) {
   EXPECT_TRUE(writable((d / "sub" / "rel.json").string()));
   EXPECT_TRUE(fs::is_symlink(fs::symlink_status(d / "sub" / "rel.json")));
   EXPECT_FALSE(fs::exists(d / "target2.json"));
+  fs::create_symlink(d / "link3.json", d / "link2.json");  // link2 -> link3 -> (nothing)
+  fs::create_symlink("target3.json", d / "link3.json");
+  EXPECT_TRUE(writable((d / "link2.json").string()));
+  EXPECT_TRUE(fs::is_symlink(fs::symlink_status(d / "link3.json")));  // a review: it was removed
+  EXPECT_FALSE(fs::exists(d / "target3.json"));
   fs::remove_all(d);
 }
 

@@ -178,6 +178,10 @@ TEST_F(Analysis, BadInputIs4xx) {
   const auto rex = make_expert("rex", "remote");
   expect_error(c.get(path(id, "/analysis"), rex), 403);
   // A run through the API is bounded (it holds an HTTP worker): budget 500 x 50 seeds was taken.
+  const auto twice = c.post(path(id, "/analysis:bo"), srv.admin,
+                            {{"budget", 5}, {"seeds", 1}, {"experts", {1, 1}}});
+  expect_error(twice, 400);  // as experts=1,1 (a review found the body took it)
+  EXPECT_NE(twice.text.find("expert 1 is given twice"), std::string::npos) << twice.text;
   for (const json& b : {json{{"budget", 201}}, json{{"budget", 200}, {"seeds", 11}},
                         json{{"budget", 500}, {"seeds", 50}}}) {
     const auto r = c.post(path(id, "/analysis:bo"), srv.admin, b);
