@@ -1,5 +1,6 @@
 #include "campaign/experts.hpp"
 
+#include <algorithm>
 #include <stdexcept>
 
 #include "campaign/errors.hpp"
@@ -84,6 +85,7 @@ std::vector<store::TokenRow> Experts::tokens(const store::ExpertRow& caller,
 }
 
 store::TokenRow Experts::revoke(const store::ExpertRow& caller, std::int64_t token_id) {
+  std::vector<std::int64_t> released;
   store::TokenRow t = ctx_.store.write([&](store::Repo& r) {
     auto t = r.token(token_id);
     if (!t) throw not_found("token " + std::to_string(token_id) + " does not exist");
@@ -91,8 +93,14 @@ store::TokenRow Experts::revoke(const store::ExpertRow& caller, std::int64_t tok
       throw forbidden("token " + std::to_string(token_id) + " belongs to another expert");
     r.revoke_token(token_id);
     cache_.erase(t->sha256);
+    // An expert left without a token can never vote on the live duels they hold: those go back
+    // to their campaigns (a UI probe found a campaign held at 19 of 20 votes for good).
+    const auto tokens = r.tokens_of(t->expert_id);
+    if (std::none_of(tokens.begin(), tokens.end(), [](const auto& k) { return !k.revoked_at; }))
+      released = r.release_open_method_duels(t->expert_id);
     return *r.token(token_id);
   });
+  for (const std::int64_t c : released) ctx_.trigger(c);
   return t;
 }
 

@@ -126,12 +126,18 @@ store::VoteRow Votes::mark(const store::ExpertRow& caller, std::int64_t vote_id,
   return out;
 }
 
-std::vector<store::VoteRow> Votes::list(const store::ExpertRow& caller, std::int64_t campaign_id) {
+std::vector<ListedVote> Votes::list(const store::ExpertRow& caller, std::int64_t campaign_id) {
   return ctx_.store.read([&](store::Repo& r) {
     check_visible(caller, load_campaign(r, campaign_id).row);
-    std::vector<store::VoteRow> out;
+    std::map<std::int64_t, std::optional<std::int64_t>> assigned;  // duel -> its primary expert
+    for (const auto& d : r.duels(campaign_id)) assigned[d.id] = d.assigned_expert_id;
+    std::vector<ListedVote> out;
     for (auto& v : r.votes_of_campaign(campaign_id))
-      if (sees_vote(caller, v)) out.push_back(std::move(v));
+      if (sees_vote(caller, v)) {
+        const auto& a = assigned[v.duel_id];
+        const bool primary = v.kind == "vote" && a && *a == v.expert_id;
+        out.push_back({std::move(v), primary});
+      }
     return out;
   });
 }

@@ -31,6 +31,13 @@ struct Agreement {
   int duels = 0, agree = 0;  // over all pairs
 };
 
+// A row of the vote log, and whether it is its duel's primary vote (by the expert the live duel
+// was given to: the one that feeds the model).
+struct ListedVote {
+  store::VoteRow vote;
+  bool primary = false;
+};
+
 class Votes {
  public:
   explicit Votes(Context& ctx) : ctx_(ctx) {}
@@ -40,7 +47,7 @@ class Votes {
                                        const VoteRequest& req);
   store::VoteRow undo(const store::ExpertRow& caller, std::int64_t vote_id);
   store::VoteRow restore(const store::ExpertRow& caller, std::int64_t vote_id);
-  std::vector<store::VoteRow> list(const store::ExpertRow& caller, std::int64_t campaign_id);
+  std::vector<ListedVote> list(const store::ExpertRow& caller, std::int64_t campaign_id);
   Agreement agreement(const store::ExpertRow& caller, std::int64_t campaign_id);
 
  private:

@@ -108,7 +108,11 @@ struct Api {
   }
   void list_votes(Call& c) {
     json a = json::array();
-    for (const auto& v : s.votes.list(c.caller, c.id())) a.push_back(vote_view(v));
+    for (const auto& v : s.votes.list(c.caller, c.id())) {
+      json o = vote_view(v.vote);
+      if (v.vote.kind == "vote") o["primary"] = v.primary;  // the model page's vote log shows it
+      a.push_back(std::move(o));
+    }
     send_json(c.res, 200, json{{"votes", a}});
   }
   void list_experiments(Call& c) {

@@ -1,5 +1,7 @@
 #include "store/repo.hpp"
 
+#include <algorithm>
+
 #include "store/time.hpp"
 
 namespace prefpush::store {
@@ -378,6 +380,24 @@ void Repo::skip_assignment(std::int64_t duel_id, std::int64_t expert_id) {
          "skipped_at IS NULL")
       .bind_all(now_iso(), duel_id, expert_id)
       .run();
+}
+
+std::vector<std::int64_t> Repo::release_open_method_duels(std::int64_t expert_id) {
+  Stmt s = db_.prepare(
+      "SELECT d.id, d.campaign_id FROM duels d WHERE d.source = 'method' AND d.skipped_at IS NULL "
+      "AND d.assigned_expert_id = ? AND NOT EXISTS (SELECT 1 FROM votes v WHERE v.duel_id = d.id "
+      "AND v.expert_id = d.assigned_expert_id AND v.kind = 'vote' AND " PP_ACTIVE("v") ")");
+  s.bind(1, expert_id);
+  std::vector<std::pair<std::int64_t, std::int64_t>> open;
+  while (s.step()) open.emplace_back(s.i64(0), s.i64(1));
+  std::vector<std::int64_t> campaigns;
+  for (const auto& [duel, campaign] : open) {
+    db_.prepare("UPDATE duels SET assigned_expert_id = NULL WHERE id = ?").bind_all(duel).run();
+    skip_assignment(duel, expert_id);
+    if (std::find(campaigns.begin(), campaigns.end(), campaign) == campaigns.end())
+      campaigns.push_back(campaign);
+  }
+  return campaigns;
 }
 
 bool Repo::is_assigned(std::int64_t duel_id, std::int64_t expert_id) {

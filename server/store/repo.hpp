@@ -67,6 +67,9 @@ class Repo {
   // A skipped live duel leaves the campaign; a skipped assignment leaves the expert's queue.
   void skip_duel(std::int64_t duel_id);
   void skip_assignment(std::int64_t duel_id, std::int64_t expert_id);
+  // The live duels the expert was given and has not voted on go back to the campaign, for the next
+  // expert who asks; returns their campaigns.
+  std::vector<std::int64_t> release_open_method_duels(std::int64_t expert_id);
   // The expert's earliest assigned duel of the campaign without an active vote of theirs.
   std::optional<std::int64_t> open_assignment(std::int64_t campaign_id, std::int64_t expert_id);
   // Pool duels of the expert not voted (nor skipped) yet.

@@ -276,7 +276,18 @@ TEST_F(Api, VoteRetryWithSameVoteIdIsIdempotent) {
   expect_error(vote(duel, srv.admin, "b", "uuid-2"), 409);              // already voted
   EXPECT_EQ(test::db_snapshot(srv.db), before);
   auto log = c.get("/api/v1/campaigns/" + std::to_string(id) + "/votes", srv.admin);
-  EXPECT_EQ(log.body["votes"].size(), 1u);
+  ASSERT_EQ(log.body["votes"].size(), 1u);
+  // The duel was the admin's: the primary vote (the log had no "primary", and the model page
+  // called every vote "not primary", a UI probe found).
+  EXPECT_EQ(log.body["votes"][0]["primary"], true) << log.text;
+  // A second expert gets a live duel of their own: their vote on it is primary too.
+  const std::string eve = make_expert("eve");
+  const auto theirs = next(id, eve)["duel"]["id"].get<std::int64_t>();
+  ASSERT_NE(theirs, duel);
+  ASSERT_EQ(vote(theirs, eve, "b", "eve-1").status, 201);
+  log = c.get("/api/v1/campaigns/" + std::to_string(id) + "/votes", srv.admin);
+  ASSERT_EQ(log.body["votes"].size(), 2u);
+  EXPECT_EQ(log.body["votes"][1]["primary"], true) << log.text;  // eve's own live duel
 }
 
 TEST_F(Api, BadVotesAre4xxAndStoreNothing) {
@@ -758,6 +769,44 @@ TEST_F(Api, EventsAnnounceVotesAndReadyDuels) {
   EXPECT_NE(received.find("\"duel_id\":" + std::to_string(duel)), std::string::npos);
   expect_error(c.get("/api/v1/campaigns/" + std::to_string(id) + "/events", ""), 401);
   expect_error(c.get("/api/v1/campaigns/999/events", srv.admin), 404);
+}
+
+// A UI probe: an expert given a live duel and then revoked held it for good, and the campaign
+// stopped at 19 of 20 votes ("the remaining duels are held by other experts"). An expert left
+// without a token gives their open live duels back; with another token left they keep them.
+TEST_F(Api, AnExpertLeftWithoutATokenGivesTheirLiveDuelsBack) {
+  const std::string bob = make_expert("bob");
+  const auto bob_id = c.get("/api/v1/me", bob).body["id"].get<std::int64_t>();
+  const auto tokens = "/api/v1/experts/" + std::to_string(bob_id) + "/tokens";
+  const auto id = make_campaign(none_campaign(1, 1));  // one duel in all
+  const auto held = next(id, bob)["duel"]["id"].get<std::int64_t>();
+  EXPECT_EQ(c.call("POST", "/api/v1/campaigns/" + std::to_string(id) + "/duels:next?wait=1",
+                   srv.admin, "")
+                .body["status"],
+            "waiting");
+  // A second token: revoking the first leaves bob one, and his duel stays his.
+  const auto second = c.post(tokens, srv.admin, json::object());
+  ASSERT_EQ(second.status, 201) << second.text;
+  const auto first_id = c.get(tokens, srv.admin).body["tokens"][0]["id"].get<std::int64_t>();
+  ASSERT_EQ(
+      c.post("/api/v1/tokens/" + std::to_string(first_id) + ":revoke", srv.admin, json::object())
+          .status,
+      200);
+  EXPECT_EQ(c.call("POST", "/api/v1/campaigns/" + std::to_string(id) + "/duels:next?wait=1",
+                   srv.admin, "")
+                .body["status"],
+            "waiting");
+  const auto second_id = c.get(tokens, srv.admin).body["tokens"][1]["id"].get<std::int64_t>();
+  ASSERT_EQ(
+      c.post("/api/v1/tokens/" + std::to_string(second_id) + ":revoke", srv.admin, json::object())
+          .status,
+      200);
+  const json again = next(id, srv.admin);
+  ASSERT_EQ(again["status"], "ready") << again;
+  EXPECT_EQ(again["duel"]["id"], held);  // the same duel, now the admin's
+  ASSERT_EQ(vote(held, srv.admin, "a", "back1").status, 201);
+  EXPECT_EQ(c.get("/api/v1/campaigns/" + std::to_string(id), srv.admin).body["status"],
+            "completed");
 }
 
 // A revoked token kept its open event stream: the vote events of the campaign went on reaching
