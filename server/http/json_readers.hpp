@@ -60,7 +60,13 @@ inline std::optional<std::int64_t> opt_int(const json& j, const char* key, std::
   } else if (it->is_number_integer()) {
     v = it->get<std::int64_t>();
   } else {
-    throw bad_request(what + "." + key + ": must be an integer");
+    // 1e308 is a whole number too big for the range: "must be an integer" misled (a UI probe).
+    const std::string range = "[" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
+    const double d = it->is_number_float() ? it->get<double>() : 0.5;
+    if (std::isfinite(d) && d == std::floor(d) &&
+        (d < static_cast<double>(lo) || d > static_cast<double>(hi)))
+      throw bad_request(what + "." + key + ": must be in " + range + ", got " + it->dump());
+    throw bad_request(what + "." + key + ": must be an integer in " + range);
   }
   if (v < lo || v > hi)
     throw bad_request(what + "." + key + ": must be in [" + std::to_string(lo) + ", " +

@@ -575,6 +575,20 @@ TEST_F(Api, ParameterNamesArePrintableAndQuotedInTheCsvExport) {
 // An attack probe: a misspelt query key (?trajectories= on an experiment, which takes
 // ?trajectory=) was ignored, and of a key given twice the first won. The keys a route takes are
 // those the API description gives it.
+// A UI probe: a budget of 1e308 was "must be an integer", which it is; the range is the problem.
+TEST_F(Api, AWholeNumberOutOfRangeIsNamedByItsRange) {
+  for (const auto& [value, says] : std::vector<std::pair<json, std::string>>{
+           {json(1e308), "body.budget: must be in [1, 100000], got 1e+308"},
+           {json(2.5), "body.budget: must be an integer in [1, 100000]"},
+           {json(3.0), "body.budget: must be an integer in [1, 100000]"}}) {
+    json body = none_campaign();
+    body["budget"] = value;
+    const auto r = c.post("/api/v1/campaigns", srv.admin, body);
+    expect_error(r, 400);
+    EXPECT_NE(r.text.find(says), std::string::npos) << value << ": " << r.text;
+  }
+}
+
 TEST_F(Api, AQueryKeyARouteDoesNotTakeOrTakesTwiceIs400) {
   const auto id = make_campaign(none_campaign(3, 1));
   const std::string base = "/api/v1/campaigns/" + std::to_string(id);

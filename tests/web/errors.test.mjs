@@ -77,3 +77,51 @@ test('a dropped event stream reconnects by itself', async () => {
   u.check();
   await u.context.close();
 });
+
+// A UI probe typed #/duel/999: the page drew an empty duel that reconnected for good, kept 999 as
+// the current campaign (so Model and Analysis showed it too), and offered a Retry that could never
+// work. Now the id is forgotten and the page says so; a 4xx banner offers no retry.
+test('a campaign the server does not know is said so and not remembered', async () => {
+  const c = await simCampaign(server, server.admin, { name: 'known' });
+  const u = await openPage(browser, server, { token: server.admin });
+  const p = u.page;
+  const streams = [];
+  p.on('request', (r) => r.url().includes('/campaigns/999/events') && streams.push(r.url()));
+  for (const view of ['duel', 'model', 'analysis']) {
+    await p.goto(`${server.url}/#/${view}/999`);
+    await p.waitForSelector('#no-campaign');
+    assert.match(await p.textContent('#no-campaign'), /campaign 999 does not exist/);
+    assert.equal(await p.evaluate(() => localStorage.getItem('prefpush.campaign')), null);
+  }
+  assert.deepEqual(streams, [], 'no event stream was opened for it');
+  // The Duel link of the header now picks a campaign that exists.
+  await p.goto(`${server.url}/#/duel`);
+  await nextDuel(p);
+  const picked = Number(await p.evaluate(() => localStorage.getItem('prefpush.campaign')));
+  assert.equal((await api(server, server.admin, 'GET', `/campaigns/${picked}`)).status, 200);
+  assert.ok(c.id > 0);
+  // A 400 shown in the banner offers no retry (it would fail the same way).
+  await p.evaluate(async () => {
+    const { showError, ApiError } = await import('/js/api.js');
+    showError(new ApiError(400, 'invalid_argument', 'budget: must be in [1, 100000]'), () => {});
+  });
+  assert.ok(await p.isVisible('#banner'));
+  assert.ok(await p.isHidden('#banner-retry'));
+  u.check();
+  await u.context.close();
+});
+
+test('a token pasted with its header, or with a stray character, is read or named as such', async () => {
+  const u = await openPage(browser, server, {});
+  const p = u.page;
+  await p.goto(`${server.url}/`);
+  await p.fill('#token', 'Bearer ' + server.admin);
+  await p.click('#signin');
+  await p.waitForFunction(() => /admin/.test(document.querySelector('#who').textContent));
+  await p.click('#signout');
+  await p.fill('#token', server.admin + '🙂');
+  await p.click('#signin');
+  await p.waitForFunction(() => /only letters, digits/.test(document.querySelector('.signin').textContent));
+  u.check();
+  await u.context.close();
+});

@@ -4,7 +4,7 @@
 // BO on the learned cost (run on the server on request). Data: GET /campaigns/{id}/analysis
 // (notes/analysis-contract.md) and POST /campaigns/{id}/analysis:bo.
 import { get, post, campaignEvents, showError, clearError, ApiError } from './api.js';
-import { h, clear, fmt, currentCampaign } from './dom.js';
+import { h, clear, fmt, currentCampaign, campaignRefused } from './dom.js';
 
 let echartsP = null;
 const echarts = () => (echartsP ||= import('/node_modules/echarts/dist/echarts.esm.min.js'));
@@ -15,6 +15,8 @@ const SPLIT = { splitLine: { lineStyle: { color: '#e6e6e6' } } };
 const yName = (name, gap = 38) => ({ name, nameLocation: 'middle', nameGap: gap, nameRotate: 90 });
 const TERMS = ['j1', 'j2', 'j3'];
 const TERM_COLORS = { j1: '#0a5cad', j2: '#b34d00', j3: '#0b6b2f' };
+// What each term measures and its unit (hw/pusher/episode.hpp, CostTerms).
+const TERM_TITLES = ['J1: time (s)', 'J2: final distance² (cm²)', 'J3: contact-point speed² (cm²/s)'];
 const AGREE = '#0b6b2f';
 const DISAGREE = '#c4001d';
 const TIE = '#6b7380';
@@ -44,6 +46,11 @@ export async function mount(root, params) {
   if (!cid) {
     clear(root, h('section.card.pad', h('h1', 'No campaign chosen'), h('a', { href: '#/campaigns' }, 'Pick one in Campaigns')));
     return;
+  }
+  try {
+    await get(`/campaigns/${cid}`);
+  } catch (e) {
+    if (campaignRefused(root, cid, e)) return;
   }
   currentCampaign.set(cid);
   const ec = await echarts();
@@ -89,7 +96,7 @@ export async function mount(root, params) {
     h(
       'section.card',
       head,
-      h('p.muted.small', 'How the votes agree with a cost written down as J = a1·J1 + a2·J2 + a3·J3 (J1 time, J2 smoothness, J3 final error; lower is better), and with the cost learned from the votes.'),
+      h('p.muted.small', 'How the votes agree with a cost written down as J = a1·J1 + a2·J2 + a3·J3 (J1 time in s, J2 squared final distance to the goal in cm², J3 squared speed of the contact point along the face, integrated, in cm²/s; lower is better), and with the cost learned from the votes.'),
       h(
         'form.inline#w-form',
         { novalidate: true, onsubmit: (ev) => (ev.preventDefault(), load()) }, // our messages, not the browser's bubbles
@@ -289,7 +296,7 @@ export async function mount(root, params) {
       chartIn(termEls[i]).setOption(
         {
           animation: false,
-          title: { text: `J${i + 1}`, left: 'center', textStyle: { fontSize: 14, color: '#111' } },
+          title: { text: TERM_TITLES[i], left: 'center', textStyle: { fontSize: 14, color: '#111' } },
           grid: { left: 52, right: 12, top: 32, bottom: 40 },
           tooltip: { trigger: 'item', formatter: (p) => `iteration ${p.value[0]}, ${p.seriesName}: ${fmt(p.value[1], 4)}` },
           xAxis: { type: 'value', name: 'iteration', nameLocation: 'middle', nameGap: 26, minInterval: 1, ...AXIS },

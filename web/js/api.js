@@ -93,11 +93,16 @@ export async function voteWithRetry(duelId, outcome, voteId, onRetry, attempts =
 // Page banner: the server's message and a retry button.
 let retryFn = null;
 export function showError(err, retry) {
+  const status = err && err.status;
+  // A 401 signs out, and the sign-in form says why; a banner above it offered a retry without a
+  // token. Other 4xx answers do not change on a retry (only a timeout or "too many" may).
+  if (status === 401) return;
   const banner = document.getElementById('banner');
   document.getElementById('banner-text').textContent =
-    (err && err.message ? err.message : String(err)) + (err && err.status ? ` (HTTP ${err.status})` : '');
-  retryFn = retry || null;
-  document.getElementById('banner-retry').hidden = !retry;
+    (err && err.message ? err.message : String(err)) + (status ? ` (HTTP ${status})` : '');
+  const retryable = !(status >= 400 && status < 500) || status === 408 || status === 429;
+  retryFn = retry && retryable ? retry : null;
+  document.getElementById('banner-retry').hidden = !retryFn;
   banner.hidden = false;
 }
 export function clearError() {

@@ -45,7 +45,26 @@ export const when = (iso) => (iso ? iso.replace('T', ' ').replace(/\.\d+/, '').r
 export const currentCampaign = {
   get: () => Number(localStorage.getItem('prefpush.campaign')) || null,
   set: (id) => localStorage.setItem('prefpush.campaign', String(id)),
+  forget: () => localStorage.removeItem('prefpush.campaign'),
 };
+
+// A campaign id the server refused (404, or 403 for a campaign this expert may not see): it is
+// not remembered, and the page says so instead of drawing an empty duel or empty charts that
+// retried for good (a UI probe typed #/duel/999).
+export function campaignRefused(root, cid, err) {
+  if (!err || (err.status !== 404 && err.status !== 403)) return false;
+  if (currentCampaign.get() === cid) currentCampaign.forget();
+  clear(
+    root,
+    h(
+      'section.card.pad#no-campaign',
+      h('h1', `Campaign #${cid}`),
+      h('p', err.message),
+      h('p', h('a.btn', { href: '#/campaigns' }, 'Choose a campaign')),
+    ),
+  );
+  return true;
+}
 
 // Text for an HTML string (ECharts' tooltips are HTML): a parameter name is whatever the
 // campaign's creator typed.

@@ -1,7 +1,7 @@
 // Duel view: both pushes side by side on one clock, blind voting (A / B / tie / skip, undo) by
 // mouse, touch or keyboard, and the next duel fetched as soon as the server has it (SSE).
 import { get, post, del, request, uuid, voteWithRetry, campaignEvents, showError, clearError, ApiError } from './api.js';
-import { h, clear, fmt, currentCampaign } from './dom.js';
+import { h, clear, fmt, currentCampaign, campaignRefused } from './dom.js';
 import { Clock, TopView, sceneFor } from './player.js';
 import { robotPanel } from './robot_panel.js';
 
@@ -33,6 +33,11 @@ export async function mount(root, params, session) {
   if (!cid) {
     clear(root, h('section.card.pad', h('h1', 'No campaign yet'), h('p', 'Create one first: ', h('a', { href: '#/campaigns' }, 'Campaigns'), '.')));
     return;
+  }
+  try {
+    await get(`/campaigns/${cid}`);
+  } catch (e) {
+    if (campaignRefused(root, cid, e)) return;
   }
   currentCampaign.set(cid);
 

@@ -24,9 +24,15 @@ function signInView(root, message) {
   const msg = h('p.field-error#signin-error', { role: 'alert' }, message || '');
   const submit = async (ev) => {
     ev.preventDefault();
-    const t = input.value.trim();
+    // A token pasted with its header ("Bearer pp_...") is the token; one with other characters
+    // is a paste mistake (fetch refused an emoji in a header with a browser error).
+    const t = input.value.trim().replace(/^bearer\s+/i, '');
     if (!t) {
       msg.textContent = 'Paste the token you were given.';
+      return;
+    }
+    if (!/^[A-Za-z0-9_-]+$/.test(t)) {
+      msg.textContent = 'A token holds only letters, digits, - and _: check what was pasted.';
       return;
     }
     setToken(t);

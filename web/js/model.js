@@ -2,7 +2,7 @@
 // pair, exploration history (parallel coordinates coloured by iteration), best-so-far over duels
 // and over pushes, the recommendation with a button to play its push, and the vote log.
 import { get, post, del, campaignEvents, showError, clearError, guarded } from './api.js';
-import { h, clear, fmt, when, currentCampaign, escapeHtml } from './dom.js';
+import { h, clear, fmt, when, currentCampaign, escapeHtml, campaignRefused } from './dom.js';
 import { Clock, TopView, sceneFor, COLORS } from './player.js';
 
 let echartsP = null;
@@ -15,6 +15,11 @@ export async function mount(root, params) {
   if (!cid) {
     clear(root, h('section.card.pad', h('h1', 'No campaign chosen'), h('a', { href: '#/campaigns' }, 'Pick one in Campaigns')));
     return;
+  }
+  try {
+    await get(`/campaigns/${cid}`);
+  } catch (e) {
+    if (campaignRefused(root, cid, e)) return;
   }
   currentCampaign.set(cid);
   const charts = [];
@@ -122,7 +127,7 @@ export async function mount(root, params) {
           grid: { left: 48, right: 12, top: 32, bottom: 28 },
           tooltip: { trigger: 'axis', valueFormatter: (v) => fmt(v, 4) },
           xAxis: { type: 'value', min: s.low, max: s.high, ...AXIS },
-          yAxis: { type: 'value', scale: true, ...AXIS, splitLine: { lineStyle: { color: '#e6e6e6' } } },
+          yAxis: { type: 'value', scale: true, name: 'predicted cost', nameTextStyle: { color: '#444' }, ...AXIS, splitLine: { lineStyle: { color: '#e6e6e6' } } },
           series: [
             {
               // the ±2σ band as one polygon (upper edge, then the lower edge backwards)
@@ -154,6 +159,11 @@ export async function mount(root, params) {
   async function renderHeat() {
     const a = pairA.value,
       b = pairB.value;
+    // An axis named as the slices are titled: the parameter and its unit.
+    const withUnit = (name) => {
+      const p = campaign.space.find((s) => s.name === name);
+      return p && p.unit ? `${name} (${p.unit})` : name;
+    };
     if (!a || !b || a === b) {
       heatEl.replaceChildren(h('p.muted', 'Choose two different parameters.'));
       heatEl.__chart = null;
@@ -181,8 +191,8 @@ export async function mount(root, params) {
         animation: false,
         tooltip: { formatter: (p) => `${escapeHtml(a)} ${fmt(xs[p.value[0]], 3)}, ${escapeHtml(b)} ${fmt(ys[p.value[1]], 3)}: cost ${fmt(p.value[2], 4)}` },
         grid: { left: 56, right: 72, top: 10, bottom: 44 },
-        xAxis: { type: 'category', name: a, nameLocation: 'middle', nameGap: 28, data: xs.map((v) => fmt(v, 3)), ...AXIS, axisLabel: { ...AXIS.axisLabel, interval: 5 } },
-        yAxis: { type: 'category', name: b, nameLocation: 'middle', nameGap: 40, data: ys.map((v) => fmt(v, 3)), ...AXIS, axisLabel: { ...AXIS.axisLabel, interval: 5 } },
+        xAxis: { type: 'category', name: withUnit(a), nameLocation: 'middle', nameGap: 28, data: xs.map((v) => fmt(v, 3)), ...AXIS, axisLabel: { ...AXIS.axisLabel, interval: 5 } },
+        yAxis: { type: 'category', name: withUnit(b), nameLocation: 'middle', nameGap: 40, data: ys.map((v) => fmt(v, 3)), ...AXIS, axisLabel: { ...AXIS.axisLabel, interval: 5 } },
         visualMap: { min, max, calculable: true, orient: 'vertical', right: 0, top: 'middle', text: ['high cost', 'low'], textStyle: { color: '#222' }, inRange: { color: ['#0b3d91', '#3f7fbf', '#f2f2f2', '#e08a3c', '#8a3b00'] } },
         series: [{ type: 'heatmap', data, progressive: 0 }],
       },
