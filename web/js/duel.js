@@ -34,11 +34,6 @@ export async function mount(root, params, session) {
     clear(root, h('section.card.pad', h('h1', 'No campaign yet'), h('p', 'Create one first: ', h('a', { href: '#/campaigns' }, 'Campaigns'), '.')));
     return;
   }
-  try {
-    await get(`/campaigns/${cid}`);
-  } catch (e) {
-    if (campaignRefused(root, cid, e)) return;
-  }
   currentCampaign.set(cid);
 
   let campaign = null;
@@ -211,6 +206,13 @@ export async function mount(root, params, session) {
     try {
       campaign = await get(`/campaigns/${cid}`);
     } catch (e) {
+      // Refused on the first load (#/duel/999, or not open to this expert): the page says so and
+      // stops, instead of an empty duel whose stream reconnected for good (a UI probe).
+      if (!campaign && (e.status === 404 || e.status === 403)) {
+        teardown();
+        campaignRefused(root, cid, e);
+        return;
+      }
       if (e.status === 404) {
         setStatus(e.message);
         return;
@@ -565,9 +567,7 @@ export async function mount(root, params, session) {
       sceneTimer = setTimeout(loadScene, 3000);
     }
   }
-  await loadScene();
-
-  return () => {
+  const teardown = () => {
     destroyed = true;
     clearTimeout(pollTimer);
     clearTimeout(armTimer);
@@ -578,4 +578,6 @@ export async function mount(root, params, session) {
     document.removeEventListener('keydown', onKey);
     window.removeEventListener('resize', onResize);
   };
+  await loadScene();
+  return teardown;
 }
