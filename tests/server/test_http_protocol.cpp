@@ -53,6 +53,18 @@ json error_body(const std::string& response) {
   return j.is_object() && j.contains("error") ? j["error"] : json::object();
 }
 
+// A request whose body the server refuses unread: its head alone gets the answer (no body is
+// sent, so an answer that waited for one never comes), whole, and the connection closes.
+void expect_refused_unread(RawSocket& s, const std::string& head, int status,
+                           const std::string& code) {
+  ASSERT_TRUE(s.ok());
+  ASSERT_TRUE(s.send(head));
+  const std::string r = s.read_response();
+  EXPECT_EQ(test::status_of(r), status) << r;
+  EXPECT_EQ(error_body(r).value("code", ""), code);  // whole JSON, whatever Range asked
+  EXPECT_EQ(test::header_of(r, "Connection"), "close") << r;
+}
+
 }  // namespace
 
 TEST_F(HttpProtocol, BearerSchemeIsCaseInsensitiveAndToleratesExtraSpaces) {
@@ -169,14 +181,11 @@ TEST_F(HttpProtocol, BytesThatAreNotUtf8GetA400WithAJsonMessage) {
 // read, and its connection closed.
 TEST_F(HttpProtocol, AChunkedBodyIsRefusedBeforeItIsReadAndTheConnectionCloses) {
   RawSocket s(srv.port, 5);
-  ASSERT_TRUE(s.ok());
-  ASSERT_TRUE(
-      s.send("POST /api/v1/campaigns HTTP/1.1\r\nHost: x\r\nTransfer-Encoding: chunked\r\n"
-             "Content-Type: application/json\r\nRange: bytes=0-5\r\n\r\n"));
-  const std::string r = s.read_response();  // no chunk sent: the answer must not wait for one
-  EXPECT_EQ(test::status_of(r), 411) << r;
-  EXPECT_EQ(error_body(r).value("code", ""), "length_required");  // whole despite the Range
-  EXPECT_EQ(test::header_of(r, "Connection"), "close") << r;
+  expect_refused_unread(
+      s,
+      "POST /api/v1/campaigns HTTP/1.1\r\nHost: x\r\nTransfer-Encoding: chunked\r\n"
+      "Content-Type: application/json\r\nRange: bytes=0-5\r\n\r\n",
+      411, "length_required");
   // What follows on the socket is not served as another request.
   s.send("-1\r\nGET /api/v1/me HTTP/1.1\r\nHost: x\r\nAuthorization: Bearer " + srv.admin +
          "\r\n\r\n");
@@ -187,14 +196,10 @@ TEST_F(HttpProtocol, AChunkedBodyIsRefusedBeforeItIsReadAndTheConnectionCloses) 
 // token was checked, past the body limit. A compressed body is refused unread.
 TEST_F(HttpProtocol, ACompressedBodyIsRefusedBeforeItIsRead) {
   RawSocket s(srv.port, 5);
-  ASSERT_TRUE(s.ok());
-  ASSERT_TRUE(
-      s.send("POST /api/v1/experts HTTP/1.1\r\nHost: x\r\nContent-Encoding: gzip\r\n"
-             "Content-Type: application/json\r\nContent-Length: 1000000\r\n\r\n"));
-  const std::string r = s.read_response();  // no body sent: the answer must not wait for it
-  EXPECT_EQ(test::status_of(r), 415) << r;
-  EXPECT_EQ(error_body(r).value("code", ""), "unsupported_media_type");
-  EXPECT_EQ(test::header_of(r, "Connection"), "close") << r;
+  expect_refused_unread(s,
+                        "POST /api/v1/experts HTTP/1.1\r\nHost: x\r\nContent-Encoding: gzip\r\n"
+                        "Content-Type: application/json\r\nContent-Length: 1000000\r\n\r\n",
+                        415, "unsupported_media_type");
 }
 
 // An attack probe: httplib read Content-Length "abc" as 0 (the body then served as the next

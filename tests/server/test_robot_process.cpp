@@ -46,18 +46,23 @@ void expect_failed_pushes_never_in_a_duel(test::Client& c, std::int64_t id) {
     }
 }
 
-// A random-method campaign on backend none (pushes for a runner), 1 initial duel, budget 2.
-std::int64_t make_backend_none_campaign(test::Client& c) {
+// The four time constants in the pusher's box.
+json pusher_space() {
   const hw::PusherParams box;
   json space = json::array();
   for (std::size_t i = 0; i < 4; ++i)
     space.push_back(
         {{"name", hw::kTauNames[i]}, {"low", box.tau_min[i]}, {"high", box.tau_max[i]}});
+  return space;
+}
+
+// A random-method campaign on backend none (pushes for a runner), 1 initial duel, budget 2.
+std::int64_t make_backend_none_campaign(test::Client& c) {
   auto cr = c.post("/api/v1/campaigns", kAdmin,
                    {{"name", "lab"},
                     {"backend", "none"},
                     {"method", "random"},
-                    {"space", space},
+                    {"space", pusher_space()},
                     {"init_duels", 1},
                     {"budget", 2},
                     {"seed", 5}});
@@ -284,13 +289,9 @@ TEST(RobotProcess, TheRunnerRefusesWhatItCanNeverServe) {
   test::Client c("127.0.0.1", s.port);
   const std::int64_t none = make_backend_none_campaign(c);
   ASSERT_GT(none, 0);
-  const hw::PusherParams box;
-  json space = json::array();
-  for (std::size_t i = 0; i < 4; ++i)
-    space.push_back(
-        {{"name", hw::kTauNames[i]}, {"low", box.tau_min[i]}, {"high", box.tau_max[i]}});
-  auto sim = c.post("/api/v1/campaigns", kAdmin,
-                    {{"name", "sim"}, {"backend", "sim"}, {"method", "random"}, {"space", space}});
+  auto sim = c.post(
+      "/api/v1/campaigns", kAdmin,
+      {{"name", "sim"}, {"backend", "sim"}, {"method", "random"}, {"space", pusher_space()}});
   ASSERT_EQ(sim.status, 201) << sim.text;
   const std::string url = "http://127.0.0.1:" + std::to_string(s.port);
   const std::string runner = "timeout 60 " + bin + " runner --token-file " + tok + " --fake-rig ";
