@@ -186,3 +186,31 @@ test('a press on Play while a vote refreshes the model view still plays the push
   u.check();
   await u.context.close();
 });
+
+// A UI probe: a backend-none duel showed its vote buttons and "Watch both, then vote" while the
+// lab's runner had not yet run either push (the server refuses such a vote). The page says what
+// it waits for, and the duel opens once both pushes are reported.
+test('a duel whose pushes the lab runs opens once both are reported', async () => {
+  const cr = await api(server, server.admin, 'POST', '/campaigns', {
+    name: 'lab runs', backend: 'none', method: 'random', init_duels: 1, budget: 2, seed: 3,
+    space: [{ name: 'x', low: 0, high: 1 }, { name: 'y', low: 0, high: 1 }],
+  });
+  assert.equal(cr.status, 201);
+  const u = await openPage(browser, server, { token: server.admin });
+  const p = u.page;
+  await p.goto(`${server.url}/#/duel/${cr.body.id}`);
+  await p.waitForFunction(() => /run by the lab's runner/.test(document.querySelector('#duel-status')?.textContent || ''), null, { timeout: 20000 });
+  await new Promise((r) => setTimeout(r, 1500)); // past the arming delay
+  assert.ok(await p.isDisabled('#vote-a'));
+  const duelId = Number(await p.getAttribute('#view', 'data-duel-id'));
+  const d = (await api(server, server.admin, 'GET', `/duels/${duelId}?trajectories=false`)).body;
+  for (const e of [d.a, d.b]) {
+    assert.equal((await api(server, server.admin, 'POST', `/experiments/${e.id}:claim`)).status, 200);
+    const rep = await api(server, server.admin, 'POST', `/experiments/${e.id}:report`, { cost: e.id });
+    assert.equal(rep.status, 200, JSON.stringify(rep.body));
+  }
+  await p.waitForFunction(() => !document.querySelector('#vote-a').disabled, null, { timeout: 20000 });
+  assert.match(await p.textContent('#duel-status'), /Watch both, then vote/);
+  u.check();
+  await u.context.close();
+});

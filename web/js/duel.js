@@ -183,8 +183,11 @@ export async function mount(root, params, session) {
     window.prefpushDuel = { id: d.id, shownAt: performance.now(), playingAt: null };
     const ta = d.a && d.a.trajectory,
       tb = d.b && d.b.trajectory;
+    // A push of a backend-none campaign is run by the lab's own runner: until it reports, there
+    // is nothing to watch, and the server refuses the vote (a UI probe found the buttons on).
+    const unrun = (e) => e && (e.status === 'pending' || e.status === 'running');
     const note = (e, tr) =>
-      tr && tr.length ? '' : e && e.status === 'pending' ? 'waiting for the robot run' : e && e.status === 'error' ? 'push failed: ' + (e.error || '') : '';
+      tr && tr.length ? '' : unrun(e) ? 'waiting for the lab\'s runner to report this push' : e && e.status === 'error' ? 'push failed: ' + (e.error || '') : '';
     viewA.set(scene, ta, tb, note(d.a, ta));
     viewB.set(scene, tb, ta, note(d.b, tb));
     clock.load([ta, tb]);
@@ -193,13 +196,20 @@ export async function mount(root, params, session) {
     shownAt = performance.now();
     enableVotes(false);
     clearTimeout(armTimer);
+    renderInfo();
+    clock.draw();
+    if (unrun(d.a) || unrun(d.b)) {
+      setStatus("Both pushes are run by the lab's runner; the vote opens once both are reported.");
+      // 'experiment-reported' shows the duel again; a slow poll in case the stream is down
+      clearTimeout(pollTimer);
+      pollTimer = setTimeout(() => duel === d && fetchNext(), 5000);
+      return;
+    }
     armTimer = setTimeout(() => {
       if (duel === d && !busy) enableVotes(true);
     }, VOTE_ARM_MS);
-    renderInfo();
     const srcText = d.source === 'pool' ? 'recorded pushes' : 'new duel';
     setStatus(`Which push is better? Watch both, then vote (${srcText}).`);
-    clock.draw();
   }
 
   async function refreshCampaign() {
@@ -519,6 +529,9 @@ export async function mount(root, params, session) {
       },
       error: (d) => {
         if (d && d.message) setStatus('Server: ' + d.message);
+      },
+      'experiment-reported': (d) => {
+        if (duel && d && (d.experiment_id === duel.a.id || d.experiment_id === duel.b.id)) fetchNext();
       },
       'experiment-failed': (d) => {
         pushesRun = 0;

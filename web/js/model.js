@@ -224,10 +224,11 @@ export async function mount(root, params) {
     const byPush = rows.filter((r) => r.best_cost_so_far !== null).map((r) => [r.experiments_executed, r.best_cost_so_far]);
     const opt = (data, xname) => ({
       animation: false,
-      grid: { left: 52, right: 16, top: 14, bottom: 44 },
+      grid: { left: 60, right: 16, top: 14, bottom: 44 },
       tooltip: { trigger: 'axis', valueFormatter: (v) => fmt(v, 4) },
       xAxis: { type: 'value', name: xname, nameLocation: 'middle', nameGap: 28, minInterval: 1, ...AXIS },
-      yAxis: { type: 'value', name: 'best cost', scale: true, ...AXIS, splitLine: { lineStyle: { color: '#e6e6e6' } } },
+      // Named beside the axis: above it the name fell outside the chart.
+      yAxis: { type: 'value', name: 'best cost seen', nameLocation: 'middle', nameGap: 36, nameRotate: 90, scale: true, ...AXIS, splitLine: { lineStyle: { color: '#e6e6e6' } } },
       series: [{ type: 'line', step: 'end', data, lineStyle: { color: '#b34d00', width: 2.5 }, itemStyle: { color: '#b34d00' } }],
     });
     if (!bestDuelsEl.__chart) bestDuelsEl.__chart = chartIn(bestDuelsEl);
@@ -247,7 +248,9 @@ export async function mount(root, params) {
     }
   }
 
-  function renderLog(votes) {
+  // seqOf: duel id -> its number in the campaign, as the duel page numbers it (the log gave the
+  // database id: "duel 6" there was "duel 4" on the duel page, a UI probe found).
+  function renderLog(votes, seqOf) {
     const list = votes.filter((v) => v.kind === 'vote');
     const undone = new Map();
     if (!list.length) {
@@ -262,7 +265,7 @@ export async function mount(root, params) {
           `tr${v.active ? '' : '.undone'}`,
           { dataset: { voteId: v.id } },
           h('td', when(v.created_at)),
-          h('td', `duel ${v.duel_id}`),
+          h('td', `duel ${seqOf.get(v.duel_id) ?? v.duel_id}`),
           h('td', v.expert || `#${v.expert_id}`),
           h('td', h(`span.outcome.o-${v.outcome}`, v.outcome === 'tie' ? 'tie' : `${v.outcome.toUpperCase()} better`)),
           h('td', v.active ? (v.primary ? 'active' : 'active (not primary)') : 'undone'),
@@ -303,7 +306,7 @@ export async function mount(root, params) {
       await Promise.all([renderSlices(list), renderHeat()]);
       renderParallel(list);
       renderBest(hist);
-      renderLog(votes.votes || []);
+      renderLog(votes.votes || [], new Map((hist.duels || []).map((r) => [r.duel_id, r.seq])));
       root.dataset.votes = String((campaign.progress || {}).votes ?? 0);
       clearError();
     })();
