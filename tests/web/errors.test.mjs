@@ -122,7 +122,7 @@ test('a token pasted with its header, or with a stray character, is read or name
   await p.click('#signout');
   await p.fill('#token', server.admin + '🙂');
   await p.click('#signin');
-  await p.waitForFunction(() => /only letters, digits/.test(document.querySelector('.signin').textContent));
+  await p.waitForFunction(() => /only letters, digits and punctuation/.test(document.querySelector('.signin').textContent));
   u.check();
   await u.context.close();
 });

@@ -31,8 +31,9 @@ function signInView(root, message) {
       msg.textContent = 'Paste the token you were given.';
       return;
     }
-    if (!/^[A-Za-z0-9_-]+$/.test(t)) {
-      msg.textContent = 'A token holds only letters, digits, - and _: check what was pasted.';
+    // (An --admin-token-file token may hold any printable character but a space.)
+    if (!/^[\x21-\x7e]+$/.test(t)) {
+      msg.textContent = 'A token holds only letters, digits and punctuation, no spaces: check what was pasted.';
       return;
     }
     setToken(t);
