@@ -120,6 +120,7 @@ test('a token pasted with its header, or with a stray character, is read or name
   await p.click('#signin');
   await p.waitForFunction(() => /admin/.test(document.querySelector('#who').textContent));
   await p.click('#signout');
+  await p.waitForSelector('#token');
   await p.fill('#token', server.admin + '🙂');
   await p.click('#signin');
   await p.waitForFunction(() => /only letters, digits and punctuation/.test(document.querySelector('.signin').textContent));

@@ -138,8 +138,10 @@ initBanner();
 document.getElementById('signout').addEventListener('click', () => {
   setToken('');
   session.me = null;
-  location.hash = '#/campaigns';
-  route();
+  // A new hash routes by its hashchange; routing here too drew the sign-in form twice, and what
+  // was typed into the first was lost.
+  if (location.hash === '#/campaigns') route();
+  else location.hash = '#/campaigns';
 });
 // A token revoked while in use: back to the sign-in form with the server's message.
 window.addEventListener('prefpush:unauthenticated', (ev) => {
