@@ -71,7 +71,9 @@ void check_query(const httplib::Request& req, const std::set<std::string>& keys,
     if (!keys.count(it->first)) {
       std::string known;
       for (const auto& k : keys) known += (known.empty() ? "" : ", ") + k;
-      throw bad_request("unknown query parameter '" + it->first + "' on " + tmpl + " (it takes " +
+      // The key is the client's: at most 64 bytes of it go back in the message.
+      const std::string key = it->first.size() > 64 ? it->first.substr(0, 64) + "..." : it->first;
+      throw bad_request("unknown query parameter '" + key + "' on " + tmpl + " (it takes " +
                         (known.empty() ? std::string("none") : known) + ")");
     }
     if (req.params.count(it->first) > 1)

@@ -598,6 +598,9 @@ TEST_F(Api, AQueryKeyARouteDoesNotTakeOrTakesTwiceIs400) {
     EXPECT_NE(r.text.find(what), std::string::npos) << path << ": " << r.text;
   };
   said("/api/v1/me?x=1", "unknown query parameter 'x' on /api/v1/me (it takes none)");
+  const auto long_key = c.get("/api/v1/me?" + std::string(5000, 'k') + "=1", srv.admin);
+  expect_error(long_key, 400);
+  EXPECT_LT(long_key.text.size(), 400u) << "the whole key came back";
   said(base + "/model?vary=x&n=5&n=6", "query parameter 'n' is given more than once");
   said(base + "/export?format=csv&format=json", "'format' is given more than once");
   const auto duel = next(id, srv.admin)["duel"];

@@ -82,7 +82,7 @@ test('a dropped event stream reconnects by itself', async () => {
 // the current campaign (so Model and Analysis showed it too), and offered a Retry that could never
 // work. Now the id is forgotten and the page says so; a 4xx banner offers no retry.
 test('a campaign the server does not know is said so and not remembered', async () => {
-  const c = await simCampaign(server, server.admin, { name: 'known' });
+  await simCampaign(server, server.admin, { name: 'known' }); // one the Duel link can pick
   const u = await openPage(browser, server, { token: server.admin });
   const p = u.page;
   const streams = [];
@@ -100,7 +100,6 @@ test('a campaign the server does not know is said so and not remembered', async 
   await nextDuel(p);
   const picked = Number(await p.evaluate(() => localStorage.getItem('prefpush.campaign')));
   assert.equal((await api(server, server.admin, 'GET', `/campaigns/${picked}`)).status, 200);
-  assert.ok(c.id > 0);
   // A 400 shown in the banner offers no retry (it would fail the same way).
   await p.evaluate(async () => {
     const { showError, ApiError } = await import('/js/api.js');

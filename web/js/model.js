@@ -16,8 +16,9 @@ export async function mount(root, params) {
     clear(root, h('section.card.pad', h('h1', 'No campaign chosen'), h('a', { href: '#/campaigns' }, 'Pick one in Campaigns')));
     return;
   }
+  let first = null; // the campaign as this check read it: the first refresh uses it
   try {
-    await get(`/campaigns/${cid}`);
+    first = await get(`/campaigns/${cid}`);
   } catch (e) {
     if (campaignRefused(root, cid, e)) return;
   }
@@ -291,7 +292,8 @@ export async function mount(root, params) {
   async function refresh() {
     if (refreshing) return refreshing;
     refreshing = (async () => {
-      campaign = await get(`/campaigns/${cid}`);
+      campaign = first || (await get(`/campaigns/${cid}`));
+      first = null;
       if (!scene) scene = await sceneFor(campaign.backend);
       if (!pairA.options.length) {
         for (const s of campaign.space) {
