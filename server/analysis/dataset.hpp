@@ -22,6 +22,7 @@ struct Push {
 
 struct Vote {
   std::int64_t duel_id = 0;
+  int duel_seq = 0;  // the duel's number in its campaign, as the duel page and vote log show it
   std::int64_t expert_id = 0;
   std::string expert_name;
   int a = 0, b = 0;  // indices into Dataset::pushes

@@ -31,6 +31,7 @@ std::shared_ptr<analysis::Dataset> load_dataset(store::Repo& r, const CampaignDa
     if (du == duels.end()) continue;
     analysis::Vote a;
     a.duel_id = v.duel_id;
+    a.duel_seq = du->second.seq;
     a.expert_id = v.expert_id;
     a.expert_name = v.expert_name;
     a.a = index.at(du->second.a_experiment_id);

@@ -57,6 +57,7 @@ json designed_json(const analysis::Dataset& d, const analysis::DesignedConsisten
     it.push_back(
         {{"iteration", s.iteration},
          {"duel_id", s.vote->duel_id},
+         {"duel_seq", s.vote->duel_seq},
          {"expert_id", s.vote->expert_id},
          {"outcome", analysis::to_string(s.verdict)},
          {"cost_a", num(s.cost_a)},
@@ -66,6 +67,7 @@ json designed_json(const analysis::Dataset& d, const analysis::DesignedConsisten
          {"b", {{"experiment_id", d.pushes[static_cast<std::size_t>(s.vote->b)].experiment_id}}}});
     if (s.verdict == analysis::Verdict::disagree)
       dis.push_back({{"duel_id", s.vote->duel_id},
+                     {"duel_seq", s.vote->duel_seq},
                      {"iteration", s.iteration},
                      {"choice", choice(s.vote->outcome)},
                      {"a", push_json(d.pushes[static_cast<std::size_t>(s.vote->a)], s.cost_a)},

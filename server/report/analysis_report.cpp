@@ -75,7 +75,7 @@ void disagreement_table(HtmlPage& page, const Fields& f, const nlohmann::json& d
     const auto side = [&](const char* s) {
       return d.contains(s) ? d[s] : nlohmann::json::object();
     };
-    out.push_back({number_text(d, "iteration"), number_text(d, "duel_id"), d.value("choice", "?"),
+    out.push_back({number_text(d, "iteration"), number_text(d, "duel_seq"), d.value("choice", "?"),
                    number_text(side("a"), "experiment_id"), number_text(side("a"), "cost"),
                    terms_text(side("a")), number_text(side("b"), "experiment_id"),
                    number_text(side("b"), "cost"), terms_text(side("b"))});

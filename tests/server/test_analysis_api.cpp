@@ -4,6 +4,7 @@
 // empty campaigns, costs without terms.
 #include <atomic>
 #include <chrono>
+#include <map>
 #include <set>
 #include <thread>
 
@@ -105,6 +106,29 @@ TEST_F(Analysis, CountsAgainstTheDesignedCostWithTiesApart) {
   ASSERT_EQ(j1.status, 200) << j1.text;
   EXPECT_EQ(j1.body["designed"]["agree"], a["designed"]["by_terms"][0]["agree"]);
   EXPECT_EQ(j1.body["learned"]["folds"], 3);
+}
+
+TEST_F(Analysis, DuelsAreNumberedAsTheirCampaignNumbersThem) {
+  // Another campaign's duels first, so that this campaign's duel ids are not its numbers.
+  const auto other = make_campaign({{"name", "first"}, {"budget", 3}, {"init_duels", 2}});
+  for (int i = 0; i < 3; ++i) next(other, srv.admin);
+  const auto id = voted_campaign(4, {2}, {});
+  auto h = c.get(path(id, "/history"), srv.admin);
+  ASSERT_EQ(h.status, 200) << h.text;
+  std::map<std::int64_t, int> seq_of;
+  for (const auto& r : h.body["duels"]) seq_of[r["duel_id"].get<std::int64_t>()] = r["seq"];
+  auto a = c.get(path(id, "/analysis"), srv.admin);
+  ASSERT_EQ(a.status, 200) << a.text;
+  const auto& designed = a.body["designed"];
+  ASSERT_EQ(designed["by_iteration"].size(), 4u);
+  ASSERT_EQ(designed["disagreements"].size(), 1u);
+  for (const json* rows : {&designed["by_iteration"], &designed["disagreements"]})
+    for (const auto& r : *rows) {
+      const auto duel = r["duel_id"].get<std::int64_t>();
+      ASSERT_EQ(seq_of.count(duel), 1u) << r;
+      EXPECT_NE(r["duel_seq"].get<int>(), duel) << "the check needs ids other than numbers";
+      EXPECT_EQ(r["duel_seq"], seq_of[duel]) << r;
+    }
 }
 
 TEST_F(Analysis, EmptyCampaignAndOneVoteGiveClearAnswers) {

@@ -31,6 +31,9 @@ async function voteCampaign() {
 before(async () => {
   server = await startServer();
   browser = await launch();
+  // Another campaign's duel first, so that the analysed campaign's duel ids are not its numbers.
+  const other = await simCampaign(server, server.admin, { name: 'first', method: 'random', init_duels: 2, budget: 2, seed: 4 });
+  assert.equal((await api(server, server.admin, 'POST', `/campaigns/${other.id}/duels:next?wait=60&trajectories=false`)).status, 200);
   cid = await voteCampaign();
 });
 after(async () => {
@@ -123,6 +126,12 @@ test('the analysis page shows what the API computes', async () => {
   assert.deepEqual(sub[0].data, an.designed.by_terms.map((x) => x.share));
   // The disagreements table, one row per disagreement.
   assert.equal(await p.locator('#an-dis-table tbody tr').count(), an.designed.disagreements.length);
+  // Its duel column numbers each duel as the duel page and the vote log do, not by its id.
+  const hist = await api(server, server.admin, 'GET', `/campaigns/${cid}/history`);
+  const seqOf = new Map(hist.body.duels.map((r) => [r.duel_id, r.seq]));
+  const shown = await p.$$eval('#an-dis-table tbody tr', (trs) => trs.map((tr) => [Number(tr.dataset.duelId), tr.querySelector('td[data-label="duel"]').textContent]));
+  assert.ok(shown.some(([id]) => id !== seqOf.get(id)), 'the check needs ids other than numbers');
+  assert.deepEqual(shown.map(([, text]) => text), shown.map(([id]) => String(seqOf.get(id))));
   u.check();
   await u.context.close();
 });

@@ -246,10 +246,10 @@ export async function mount(root, params) {
     let a = 0;
     let n = 0;
     for (const r of rows) {
-      if (r.outcome === 'agree') (a++, n++, pts.agree.push([r.iteration, 1, r.duel_id]));
-      else if (r.outcome === 'disagree') (n++, pts.disagree.push([r.iteration, 0, r.duel_id]));
-      else if (r.outcome === 'even') (a += 0.5, n++, pts.even.push([r.iteration, 0.5, r.duel_id]));
-      else if (r.outcome === 'tie') pts.tie.push([r.iteration, 0.5, r.duel_id]);
+      if (r.outcome === 'agree') (a++, n++, pts.agree.push([r.iteration, 1, r.duel_seq]));
+      else if (r.outcome === 'disagree') (n++, pts.disagree.push([r.iteration, 0, r.duel_seq]));
+      else if (r.outcome === 'even') (a += 0.5, n++, pts.even.push([r.iteration, 0.5, r.duel_seq]));
+      else if (r.outcome === 'tie') pts.tie.push([r.iteration, 0.5, r.duel_seq]);
       if (n) running.push([r.iteration, a / n]);
     }
     const dis = pts.disagree.map((p) => p[0]);
@@ -405,7 +405,7 @@ export async function mount(root, params) {
     }
     const terms = (s) => (s && s.terms ? TERMS.map((t) => `J${t[1]} ${fmt(s.terms[t], 3)}`).join(' · ') : '–');
     const side = (s, chosen) => h(`td${chosen ? '.chosen' : ''}`, { dataset: { label: chosen ? 'voted for' : 'other' } }, h('b', `#${s.experiment_id} cost ${fmt(s.cost, 4)}`), chosen ? h('span.chip.voted', 'voted') : null, h('div.small.muted', terms(s)));
-    const rows = list.map((d) => h('tr', { dataset: { duelId: d.duel_id } }, h('td.num', { dataset: { label: 'iteration' } }, String(d.iteration)), h('td.num', { dataset: { label: 'duel' } }, String(d.duel_id)), side(d.a, d.choice === 'a'), side(d.b, d.choice === 'b')));
+    const rows = list.map((d) => h('tr', { dataset: { duelId: d.duel_id } }, h('td.num', { dataset: { label: 'iteration' } }, String(d.iteration)), h('td.num', { dataset: { label: 'duel' } }, String(d.duel_seq)), side(d.a, d.choice === 'a'), side(d.b, d.choice === 'b')));
     clear(disBox, h('table.list.stack#an-dis-table', h('thead', h('tr', h('th', 'iteration'), h('th', 'duel'), h('th', 'push A'), h('th', 'push B'))), h('tbody', rows)));
   }
 
