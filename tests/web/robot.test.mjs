@@ -69,6 +69,13 @@ test('robot duel page: confirm the reset, watch the live pose, abort', async () 
   await phone.page.goto(`${server.url}/#/duel/${cid}`);
   await phaseIs(phone.page, 'waiting for the block reset');
   await phone.page.screenshot({ path: path.join(SHOTS, 'robot-waiting-390x844.png'), fullPage: true });
+  await phone.page.screenshot({ path: path.join(SHOTS, 'robot-waiting-390x844-screen.png') });
+  // The robot panel makes the page taller than a phone; the vote stays in reach without scrolling.
+  assert.ok(await phone.page.evaluate(() => document.documentElement.scrollHeight > innerHeight), 'the page is taller than the phone');
+  for (const sel of ['#vote-a', '#vote-tie', '#vote-b']) {
+    const box = await phone.page.locator(sel).boundingBox();
+    assert.ok(box.y >= 0 && box.y + box.height <= PHONE.height, `${sel} is on screen at the top of the page (y ${box.y})`);
+  }
   // End the waiting push so the server stops at once.
   await api(server, server.admin, 'POST', `/campaigns/${cid}/robot:abort`);
   u.check();

@@ -207,12 +207,16 @@ export async function mount(root, params) {
     const dims = [...space.map((s, i) => ({ dim: i, name: s.name, min: s.low, max: s.high })), { dim: space.length, name: 'cost', scale: true }];
     const data = done.map((e, k) => [...space.map((s) => e.params[s.name]), e.cost ?? null, k + 1]);
     if (!parEl.__chart) parEl.__chart = chartIn(parEl);
+    // On a phone the colour scale goes below the axes: beside them it left each axis too little
+    // room for its name.
+    const narrow = parEl.clientWidth < 560;
+    const scale = narrow ? { orient: 'horizontal', left: 'center', bottom: 0, itemWidth: 14, itemHeight: 160 } : { right: 0, top: 'middle' };
     parEl.__chart.setOption(
       {
         animation: false,
         parallelAxis: dims.map((d) => ({ ...d, ...AXIS, nameTextStyle: { color: '#111', fontSize: 12 } })),
-        parallel: { left: 40, right: 110, top: 30, bottom: 24 },
-        visualMap: { min: 1, max: Math.max(2, done.length), dimension: space.length + 1, right: 0, top: 'middle', text: ['late', 'early'], textStyle: { color: '#222' }, inRange: { color: ['#c6dbef', '#0a5cad', '#08306b'] }, calculable: true },
+        parallel: narrow ? { left: 34, right: 34, top: 30, bottom: 64 } : { left: 40, right: 110, top: 30, bottom: 24 },
+        visualMap: { min: 1, max: Math.max(2, done.length), dimension: space.length + 1, ...scale, text: ['late', 'early'], textStyle: { color: '#222' }, inRange: { color: ['#c6dbef', '#0a5cad', '#08306b'] }, calculable: true },
         series: [{ type: 'parallel', data, lineStyle: { width: 2, opacity: 0.8 } }],
       },
       true,
@@ -253,7 +257,6 @@ export async function mount(root, params) {
   // database id: "duel 6" there was "duel 4" on the duel page, a UI probe found).
   function renderLog(votes, seqOf) {
     const list = votes.filter((v) => v.kind === 'vote');
-    const undone = new Map();
     if (!list.length) {
       clear(logBox, h('p.muted', 'No votes yet.'));
       return;
@@ -265,20 +268,19 @@ export async function mount(root, params) {
         h(
           `tr${v.active ? '' : '.undone'}`,
           { dataset: { voteId: v.id } },
-          h('td', when(v.created_at)),
-          h('td', `duel ${seqOf.get(v.duel_id) ?? v.duel_id}`),
-          h('td', v.expert || `#${v.expert_id}`),
-          h('td', h(`span.outcome.o-${v.outcome}`, v.outcome === 'tie' ? 'tie' : `${v.outcome.toUpperCase()} better`)),
-          h('td', v.active ? (v.primary ? 'active' : 'active (not primary)') : 'undone'),
+          h('td.vl-when', when(v.created_at)),
+          h('td.vl-duel', `duel ${seqOf.get(v.duel_id) ?? v.duel_id}`),
+          h('td.vl-voter', v.expert || `#${v.expert_id}`),
+          h('td.vl-vote', h(`span.outcome.o-${v.outcome}`, v.outcome === 'tie' ? 'tie' : `${v.outcome.toUpperCase()} better`)),
+          h('td.vl-state', v.active ? (v.primary ? 'active' : 'active (not primary)') : 'undone'),
           h(
-            'td',
+            'td.vl-act',
             v.active
               ? h('button.btn.small.ghost', { onclick: () => voteAction(v, true), dataset: { act: 'undo' } }, 'Undo')
               : h('button.btn.small', { onclick: () => voteAction(v, false), dataset: { act: 'restore' } }, 'Restore'),
           ),
         ),
       );
-    void undone;
     const byExpert = {};
     for (const v of list) if (v.active) byExpert[v.expert || v.expert_id] = (byExpert[v.expert || v.expert_id] || 0) + 1;
     clear(
