@@ -3,13 +3,15 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "core/number_text.hpp"
+
 namespace prefpush::engine {
 namespace {
 void require(bool ok, const std::string& field, const std::string& value, const std::string& rule) {
   if (!ok) throw std::invalid_argument("options." + field + " = " + value + ": " + rule);
 }
 std::string str(double v) {
-  return std::to_string(v);
+  return shortest_text(v);
 }
 std::string str(int v) {  // integers print as integers ("= 0", not "= 0.000000")
   return std::to_string(v);

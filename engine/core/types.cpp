@@ -2,24 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
 #include <stdexcept>
 
+#include "core/number_text.hpp"
+
 namespace prefpush::engine {
-namespace {
-
-// The shortest text that reads back as v: std::to_string gave 2e-9 and 1e-9 both as 0.000000.
-std::string shortest(double v) {
-  char buf[32];
-  for (int digits = 1; digits <= 17; ++digits) {
-    std::snprintf(buf, sizeof buf, "%.*g", digits, v);
-    if (std::strtod(buf, nullptr) == v) break;
-  }
-  return buf;
-}
-
-}  // namespace
 
 void Space::check() const {
   if (params.empty()) throw std::invalid_argument("space: needs at least one parameter");
@@ -38,8 +25,8 @@ void Space::check() const {
     if (!std::isfinite(p.low) || !std::isfinite(p.high))
       throw std::invalid_argument(field + " (" + p.name + "): bounds must be finite numbers");
     if (!(p.low < p.high))
-      throw std::invalid_argument(field + " (" + p.name + "): low (" + shortest(p.low) +
-                                  ") must be below high (" + shortest(p.high) + ")");
+      throw std::invalid_argument(field + " (" + p.name + "): low (" + shortest_text(p.low) +
+                                  ") must be below high (" + shortest_text(p.high) + ")");
     // The unit box divides by the width: it must be a finite number that leaves room for
     // distinct points (-1e308..1e308 overflows to inf and made every proposal NaN).
     const double width = p.high - p.low;
@@ -77,9 +64,9 @@ void Space::check_point(const Eigen::VectorXd& x, const std::string& what) const
     if (!std::isfinite(x[i]))
       throw std::invalid_argument(what + ": component " + params[i].name + " is not a number");
     if (x[i] < params[i].low || x[i] > params[i].high)
-      throw std::invalid_argument(what + ": " + params[i].name + " = " + std::to_string(x[i]) +
-                                  " is outside [" + std::to_string(params[i].low) + ", " +
-                                  std::to_string(params[i].high) + "]");
+      throw std::invalid_argument(what + ": " + params[i].name + " = " + shortest_text(x[i]) +
+                                  " is outside [" + shortest_text(params[i].low) + ", " +
+                                  shortest_text(params[i].high) + "]");
   }
 }
 

@@ -11,11 +11,20 @@ void require_finite(double v, const std::string& field) {
   if (!std::isfinite(v)) throw invalid(field + ": must be a finite number");
 }
 
+// A name is shown on one line in the UI, the CSV export and the reports: a tab or a newline in
+// it would break their layout.
+void require_one_line(const std::string& name, const std::string& field) {
+  for (const char ch : name)
+    if (static_cast<unsigned char>(ch) < 0x20 || ch == 0x7f)
+      throw invalid(field + ": must not hold control characters (a tab, a line break, ...)");
+}
+
 }  // namespace
 
 void ExpertSpec::check() const {
   if (name.empty() || name.size() > 100)
     throw invalid("body.name: 1 to 100 bytes of UTF-8 (an accented letter takes 2, an emoji 4)");
+  require_one_line(name, "body.name");
   if (role != "admin" && role != "expert" && role != "remote")
     throw invalid("body.role: must be admin, expert or remote, got '" + role + "'");
   if (kind != "human" && kind != "oracle")
@@ -25,6 +34,7 @@ void ExpertSpec::check() const {
 void CampaignSpec::check() const {
   if (name.empty() || name.size() > 200)
     throw invalid("body.name: 1 to 200 bytes of UTF-8 (an accented letter takes 2, an emoji 4)");
+  require_one_line(name, "body.name");
   if (space) {
     try {
       space->check();

@@ -68,6 +68,9 @@ std::set<std::string> query_keys(const std::string& method, const std::string& t
 void check_query(const httplib::Request& req, const std::set<std::string>& keys,
                  const std::string& tmpl) {
   for (auto it = req.params.begin(); it != req.params.end(); ++it) {
+    // %00 decodes to a NUL, which would cut the message that names the key or value.
+    if (it->first.find('\0') != std::string::npos || it->second.find('\0') != std::string::npos)
+      throw bad_request("a query parameter holds a NUL character (%00)");
     if (!keys.count(it->first)) {
       std::string known;
       for (const auto& k : keys) known += (known.empty() ? "" : ", ") + k;

@@ -1,10 +1,12 @@
-// Space::check's messages give the bounds as they were sent: std::to_string printed 2e-9 and 1e-9
-// both as 0.000000 ("low (0.000000) must be below high (0.000000)", an attack probe).
+// Space::check's and MethodOptions::check's messages give the bounds as they were sent:
+// std::to_string printed 2e-9 and 1e-9 both as 0.000000 ("low (0.000000) must be below high
+// (0.000000)", an attack probe).
 #include <gtest/gtest.h>
 
 #include <string>
 
 #include "core/types.hpp"
+#include "method_options.hpp"
 
 namespace prefpush::engine {
 namespace {
@@ -30,6 +32,35 @@ TEST(Space, ReversedBoundsAreNamedAsSent) {
   EXPECT_NE(message_of(s).find("low (1.0000000000000002)"), std::string::npos) << message_of(s);
   s.params[0] = {"x", 0.0, 1.0, ""};
   EXPECT_EQ(message_of(s), "");
+}
+
+// A point outside the box: 1e308 was printed in 309 digits, -1e-300 as -0.000000.
+TEST(Space, APointOutsideIsNamedAsSent) {
+  Space s;
+  s.params.push_back({"tau_x", 1.0, 4.0, ""});
+  auto message = [&](double v) {
+    try {
+      s.check_point(Eigen::VectorXd::Constant(1, v), "at");
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_EQ(message(1e308), "at: tau_x = 1e+308 is outside [1, 4]");
+  EXPECT_EQ(message(-1e-300), "at: tau_x = -1e-300 is outside [1, 4]");
+  EXPECT_EQ(message(2.5), "");
+}
+
+TEST(MethodOptionsCheck, ANumberOutOfRangeIsNamedAsSent) {
+  MethodOptions o;
+  o.tie_threshold = 1e308;
+  try {
+    o.check();
+    FAIL() << "1e308 accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("options.tie_threshold = 1e+308: "), std::string::npos)
+        << e.what();
+  }
 }
 
 }  // namespace

@@ -610,6 +610,40 @@ TEST_F(Api, AQueryKeyARouteDoesNotTakeOrTakesTwiceIs400) {
   EXPECT_EQ(c.get(base + "/model?vary=x&n=5", srv.admin).status, 200);
 }
 
+// A NUL cut every message naming the value (what() is a C string): "unknown method 'no" for
+// "no\u0000pe". A body or query holding one is refused, naming where, and stores nothing.
+TEST_F(Api, ANulInABodyOrQueryIsRefusedNamingWhere) {
+  const auto before = test::db_snapshot(srv.db);
+  auto said = [&](const test::Reply& r, const std::string& what) {
+    expect_error(r, 400);
+    EXPECT_NE(r.text.find(what), std::string::npos) << r.text;
+  };
+  const std::string nul = std::string("no") + '\0' + "pe";
+  said(c.post("/api/v1/campaigns", srv.admin, {{"name", "x"}, {"method", nul}}),
+       "body.method: holds a NUL character");
+  said(c.post("/api/v1/campaigns", srv.admin, {{"name", "x"}, {"space", {{{"name", nul}}}}}),
+       "body.space[0].name: holds a NUL character");
+  said(c.post("/api/v1/experts", srv.admin, {{nul, "x"}}), "body.no...: holds a NUL character");
+  EXPECT_EQ(test::db_snapshot(srv.db), before);
+  said(c.get("/api/v1/methods?a%00b=1", srv.admin), "a query parameter holds a NUL character");
+  said(c.get("/api/v1/campaigns?x=a%00b", srv.admin), "a query parameter holds a NUL character");
+  // Arrays nested 300,000 deep: the walk has its own stack, so the server answers and lives.
+  const std::string deep = "{\"name\":" + std::string(300000, '[') + std::string(300000, ']') + "}";
+  expect_error(c.call("POST", "/api/v1/experts", srv.admin, deep), 400);
+  EXPECT_EQ(c.get("/api/v1/health", "").status, 200);
+}
+
+// Names are shown on one line (UI, CSV, reports): control characters in them are refused.
+TEST_F(Api, NamesHoldNoControlCharacters) {
+  const auto before = test::db_snapshot(srv.db);
+  for (const std::string& bad : {std::string("a\nb"), std::string("a\tb"), std::string("a\x7f")}) {
+    expect_error(c.post("/api/v1/experts", srv.admin, {{"name", bad}}), 400);
+    expect_error(c.post("/api/v1/campaigns", srv.admin, {{"name", bad}}), 400);
+  }
+  EXPECT_EQ(test::db_snapshot(srv.db), before);
+  EXPECT_EQ(c.post("/api/v1/experts", srv.admin, {{"name", "Zoë ✓"}}).status, 201);
+}
+
 // A model slice over the widest space the server takes: width * index overflowed to inf, and
 // the slice was refused ("row 2 has a NaN").
 TEST_F(Api, AModelSliceOfTheWidestSpaceIsFinite) {
