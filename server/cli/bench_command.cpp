@@ -1,5 +1,6 @@
 // prefpush bench: the simulated-oracle comparison of methods (architecture.md, CLI contract).
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -13,6 +14,7 @@
 #include "cli/commands.hpp"
 #include "cli/numbers.hpp"
 #include "cli/output_files.hpp"
+#include "cli/stop_signals.hpp"
 #include "report/bench_report.hpp"
 #include "serialise/json_vectors.hpp"
 #include "serialise/optimizer_json.hpp"
@@ -81,8 +83,6 @@ nlohmann::json to_json(const bench::BenchResult& r) {
                        {"mean_experiments", m.pushes.mean},
                        {"share_on_a_face", m.share_on_a_face}});
   }
-  std::vector<int> seeds;
-  for (int s = 0; s < r.config.seeds; ++s) seeds.push_back(s);
   const nlohmann::json minimum =
       std::isfinite(r.minimum) ? nlohmann::json(r.minimum) : nlohmann::json(nullptr);
   return {{"problem", r.problem},
@@ -90,7 +90,8 @@ nlohmann::json to_json(const bench::BenchResult& r) {
           {"minimum", minimum},
           {"init", r.config.init},
           {"iters", r.config.iters},
-          {"seeds", seeds},
+          {"seeds", r.seeds},
+          {"interrupted", r.interrupted},
           {"oracle_noise", r.config.oracle_noise},
           {"cost_range", r.cost_range > 0 ? nlohmann::json(r.cost_range) : nlohmann::json(nullptr)},
           {"oracle", r.config.oracle},
@@ -270,8 +271,27 @@ int run_bench(const BenchOptions& opt, const CLI::App& app) {
   } catch (const std::invalid_argument& e) {
     return usage_error("bench", e.what());
   }
-  const bench::BenchResult result =
-      bench::run_bench(cfg, [](const std::string& s) { std::cerr << s << "\n"; });
+  // Ctrl-C or SIGTERM: no run starts, the runs going are dropped, and the seeds every method
+  // finished are written as usual (marked interrupted); the exit code is 128 + the signal.
+  StopSignals signals;
+  std::atomic<bool> stop{false};
+  std::atomic<int> signal_number{0};
+  signals.on_signal([&](int sig) {
+    std::cerr << "prefpush bench: signal " << sig
+              << ", stopping: the runs going are dropped, the seeds finished are kept\n";
+    signal_number = sig;
+    stop = true;
+  });
+  bench::BenchResult result;
+  try {
+    result = bench::run_bench(
+        cfg, [](const std::string& s) { std::cerr << s << "\n"; }, &stop);
+  } catch (const bench::BenchStopped& e) {
+    signals.close();
+    std::cerr << "prefpush bench: " << e.what() << "; nothing written\n";
+    return 128 + signal_number;
+  }
+  signals.close();
   const nlohmann::json json = to_json(result);
   const std::string text = json.dump(1);
   if (json_file.empty()) {
@@ -286,6 +306,11 @@ int run_bench(const BenchOptions& opt, const CLI::App& app) {
     return 1;
   }
   print_summary(result);
+  if (result.interrupted) {
+    std::cerr << "prefpush bench: interrupted: " << result.seeds.size() << " of " << cfg.seeds
+              << " seeds written\n";
+    return 128 + signal_number;
+  }
   return 0;
 }
 

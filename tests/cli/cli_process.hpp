@@ -25,7 +25,13 @@ inline std::string slurp(const std::string& path) {
   return s.str();
 }
 
-inline Result run_prefpush(const std::string& command, const std::vector<std::string>& args) {
+// A child started and not yet waited for: its stdout and stderr go to files.
+struct Started {
+  pid_t pid = -1;
+  std::string out_path, err_path;
+};
+
+inline Started start_prefpush(const std::string& command, const std::vector<std::string>& args) {
   char out_path[] = "/tmp/prefpush_cli_out_XXXXXX";
   char err_path[] = "/tmp/prefpush_cli_err_XXXXXX";
   const int out_fd = mkstemp(out_path), err_fd = mkstemp(err_path);
@@ -42,17 +48,28 @@ inline Result run_prefpush(const std::string& command, const std::vector<std::st
     execv(argv[0], argv.data());
     _exit(127);
   }
-  int status = 0;
-  waitpid(pid, &status, 0);
   close(out_fd);
   close(err_fd);
+  return {pid, out_path, err_path};
+}
+
+// Waits for the child; its exit code (-1 if it did not exit) and what it printed.
+inline Result finish(const Started& s) {
+  int status = 0;
+  waitpid(s.pid, &status, 0);
   Result r;
   r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.out = slurp(out_path);
-  r.err = slurp(err_path);
-  unlink(out_path);
-  unlink(err_path);
+  r.out = slurp(s.out_path);
+  r.err = slurp(s.err_path);
+  unlink(s.out_path.c_str());
+  unlink(s.err_path.c_str());
   return r;
+}
+
+inline Result run_prefpush(const std::string& command, const std::vector<std::string>& args) {
+  const Started s = start_prefpush(command, args);
+  if (s.pid < 0) return {};
+  return finish(s);
 }
 
 inline int lines(const std::string& s) {

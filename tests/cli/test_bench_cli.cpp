@@ -2,10 +2,14 @@
 // --jobs, and bad arguments refused with one line on stderr, exit code 2 and nothing on stdout.
 #include <gtest/gtest.h>
 
+#include <signal.h>
+
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "cli_process.hpp"
@@ -241,6 +245,59 @@ TEST(BenchCli, ARelativeOracleNoiseIsAShareOfTheRangeOverTheBox) {
   const nlohmann::json ja = nlohmann::json::parse(a.out);
   EXPECT_EQ(ja["oracle_noise"], 0.5);
   EXPECT_TRUE(ja["cost_range"].is_null());
+}
+
+// Ctrl-C lost every finished run: the output was written only at the end. Now the seeds every
+// method finished are written, marked interrupted, with the runs of an uninterrupted bench.
+TEST(BenchCli, CtrlCWritesTheSeedsEveryMethodFinished) {
+  char json_path[] = "/tmp/prefpush_bench_stopped_XXXXXX";
+  const int fd = mkstemp(json_path);
+  ASSERT_GE(fd, 0);
+  close(fd);
+  const std::vector<std::string> args = {"--problem", "branin", "--methods", "random,hb-ucb",
+                                         "--init",    "12",     "--iters",   "60",
+                                         "--jobs",    "2"};
+  std::vector<std::string> long_run = args;
+  long_run.insert(long_run.end(), {"--seeds", "200", "--json", json_path});
+  const cli_test::Started started = cli_test::start_prefpush("bench", long_run);
+  ASSERT_GT(started.pid, 0);
+  for (int i = 0; i < 1200; ++i) {  // up to 2 min (sanitizer builds are slow)
+    if (cli_test::slurp(started.err_path).find("hb-ucb seed 2: fitting") != std::string::npos)
+      break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+  ::kill(started.pid, SIGINT);
+  const Result stopped = cli_test::finish(started);
+  EXPECT_EQ(stopped.code, 128 + SIGINT) << stopped.err;
+  EXPECT_NE(stopped.err.find("signal 2, stopping"), std::string::npos) << stopped.err;
+  const nlohmann::json j = nlohmann::json::parse(cli_test::slurp(json_path));
+  unlink(json_path);
+  EXPECT_TRUE(j["interrupted"].get<bool>());
+  const auto seeds = j["seeds"].get<std::vector<int>>();
+  ASSERT_GE(seeds.size(), 1u);
+  ASSERT_LT(seeds.size(), 200u);
+  EXPECT_NE(stopped.err.find("interrupted: " + std::to_string(seeds.size()) + " of 200 seeds"),
+            std::string::npos)
+      << stopped.err;
+  EXPECT_TRUE(std::is_sorted(seeds.begin(), seeds.end()));
+  // The same seeds of an uninterrupted bench give the same runs, whole.
+  std::vector<std::string> short_run = args;
+  short_run.insert(short_run.end(), {"--seeds", std::to_string(seeds.back() + 1)});
+  const Result whole = bench(short_run);
+  ASSERT_EQ(whole.code, 0) << whole.err;
+  const nlohmann::json w = nlohmann::json::parse(whole.out);
+  EXPECT_FALSE(w["interrupted"].get<bool>());
+  ASSERT_EQ(j["methods"].size(), 2u);
+  for (std::size_t m = 0; m < 2; ++m) {
+    const auto& runs = j["methods"][m]["runs"];
+    ASSERT_EQ(runs.size(), seeds.size());
+    for (std::size_t k = 0; k < seeds.size(); ++k) {
+      EXPECT_EQ(runs[k]["seed"], seeds[k]);
+      EXPECT_EQ(runs[k]["best_cost"].size(), 61u);
+      EXPECT_EQ(runs[k]["best_cost"], w["methods"][m]["runs"][seeds[k]]["best_cost"]);
+      EXPECT_EQ(runs[k]["recommended"], w["methods"][m]["runs"][seeds[k]]["recommended"]);
+    }
+  }
 }
 
 TEST(BenchCli, BadArgumentsAreRefused) {

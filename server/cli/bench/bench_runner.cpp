@@ -87,8 +87,12 @@ struct Experiment {
   analysis::SeenPush seen;  // for the lexicographic oracle
 };
 
+// Thrown out of a run when the bench is stopped: the run is dropped, not kept half done.
+struct RunStopped {};
+
 RunResult run_one(const BenchConfig& cfg, const Problem& problem, const std::string& method,
-                  std::uint64_t seed, const std::function<void(const std::string&)>& progress) {
+                  std::uint64_t seed, const std::function<void(const std::string&)>& progress,
+                  const std::atomic<bool>* stop) {
   engine::MethodOptions options = cfg.options;
   options.initial_random_duels = cfg.init;
   engine::Optimizer opt(problem.space, method, options, seed);
@@ -123,6 +127,7 @@ RunResult run_one(const BenchConfig& cfg, const Problem& problem, const std::str
   double best = std::numeric_limits<double>::infinity();
   const int total = cfg.init + cfg.iters;
   for (int k = 0; k < total; ++k) {
+    if (stop && *stop) throw RunStopped{};
     const auto t0 = std::chrono::steady_clock::now();
     const engine::Duel d = opt.next_duel();
     method_turn = k >= cfg.init;
@@ -263,7 +268,8 @@ void BenchConfig::check_settings() const {
 }
 
 BenchResult run_bench(const BenchConfig& config,
-                      const std::function<void(const std::string&)>& progress) {
+                      const std::function<void(const std::string&)>& progress,
+                      const std::atomic<bool>* stop) {
   config.check_settings();  // and make_problem reads a learned cost's file, once
   const Problem problem = make_problem(config.problem);
   BenchResult out;
@@ -279,7 +285,10 @@ BenchResult run_bench(const BenchConfig& config,
   out.config = cfg;
   const int nm = static_cast<int>(cfg.methods.size());
   std::vector<std::vector<RunResult>> runs(nm, std::vector<RunResult>(cfg.seeds));
+  std::vector<std::vector<char>> finished(nm, std::vector<char>(cfg.seeds, 0));
   // Tasks are (method, seed) pairs; each is deterministic, so results do not depend on --jobs.
+  // Seed by seed, every method's run of a seed before the next seed: a bench stopped early
+  // keeps whole seeds, the same ones for every method.
   std::atomic<int> next{0};
   std::mutex progress_mutex;
   std::exception_ptr failure;
@@ -289,11 +298,13 @@ BenchResult run_bench(const BenchConfig& config,
     progress(s);
   };
   auto worker = [&] {
-    for (int t = next++; t < nm * cfg.seeds; t = next++) {
+    for (int t = next++; t < nm * cfg.seeds && !(stop && *stop); t = next++) {
+      const int m = t % nm, seed = t / nm;
       try {
-        runs[t / cfg.seeds][t % cfg.seeds] =
-            run_one(cfg, problem, cfg.methods[t / cfg.seeds],
-                    static_cast<std::uint64_t>(t % cfg.seeds), say);
+        runs[m][seed] =
+            run_one(cfg, problem, cfg.methods[m], static_cast<std::uint64_t>(seed), say, stop);
+        finished[m][seed] = 1;
+      } catch (const RunStopped&) {
       } catch (...) {
         std::lock_guard<std::mutex> lock(progress_mutex);
         if (!failure) failure = std::current_exception();
@@ -304,10 +315,18 @@ BenchResult run_bench(const BenchConfig& config,
   for (int j = 0; j < std::min(cfg.jobs, nm * cfg.seeds); ++j) threads.emplace_back(worker);
   for (auto& th : threads) th.join();
   if (failure) std::rethrow_exception(failure);
+  for (int seed = 0; seed < cfg.seeds; ++seed) {
+    bool whole = true;
+    for (int m = 0; m < nm; ++m) whole = whole && finished[m][seed];
+    if (whole) out.seeds.push_back(seed);
+  }
+  out.interrupted = static_cast<int>(out.seeds.size()) < cfg.seeds;
+  if (out.seeds.empty()) throw BenchStopped("stopped before any seed was finished by every method");
+  out.config.seeds = static_cast<int>(out.seeds.size());
   for (int m = 0; m < nm; ++m) {
     MethodResult mr;
     mr.name = cfg.methods[m];
-    mr.runs = std::move(runs[m]);
+    for (const int seed : out.seeds) mr.runs.push_back(std::move(runs[m][seed]));
     const std::size_t T = mr.runs[0].best_cost.size();
     for (std::size_t k = 0; k < T; ++k) {
       std::vector<double> at;

@@ -2,8 +2,10 @@
 // The simulated-oracle protocol of the reference paper: K initial duels, then T duels
 // chosen by the method; the oracle prefers the lower cost (optionally with probit noise); the
 // figure of merit is the cumulative minimum of the oracle cost over all experiments so far.
+#include <atomic>
 #include <cstdint>
 #include <functional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -110,14 +112,26 @@ struct BenchResult {
   // Halton points less the known minimum (or the smallest of those points).
   double cost_range = 0;
   std::vector<MethodResult> methods;
+  // The seeds every method finished: all of them, unless the bench was stopped (interrupted),
+  // when the runs still going were dropped.
+  std::vector<int> seeds;
+  bool interrupted = false;
+};
+
+// run_bench stopped before every method had finished one seed: there is nothing to report.
+struct BenchStopped : std::runtime_error {
+  using std::runtime_error::runtime_error;
 };
 
 // Whether a point of the space has a parameter at one of its bounds (to 1e-9 of the range).
 bool on_a_face(const engine::Space& space, const Eigen::VectorXd& x);
 
-// Progress lines ("eubo seed 1: iteration 7/15") go to `progress` (may be empty).
+// Progress lines ("eubo seed 1: iteration 7/15") go to `progress` (may be empty). Once `stop`
+// (may be null) is set, no run starts and the runs going end at their next duel, dropped; the
+// result holds the seeds every method finished (throws BenchStopped if none).
 BenchResult run_bench(const BenchConfig& config,
-                      const std::function<void(const std::string&)>& progress);
+                      const std::function<void(const std::string&)>& progress,
+                      const std::atomic<bool>* stop = nullptr);
 
 // Problem names accepted by --problem, besides "learned:FILE" (a cost saved by learn-cost).
 std::vector<std::string> problem_names();
