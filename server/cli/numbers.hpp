@@ -36,6 +36,13 @@ Int parse_integer(std::string_view text, const std::string& flag,
   if (why != std::errc() && why != std::errc::result_out_of_range)
     throw std::invalid_argument(flag + ": '" + std::string(text) + "' is not an integer" +
                                 (std::is_unsigned_v<Int> ? " >= 0" : ""));
+  // Without a range of the caller's, the type's limits are no rule of the flag's: the command's
+  // own check names the real range of a value that fits (--iters: [0, 1000], not int's).
+  const bool own_range =
+      lo != std::numeric_limits<Int>::min() || hi != std::numeric_limits<Int>::max();
+  if (why == std::errc::result_out_of_range && !own_range)
+    throw std::invalid_argument(flag + ": " + std::string(text) + " is too " +
+                                (text.starts_with('-') ? "small" : "large"));
   if (why == std::errc::result_out_of_range || value < lo || value > hi)
     throw std::invalid_argument(flag + ": an integer in [" + std::to_string(lo) + ", " +
                                 std::to_string(hi) + "], got " + std::string(text));

@@ -170,7 +170,11 @@ TEST(HelpCli, MessagesNameTheFlagAndWhatIsWrongWithIt) {
             "--mu-p: a friction coefficient in [0, 1], got -0.1"},
            {"bench",
             {"--problem", "branin", "--methods", "eubo", "--iters", "99999999999"},
-            "--iters: an integer in [-2147483648, 2147483647], got 99999999999"},
+            "--iters: 99999999999 is too large"},
+           // It named int's range, not the flag's: a value that fits gets the real one.
+           {"bench",
+            {"--problem", "branin", "--methods", "eubo", "--iters", "2000"},
+            "--iters: must be in [0, 1000]"},
            // A CLI review: an unknown option was "--tau is required", 1e400 in --options "not
            // valid JSON", and a folder as --db "no database file".
            {"simulate", {"-t", "2,2,1,1"}, "unknown option '-t'"},
