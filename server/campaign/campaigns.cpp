@@ -107,6 +107,13 @@ CampaignSummary Campaigns::get(const store::ExpertRow& caller, std::int64_t id) 
   });
 }
 
+bool Campaigns::visible(const store::ExpertRow& caller, std::int64_t id) {
+  return ctx_.store.read([&](store::Repo& r) {
+    const auto row = r.campaign(id);
+    return row && !(is_remote(caller) && !row->remote_open);
+  });
+}
+
 std::vector<CampaignListEntry> Campaigns::list(const store::ExpertRow& caller) {
   return ctx_.store.read([&](store::Repo& r) {
     std::vector<CampaignListEntry> out;

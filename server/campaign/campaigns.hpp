@@ -38,6 +38,9 @@ class Campaigns {
 
   CampaignSummary create(const store::ExpertRow& caller, const CampaignSpec& spec);
   CampaignSummary get(const store::ExpertRow& caller, std::int64_t id);
+  // Whether the campaign exists and the caller may see it now (an open event stream asks again
+  // before each write: a remote expert loses it when the campaign is closed to remote voting).
+  bool visible(const store::ExpertRow& caller, std::int64_t id);
   std::vector<CampaignListEntry> list(const store::ExpertRow& caller);
   CampaignSummary set_remote(const store::ExpertRow& caller, std::int64_t id,
                              const RemoteSettings& s);

@@ -194,8 +194,10 @@ struct Api {
       throw ApiError(429, "too_many_streams",
                      "too many open event streams for this expert; close one first");
     stream_events(c, s.ctx.events, c.id(), std::move(lease),
-                  [experts = &s.experts, token = c.token] {
-                    return experts->authenticate(token).has_value();
+                  [experts = &s.experts, campaigns = &s.campaigns, token = c.token, id = c.id()] {
+                    // Revoked, or no longer allowed to see the campaign: no more events.
+                    const auto caller = experts->authenticate(token);
+                    return caller && campaigns->visible(*caller, id);
                   });
   }
 

@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include <atomic>
+#include <functional>
 #include <set>
 #include <thread>
 
@@ -862,20 +863,17 @@ TEST_F(Api, AnExpertLeftWithoutATokenGivesTheirLiveDuelsBack) {
 
 // A revoked token kept its open event stream: the vote events of the campaign went on reaching
 // it while every other request with the token was refused.
-TEST_F(Api, ARevokedTokensEventStreamEnds) {
-  const std::string alice = make_expert("alice");
-  const auto me = c.get("/api/v1/me", alice).body["id"].get<std::int64_t>();
-  const auto mine = c.get("/api/v1/experts/" + std::to_string(me) + "/tokens", alice);
-  ASSERT_EQ(mine.status, 200) << mine.text;
-  const auto token_id = mine.body["tokens"][0]["id"].get<std::int64_t>();
-  const auto id = make_campaign(none_campaign(3, 1));
-  const auto duel = next(id, srv.admin)["duel"]["id"].get<std::int64_t>();
+// Opens the campaign's event stream with `token`, runs `act`, and waits up to 10 s for the
+// server to end the stream; gives whether it ended and what it sent.
+static std::pair<bool, std::string> stream_across(test::TestServer& srv, std::int64_t id,
+                                                  const std::string& token,
+                                                  const std::function<void()>& act) {
   std::atomic<bool> connected{false}, ended{false};
   std::string received;
   std::thread listener([&] {
     httplib::Client sse("127.0.0.1", srv.port);
     sse.set_read_timeout(30, 0);
-    sse.Get(("/api/v1/campaigns/" + std::to_string(id) + "/events?access_token=" + alice).c_str(),
+    sse.Get(("/api/v1/campaigns/" + std::to_string(id) + "/events?access_token=" + token).c_str(),
             [&](const char* data, size_t n) {
               received.append(data, n);
               connected = true;
@@ -884,18 +882,51 @@ TEST_F(Api, ARevokedTokensEventStreamEnds) {
     ended = true;
   });
   while (!connected) std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  ASSERT_EQ(
-      c.post("/api/v1/tokens/" + std::to_string(token_id) + ":revoke", srv.admin, json::object())
-          .status,
-      200);
-  ASSERT_EQ(vote(duel, srv.admin, "a", "r1").status, 201);  // an event for the stream
+  act();
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(10);
   while (!ended && std::chrono::steady_clock::now() < deadline)
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  EXPECT_TRUE(ended) << "the stream of a revoked token is still open";
-  if (!ended) srv.restart();  // frees the listener
+  const bool did_end = ended;
+  if (!did_end) srv.restart();  // frees the listener
   listener.join();
+  return {did_end, received};
+}
+
+TEST_F(Api, ARevokedTokensEventStreamEnds) {
+  const std::string alice = make_expert("alice");
+  const auto me = c.get("/api/v1/me", alice).body["id"].get<std::int64_t>();
+  const auto mine = c.get("/api/v1/experts/" + std::to_string(me) + "/tokens", alice);
+  ASSERT_EQ(mine.status, 200) << mine.text;
+  const auto token_id = mine.body["tokens"][0]["id"].get<std::int64_t>();
+  const auto id = make_campaign(none_campaign(3, 1));
+  const auto duel = next(id, srv.admin)["duel"]["id"].get<std::int64_t>();
+  const auto [ended, received] = stream_across(srv, id, alice, [&] {
+    ASSERT_EQ(
+        c.post("/api/v1/tokens/" + std::to_string(token_id) + ":revoke", srv.admin, json::object())
+            .status,
+        200);
+    ASSERT_EQ(vote(duel, srv.admin, "a", "r1").status, 201);  // an event for the stream
+  });
+  EXPECT_TRUE(ended) << "the stream of a revoked token is still open";
   EXPECT_EQ(received.find("event: vote-recorded"), std::string::npos) << received;
+}
+
+// An attack probe: closed to remote voting, a campaign refused a remote expert's new requests,
+// but a stream opened before went on sending its progress (the pushes' parameters) and duels.
+TEST_F(Api, ARemoteExpertsEventStreamEndsWhenTheCampaignClosesToRemoteVoting) {
+  const auto id = make_campaign(none_campaign(3, 1));
+  const std::string base = "/api/v1/campaigns/" + std::to_string(id);
+  ASSERT_EQ(c.post(base + ":remote", srv.admin, {{"open", true}, {"budget", 2}}).status, 200);
+  const std::string rita = make_expert("rita", "remote");
+  const auto duel = next(id, srv.admin)["duel"]["id"].get<std::int64_t>();
+  const auto [ended, received] = stream_across(srv, id, rita, [&] {
+    ASSERT_EQ(c.post(base + ":remote", srv.admin, {{"open", false}}).status, 200);
+    ASSERT_EQ(vote(duel, srv.admin, "a", "r1").status, 201);  // events for the stream
+  });
+  EXPECT_TRUE(ended) << "the stream of a remote expert is still open";
+  EXPECT_EQ(received.find("event: progress"), std::string::npos) << received;
+  EXPECT_EQ(received.find("event: duel-ready"), std::string::npos) << received;
+  EXPECT_EQ(c.get(base + "/events", rita).status, 403);
 }
 
 TEST_F(Api, EventsAcceptAccessTokenQueryForEventSource) {
