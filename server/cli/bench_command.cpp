@@ -92,6 +92,7 @@ nlohmann::json to_json(const bench::BenchResult& r) {
           {"iters", r.config.iters},
           {"seeds", r.seeds},
           {"interrupted", r.interrupted},
+          {"seeds_requested", r.seeds_requested},
           {"oracle_noise", r.config.oracle_noise},
           {"cost_range", r.cost_range > 0 ? nlohmann::json(r.cost_range) : nlohmann::json(nullptr)},
           {"oracle", r.config.oracle},
@@ -273,12 +274,13 @@ int run_bench(const BenchOptions& opt, const CLI::App& app) {
   }
   // Ctrl-C or SIGTERM: no run starts, the runs going are dropped, and the seeds every method
   // finished are written as usual (marked interrupted); the exit code is 128 + the signal.
-  StopSignals signals;
-  std::atomic<bool> stop{false};
+  std::atomic<bool> stop{false};  // before `signals`: its handler uses these to the end
   std::atomic<int> signal_number{0};
-  signals.on_signal([&](int sig) {
+  StopSignals signals;
+  signals.on_signal(StopSignals::second_signal_exits, [&](int sig) {
     std::cerr << "prefpush bench: signal " << sig
-              << ", stopping: the runs going are dropped, the seeds finished are kept\n";
+              << ", stopping: the runs going are dropped, the seeds finished are kept (a second "
+                 "signal ends it at once)\n";
     signal_number = sig;
     stop = true;
   });

@@ -7,6 +7,7 @@
 #include <signal.h>
 
 #include <atomic>
+#include <cstdlib>
 #include <functional>
 #include <thread>
 
@@ -23,12 +24,13 @@ class StopSignals {
   StopSignals(const StopSignals&) = delete;
   StopSignals& operator=(const StopSignals&) = delete;
   // Starts the waiter; `handler` gets the signal number, once at most.
-  void on_signal(std::function<void(int)> handler) {
-    waiter_ = std::thread([this, handler = std::move(handler)] {
-      int sig = 0;
-      sigwait(&set_, &sig);
-      if (!closing_) handler(sig);
-    });
+  void on_signal(std::function<void(int)> handler) { start(false, std::move(handler)); }
+  // The same, and a second signal ends the process at once (exit code 128 + the signal): for a
+  // command whose handler lets work in progress finish, which may take long.
+  static constexpr struct SecondSignalExits {
+  } second_signal_exits{};
+  void on_signal(SecondSignalExits, std::function<void(int)> handler) {
+    start(true, std::move(handler));
   }
   // Ends the waiter: one that got no signal (the command ended by itself) is woken without
   // running the handler; one whose handler runs is waited for. Call it before what the handler
@@ -42,6 +44,18 @@ class StopSignals {
   ~StopSignals() { close(); }
 
  private:
+  void start(bool second_exits, std::function<void(int)> handler) {
+    waiter_ = std::thread([this, second_exits, handler = std::move(handler)] {
+      int sig = 0;
+      sigwait(&set_, &sig);
+      if (closing_) return;
+      handler(sig);
+      if (!second_exits) return;
+      sigwait(&set_, &sig);
+      if (!closing_) std::_Exit(128 + sig);
+    });
+  }
+
   sigset_t set_;
   std::atomic<bool> closing_{false};
   std::thread waiter_;

@@ -87,6 +87,12 @@ std::string bench_report_html(const nlohmann::json& j) {
                      " duels chosen by each method, " + std::to_string(seeds) +
                      " seeds (the same for every method), oracle noise " +
                      label(f.number_or(j, "oracle_noise", 0)) + ".";
+  if (j.value("interrupted", false)) {  // Ctrl-C: the seeds every method finished, maybe with gaps
+    std::string kept;
+    for (const auto& s : j["seeds"]) kept += (kept.empty() ? "" : ", ") + s.dump();
+    meta += " Interrupted: seeds " + kept + " kept of the " +
+            label(f.number_or(j, "seeds_requested", NAN)) + " asked for.";
+  }
   if (j.contains("oracle") && j["oracle"].is_string() && j["oracle"] != "cost") {
     meta += " Oracle: " + j["oracle"].get<std::string>();
     if (j.contains("oracle_flip") && j["oracle_flip"].is_number())

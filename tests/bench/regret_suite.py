@@ -89,6 +89,9 @@ Cell = collections.namedtuple('Cell', 'best se rec pushes ms scale face runs min
 
 def regrets(path):
     d = json.load(open(path))
+    if d.get('interrupted'):  # a bench stopped by Ctrl-C: fewer seeds than the others
+        sys.exit(f'{path}: an interrupted bench (seeds {d["seeds"]} of {d.get("seeds_requested")}); '
+                 'run it again or remove it')
     m = d['methods'][0]
     f = d['minimum']
     seconds = sorted(t for r in m['runs'] for t in r['suggest_seconds'])

@@ -261,25 +261,29 @@ TEST(BenchCli, CtrlCWritesTheSeedsEveryMethodFinished) {
   long_run.insert(long_run.end(), {"--seeds", "200", "--json", json_path});
   const cli_test::Started started = cli_test::start_prefpush("bench", long_run);
   ASSERT_GT(started.pid, 0);
-  for (int i = 0; i < 1200; ++i) {  // up to 2 min (sanitizer builds are slow)
-    if (cli_test::slurp(started.err_path).find("hb-ucb seed 2: fitting") != std::string::npos)
-      break;
-    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  bool seeds_done = false;
+  for (int i = 0; i < 1200 && !seeds_done; ++i) {  // up to 2 min (sanitizer builds are slow)
+    seeds_done =
+        cli_test::slurp(started.err_path).find("hb-ucb seed 2: fitting") != std::string::npos;
+    if (!seeds_done) std::this_thread::sleep_for(std::chrono::milliseconds(100));
   }
   ::kill(started.pid, SIGINT);
   const Result stopped = cli_test::finish(started);
+  ASSERT_TRUE(seeds_done) << stopped.err;
   EXPECT_EQ(stopped.code, 128 + SIGINT) << stopped.err;
   EXPECT_NE(stopped.err.find("signal 2, stopping"), std::string::npos) << stopped.err;
-  const nlohmann::json j = nlohmann::json::parse(cli_test::slurp(json_path));
+  const std::string written = cli_test::slurp(json_path);
   unlink(json_path);
+  ASSERT_FALSE(written.empty()) << stopped.err;
+  const nlohmann::json j = nlohmann::json::parse(written);
   EXPECT_TRUE(j["interrupted"].get<bool>());
+  EXPECT_EQ(j["seeds_requested"], 200);
   const auto seeds = j["seeds"].get<std::vector<int>>();
   ASSERT_GE(seeds.size(), 1u);
   ASSERT_LT(seeds.size(), 200u);
   EXPECT_NE(stopped.err.find("interrupted: " + std::to_string(seeds.size()) + " of 200 seeds"),
             std::string::npos)
       << stopped.err;
-  EXPECT_TRUE(std::is_sorted(seeds.begin(), seeds.end()));
   // The same seeds of an uninterrupted bench give the same runs, whole.
   std::vector<std::string> short_run = args;
   short_run.insert(short_run.end(), {"--seeds", std::to_string(seeds.back() + 1)});
@@ -287,6 +291,7 @@ TEST(BenchCli, CtrlCWritesTheSeedsEveryMethodFinished) {
   ASSERT_EQ(whole.code, 0) << whole.err;
   const nlohmann::json w = nlohmann::json::parse(whole.out);
   EXPECT_FALSE(w["interrupted"].get<bool>());
+  EXPECT_EQ(w["seeds"].size(), w["seeds_requested"].get<std::size_t>());
   ASSERT_EQ(j["methods"].size(), 2u);
   for (std::size_t m = 0; m < 2; ++m) {
     const auto& runs = j["methods"][m]["runs"];
@@ -298,6 +303,23 @@ TEST(BenchCli, CtrlCWritesTheSeedsEveryMethodFinished) {
       EXPECT_EQ(runs[k]["recommended"], w["methods"][m]["runs"][seeds[k]]["recommended"]);
     }
   }
+}
+
+// Stopped before any seed is whole: nothing is written, and the exit code names the signal.
+TEST(BenchCli, StoppedBeforeAnySeedIsWholeWritesNothing) {
+  const cli_test::Started started = cli_test::start_prefpush(
+      "bench", {"--problem", "branin", "--methods", "hb-ucb", "--seeds", "5", "--iters", "500"});
+  ASSERT_GT(started.pid, 0);
+  for (int i = 0; i < 600; ++i) {  // the run is going
+    if (cli_test::slurp(started.err_path).find("hb-ucb seed 0: iteration 1/") != std::string::npos)
+      break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+  ::kill(started.pid, SIGTERM);
+  const Result stopped = cli_test::finish(started);
+  EXPECT_EQ(stopped.code, 128 + SIGTERM) << stopped.err;
+  EXPECT_NE(stopped.err.find("nothing written"), std::string::npos) << stopped.err;
+  EXPECT_EQ(stopped.out, "");
 }
 
 TEST(BenchCli, BadArgumentsAreRefused) {

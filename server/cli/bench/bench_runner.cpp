@@ -165,6 +165,7 @@ RunResult run_one(const BenchConfig& cfg, const Problem& problem, const std::str
                  ", best cost " + std::to_string(best));
     }
   }
+  if (stop && *stop) throw RunStopped{};  // the final fit may take long (below)
   // The final fit on every vote (33 s after 500 iterations of eubo) said nothing before.
   if (progress) progress(method + " seed " + std::to_string(seed) + ": fitting the recommendation");
   r.recommended = opt.recommend();
@@ -320,6 +321,7 @@ BenchResult run_bench(const BenchConfig& config,
     for (int m = 0; m < nm; ++m) whole = whole && finished[m][seed];
     if (whole) out.seeds.push_back(seed);
   }
+  out.seeds_requested = cfg.seeds;
   out.interrupted = static_cast<int>(out.seeds.size()) < cfg.seeds;
   if (out.seeds.empty()) throw BenchStopped("stopped before any seed was finished by every method");
   out.config.seeds = static_cast<int>(out.seeds.size());

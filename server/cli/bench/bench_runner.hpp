@@ -115,6 +115,7 @@ struct BenchResult {
   // The seeds every method finished: all of them, unless the bench was stopped (interrupted),
   // when the runs still going were dropped.
   std::vector<int> seeds;
+  int seeds_requested = 0;  // --seeds
   bool interrupted = false;
 };
 
@@ -127,8 +128,9 @@ struct BenchStopped : std::runtime_error {
 bool on_a_face(const engine::Space& space, const Eigen::VectorXd& x);
 
 // Progress lines ("eubo seed 1: iteration 7/15") go to `progress` (may be empty). Once `stop`
-// (may be null) is set, no run starts and the runs going end at their next duel, dropped; the
-// result holds the seeds every method finished (throws BenchStopped if none).
+// (may be null) is set, no run starts and the runs going end at their next duel or before their
+// final fit, dropped (a final fit already going is finished); the result holds the seeds every
+// method finished (throws BenchStopped if none).
 BenchResult run_bench(const BenchConfig& config,
                       const std::function<void(const std::string&)>& progress,
                       const std::atomic<bool>* stop = nullptr);
