@@ -9,7 +9,7 @@ target_include_directories(prefpush_strict_json INTERFACE ${CMAKE_CURRENT_SOURCE
 target_link_libraries(prefpush_strict_json INTERFACE nlohmann_json::nlohmann_json)
 
 add_library(prefpush_engine STATIC
-  core/number_text.cpp
+  core/message_text.cpp
   core/types.cpp
   kernel/kernel.cpp
   math/normal.cpp

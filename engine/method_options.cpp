@@ -3,7 +3,7 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "core/number_text.hpp"
+#include "core/message_text.hpp"
 
 namespace prefpush::engine {
 namespace {

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "core/number_text.hpp"
+#include "core/message_text.hpp"
 
 namespace prefpush::engine {
 
@@ -19,9 +19,8 @@ void Space::check() const {
     if (p.name.empty()) throw std::invalid_argument(field + ".name: must not be empty");
     // A name is shown in the UI, exported as a CSV column and given back in ?vary=: printable.
     if (p.name.size() > 64) throw std::invalid_argument(field + ".name: at most 64 bytes");
-    for (unsigned char ch : p.name)
-      if (ch < 0x20 || ch == 0x7f)
-        throw std::invalid_argument(field + ".name: must not hold control characters");
+    if (has_control_character(p.name))
+      throw std::invalid_argument(field + ".name: must not hold control characters");
     if (!std::isfinite(p.low) || !std::isfinite(p.high))
       throw std::invalid_argument(field + " (" + p.name + "): bounds must be finite numbers");
     if (!(p.low < p.high))

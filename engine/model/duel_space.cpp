@@ -6,6 +6,8 @@
 #include <string>
 #include <utility>
 
+#include "core/message_text.hpp"
+
 namespace prefpush::engine {
 
 DuelSpace::DuelSpace(Kernel kernel, Eigen::MatrixXd first, Eigen::MatrixXd second,
@@ -31,7 +33,7 @@ DuelSpace::DuelSpace(Kernel kernel, Eigen::MatrixXd first, Eigen::MatrixXd secon
     throw std::invalid_argument("DuelSpace: points must be finite");
   if (!std::isfinite(indifference_) || indifference_ < 0.0)
     throw std::invalid_argument("DuelSpace: indifference must be finite and >= 0, got " +
-                                std::to_string(indifference_));
+                                shortest_text(indifference_));
 
   constexpr double inf = std::numeric_limits<double>::infinity();
   lower_.resize(t);

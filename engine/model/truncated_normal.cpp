@@ -8,6 +8,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "core/message_text.hpp"
 #include "math/normal.hpp"  // kLogSqrt2Pi
 
 namespace prefpush::engine {
@@ -19,7 +20,7 @@ const double kSqrt2Pi = std::sqrt(2.0 * std::numbers::pi);
 void check_bounds(double lower, double upper, const char* who) {
   if (std::isnan(lower) || std::isnan(upper) || !(lower < upper))
     throw std::invalid_argument(std::string(who) + ": need lower < upper, got (" +
-                                std::to_string(lower) + ", " + std::to_string(upper) + ")");
+                                shortest_text(lower) + ", " + shortest_text(upper) + ")");
 }
 
 // Robert (1995) threshold below which |N(0,1)| rejection beats the exponential proposal.

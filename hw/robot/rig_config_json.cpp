@@ -129,7 +129,7 @@ RigConfig parse_rig_config(const std::string& text) {
     j = parse_json_refusing_duplicate_keys(text);
   } catch (const json::exception& e) {
     throw std::invalid_argument(std::string("rig config: not JSON: ") + e.what());
-  } catch (const DuplicateJsonKey& e) {
+  } catch (const RefusedJson& e) {
     throw std::invalid_argument(std::string("rig config: ") + e.what());
   }
   if (!j.is_object()) throw std::invalid_argument("rig config: the file must hold a JSON object");

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "campaign/errors.hpp"
+#include "core/message_text.hpp"
 
 namespace prefpush::campaign {
 namespace {
@@ -14,9 +15,8 @@ void require_finite(double v, const std::string& field) {
 // A name is shown on one line in the UI, the CSV export and the reports: a tab or a newline in
 // it would break their layout.
 void require_one_line(const std::string& name, const std::string& field) {
-  for (const char ch : name)
-    if (static_cast<unsigned char>(ch) < 0x20 || ch == 0x7f)
-      throw invalid(field + ": must not hold control characters (a tab, a line break, ...)");
+  if (engine::has_control_character(name))
+    throw invalid(field + ": must not hold control characters (a tab, a line break, ...)");
 }
 
 }  // namespace
@@ -41,6 +41,12 @@ void CampaignSpec::check() const {
     } catch (const std::invalid_argument& e) {
       throw invalid(std::string("body.") + e.what());
     }
+    // ?vary= and ?at= list names with commas: "a,b" could never be sliced (an attack probe).
+    // Checked here, not in Space::check, so that a campaign stored before still loads.
+    for (std::size_t i = 0; i < space->params.size(); ++i)
+      if (space->params[i].name.find(',') != std::string::npos)
+        throw invalid("body.space[" + std::to_string(i) +
+                      "].name: must not hold a comma (?vary= lists names with commas)");
   }
   if (init_duels && options_set_initial_duels && *init_duels != options.initial_random_duels)
     throw invalid("body.init_duels: differs from options.initial_random_duels");

@@ -259,7 +259,7 @@ int run_bench(const BenchOptions& opt, const CLI::App& app) {
         throw std::invalid_argument("--options: a number too large for a double");
       } catch (const nlohmann::json::exception&) {
         throw std::invalid_argument("--options: not valid JSON");
-      } catch (const DuplicateJsonKey& e) {
+      } catch (const RefusedJson& e) {
         throw std::invalid_argument(std::string("--options: ") + e.what());
       }
       if (j.is_object() && j.contains("initial_random_duels"))  // it was overwritten silently

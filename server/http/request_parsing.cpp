@@ -10,6 +10,7 @@
 #include <sstream>
 #include <vector>
 
+#include "core/message_text.hpp"
 #include "http/errors.hpp"
 #include "http/json_readers.hpp"
 #include "serialise/optimizer_json.hpp"
@@ -171,46 +172,19 @@ campaign::ModelQuery parse_model_query(const httplib::Request& req) {
 namespace {
 
 // A NUL in a key or string would cut every message that names it (what() is a C string), and
-// no field of the API has a use for one. Returns where the first one is, or nothing. The walk
-// keeps its own stack: a body may nest arrays 500,000 deep, which recursion would not survive.
-std::optional<std::string> find_nul(const json& root) {
+// no field of the API has a use for one. Returns where the first one is (the path built only
+// then), or nothing. The parse allows 64 levels of nesting, so the recursion stays shallow.
+std::optional<std::string> find_nul(const json& j) {
   const auto has_nul = [](const std::string& t) { return t.find('\0') != std::string::npos; };
-  const auto shown = [](const std::string& k) {
-    const std::string head = k.substr(0, std::min<std::size_t>(k.find('\0'), 64));
-    return head.size() < k.size() ? head + "..." : head;
-  };
-  struct Frame {
-    json::const_iterator it, end;
-    std::size_t index;
-    bool object;
-  };
-  std::vector<Frame> stack;
-  const auto path = [&](std::size_t frames) {
-    std::string p;
-    for (std::size_t k = 0; k < frames; ++k)
-      p += stack[k].object ? "." + shown(stack[k].it.key())
-                           : "[" + std::to_string(stack[k].index) + "]";
-    return p;
-  };
-  if (root.is_string() && has_nul(root.get_ref<const std::string&>())) return "";
-  if (!root.is_structured()) return std::nullopt;
-  stack.push_back({root.cbegin(), root.cend(), 0, root.is_object()});
-  while (!stack.empty()) {
-    Frame& f = stack.back();
-    if (f.it == f.end) {
-      stack.pop_back();
-      if (!stack.empty()) ++stack.back().it, ++stack.back().index;
-      continue;
+  if (j.is_string() && has_nul(j.get_ref<const std::string&>())) return "";
+  if (j.is_array())
+    for (std::size_t i = 0; i < j.size(); ++i)
+      if (auto at = find_nul(j[i])) return "[" + std::to_string(i) + "]" + *at;
+  if (j.is_object())
+    for (auto it = j.begin(); it != j.end(); ++it) {
+      if (has_nul(it.key())) return "." + engine::excerpt(it.key());
+      if (auto at = find_nul(it.value())) return "." + engine::excerpt(it.key()) + *at;
     }
-    if (f.object && has_nul(f.it.key())) return path(stack.size());
-    const json& v = *f.it;
-    if (v.is_string() && has_nul(v.get_ref<const std::string&>())) return path(stack.size());
-    if (v.is_structured() && !v.empty()) {
-      stack.push_back({v.cbegin(), v.cend(), 0, v.is_object()});
-      continue;
-    }
-    ++f.it, ++f.index;
-  }
   return std::nullopt;
 }
 
@@ -226,7 +200,7 @@ json parse_body(const httplib::Request& req, bool optional) {
     j = parse_json_refusing_duplicate_keys(req.body);
   } catch (const json::exception& e) {  // also a number beyond double's range (1e400)
     throw ApiError(400, "invalid_json", std::string("request body is not valid JSON: ") + e.what());
-  } catch (const DuplicateJsonKey& e) {
+  } catch (const RefusedJson& e) {
     throw ApiError(400, "invalid_json", std::string("request body: ") + e.what());
   }
   if (!j.is_object()) throw ApiError(400, "invalid_json", "request body: must be a JSON object");

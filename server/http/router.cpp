@@ -7,6 +7,7 @@
 #include <set>
 
 #include "campaign/errors.hpp"
+#include "core/message_text.hpp"
 #include "http/access_log.hpp"
 #include "http/bearer.hpp"
 #include "http/errors.hpp"
@@ -70,14 +71,14 @@ void check_query(const httplib::Request& req, const std::set<std::string>& keys,
   for (auto it = req.params.begin(); it != req.params.end(); ++it) {
     // %00 decodes to a NUL, which would cut the message that names the key or value.
     if (it->first.find('\0') != std::string::npos || it->second.find('\0') != std::string::npos)
-      throw bad_request("a query parameter holds a NUL character (%00)");
+      throw bad_request("query parameter '" + engine::excerpt(it->first) +
+                        "': holds a NUL character (%00)");
     if (!keys.count(it->first)) {
       std::string known;
       for (const auto& k : keys) known += (known.empty() ? "" : ", ") + k;
       // The key is the client's: at most 64 bytes of it go back in the message.
-      const std::string key = it->first.size() > 64 ? it->first.substr(0, 64) + "..." : it->first;
-      throw bad_request("unknown query parameter '" + key + "' on " + tmpl + " (it takes " +
-                        (known.empty() ? std::string("none") : known) + ")");
+      throw bad_request("unknown query parameter '" + engine::excerpt(it->first) + "' on " + tmpl +
+                        " (it takes " + (known.empty() ? std::string("none") : known) + ")");
     }
     if (req.params.count(it->first) > 1)
       throw bad_request("query parameter '" + it->first + "' is given more than once");

@@ -5,6 +5,7 @@
 
 #include <string>
 
+#include "core/message_text.hpp"
 #include "core/types.hpp"
 #include "method_options.hpp"
 
@@ -61,6 +62,21 @@ TEST(MethodOptionsCheck, ANumberOutOfRangeIsNamedAsSent) {
     EXPECT_NE(std::string(e.what()).find("options.tie_threshold = 1e+308: "), std::string::npos)
         << e.what();
   }
+}
+
+// A client's text in a message: cut at 64 bytes on a character boundary (a cut through "é" gave
+// a replacement character) and before a NUL.
+TEST(MessageText, AnExcerptIsCutOnACharacterBoundaryAndBeforeANul) {
+  EXPECT_EQ(excerpt("short"), "short");
+  EXPECT_EQ(excerpt(std::string(64, 'k')), std::string(64, 'k'));
+  EXPECT_EQ(excerpt(std::string(65, 'k')), std::string(64, 'k') + "...");
+  EXPECT_EQ(excerpt(std::string(63, 'k') + "\xc3\xa9x"), std::string(63, 'k') + "...");
+  EXPECT_EQ(excerpt(std::string(62, 'k') + "\xc3\xa9x"), std::string(62, 'k') + "\xc3\xa9...");
+  EXPECT_EQ(excerpt(std::string("ab\0cd", 5)), "ab...");
+  EXPECT_EQ(excerpt(std::string("\0", 1)), "...");
+  EXPECT_TRUE(has_control_character("a\tb"));
+  EXPECT_TRUE(has_control_character("\x7f"));
+  EXPECT_FALSE(has_control_character("Zo\xc3\xab \xe2\x9c\x93"));
 }
 
 }  // namespace

@@ -1,5 +1,5 @@
 // parse_json_refusing_duplicate_keys: the same document as nlohmann's parse wherever no object
-// repeats a key, and a named refusal wherever one does, at any depth.
+// repeats a key, and a named refusal wherever one does, at any depth; nesting is limited.
 #include <gtest/gtest.h>
 
 #include <string>
@@ -12,7 +12,7 @@ namespace {
 std::string refusal(const std::string& text) {
   try {
     parse_json_refusing_duplicate_keys(text);
-  } catch (const DuplicateJsonKey& e) {
+  } catch (const RefusedJson& e) {
     return e.what();
   }
   return "";
@@ -41,6 +41,23 @@ TEST(StrictJson, ARepeatedKeyIsRefusedAtAnyDepthAndNamed) {
   const std::string key(5000, 'k');
   const std::string msg = refusal("{\"" + key + "\": 1, \"" + key + "\": 2}");
   EXPECT_LT(msg.size(), 120u) << msg.size();
+}
+
+// 2,000,000 nested arrays fit a 4 MiB body and took hundreds of MB to hold and walk.
+TEST(StrictJson, NestingDeeperThanTheLimitIsRefused) {
+  const auto nested = [](int n, char open, char close) {
+    std::string t;
+    for (int i = 0; i < n; ++i) t += open == '{' ? "{\"k\":" : "[";
+    t += "1";
+    for (int i = 0; i < n; ++i) t += close;
+    return t;
+  };
+  for (const char* pair : {"[]", "{}"}) {
+    EXPECT_EQ(refusal(nested(kMaxJsonDepth, pair[0], pair[1])), "") << pair;
+    EXPECT_EQ(refusal(nested(kMaxJsonDepth + 1, pair[0], pair[1])), "nested deeper than 64 levels")
+        << pair;
+  }
+  EXPECT_EQ(refusal(nested(2000000, '[', ']')), "nested deeper than 64 levels");
 }
 
 TEST(StrictJson, TextThatIsNotJsonIsAParseError) {

@@ -521,9 +521,12 @@ TEST_F(Api, ParameterNamesArePrintableAndQuotedInTheCsvExport) {
     body["space"][0]["name"] = name;
     return body;
   };
-  for (const std::string& bad : {std::string("x\ny"), std::string("x\ty"), std::string(65, 'x')})
+  // A comma is refused too: ?vary= and ?at= list names with commas (an attack probe made "a,b",
+  // which no slice could name).
+  for (const std::string& bad :
+       {std::string("x\ny"), std::string("x\ty"), std::string(65, 'x'), std::string("a,b")})
     expect_error(c.post("/api/v1/campaigns", srv.admin, named(bad)), 400);
-  const auto id = make_campaign(named("x,\"y\""));
+  const auto id = make_campaign(named("x \"y\""));
   const auto d = next(id, srv.admin)["duel"]["id"].get<std::int64_t>();
   ASSERT_EQ(vote(d, srv.admin, "a", "q1").status, 201);
   const auto csv =
@@ -555,7 +558,7 @@ TEST_F(Api, ParameterNamesArePrintableAndQuotedInTheCsvExport) {
   const auto h = fields(header);
   EXPECT_EQ(h.size(), 13u + 2 * 2 + 2) << header;
   EXPECT_EQ(fields(row).size(), h.size()) << row;
-  EXPECT_NE(std::find(h.begin(), h.end(), "a_x,\"y\""), h.end()) << header;
+  EXPECT_NE(std::find(h.begin(), h.end(), "a_x \"y\""), h.end()) << header;
   // An expert's name that begins like a formula is not one in a spreadsheet (an attack probe):
   // its cell starts with a quote mark.
   for (const std::string name : {"=HYPERLINK(\"x\")", "+1", "-1", "@SUM(A1)"}) {
@@ -626,11 +629,13 @@ TEST_F(Api, ANulInABodyOrQueryIsRefusedNamingWhere) {
        "body.space[0].name: holds a NUL character");
   said(c.post("/api/v1/experts", srv.admin, {{nul, "x"}}), "body.no...: holds a NUL character");
   EXPECT_EQ(test::db_snapshot(srv.db), before);
-  said(c.get("/api/v1/methods?a%00b=1", srv.admin), "a query parameter holds a NUL character");
-  said(c.get("/api/v1/campaigns?x=a%00b", srv.admin), "a query parameter holds a NUL character");
-  // Arrays nested 300,000 deep: the walk has its own stack, so the server answers and lives.
+  said(c.get("/api/v1/methods?a%00b=1", srv.admin), "query parameter 'a...': holds a NUL");
+  said(c.get("/api/v1/campaigns?x=a%00b", srv.admin), "query parameter 'x': holds a NUL");
+  // A query parameter with a NUL is named, cut before it.
+  said(c.get("/api/v1/campaigns?ab%00cd=1", srv.admin), "query parameter 'ab...': holds a NUL");
+  // Arrays nested 300,000 deep are refused by the parse (64 levels at most), NUL or not.
   const std::string deep = "{\"name\":" + std::string(300000, '[') + std::string(300000, ']') + "}";
-  expect_error(c.call("POST", "/api/v1/experts", srv.admin, deep), 400);
+  said(c.call("POST", "/api/v1/experts", srv.admin, deep), "nested deeper than 64 levels");
   EXPECT_EQ(c.get("/api/v1/health", "").status, 200);
 }
 

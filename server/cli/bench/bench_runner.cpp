@@ -45,7 +45,7 @@ Problem learned_problem(const std::string& name) {
     j = parse_json_refusing_duplicate_keys(cli::read_input_file(path, "--problem"));
   } catch (const nlohmann::json::exception&) {
     throw std::invalid_argument("--problem: '" + path + "' is not JSON");
-  } catch (const DuplicateJsonKey& e) {
+  } catch (const RefusedJson& e) {
     throw std::invalid_argument("--problem: '" + path + "': " + e.what());
   }
   auto c = std::make_shared<const engine::LearnedCost>(engine::learned_cost_from_json(j));

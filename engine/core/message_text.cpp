@@ -1,4 +1,4 @@
-#include "core/number_text.hpp"
+#include "core/message_text.hpp"
 
 #include <cstdio>
 #include <cstdlib>
