@@ -68,7 +68,7 @@ XYChart agreement_by_iteration(const Fields& f, const nlohmann::json& designed) 
     const double it = f.number(rows[i], "iteration", where);
     const std::string outcome = f.string(rows[i], "outcome", where);
     const std::string note = "iteration " + label(it) + ", duel " +
-                             label(f.number_or(rows[i], "duel_id", NAN)) + ": " + outcome;
+                             label(f.number_or(rows[i], "duel_seq", NAN)) + ": " + outcome;
     if (outcome == "agree") {
       ++n_agree;
       agree.x.push_back(it), agree.y.push_back(1), agree.notes.push_back(note);

@@ -201,6 +201,14 @@ TEST(AnalysisReport, TablesHoldTheContractsNumbers) {
   // One row per disagreement and per push, pushes in the JSON's (learned cost) order.
   const std::size_t d = j["designed"]["disagreements"].size();
   EXPECT_NE(html.find(std::to_string(d) + " duels in which the vote went"), std::string::npos);
+  // Each names its iteration and the duel's number in the campaign (not its database id).
+  for (const auto& r : j["designed"]["disagreements"]) {
+    ASSERT_NE(r["duel_seq"], r["duel_id"]);
+    EXPECT_NE(html.find("<tr><td class=\"num\">" + r["iteration"].dump() +
+                        "</td><td class=\"num\">" + r["duel_seq"].dump() + "</td>"),
+              std::string::npos)
+        << r["duel_seq"];
+  }
   std::size_t at = html.find("Pushes sorted by learned cost");
   ASSERT_NE(at, std::string::npos);
   for (const auto& e : j["experiments"]) {

@@ -285,12 +285,12 @@ export async function mount(root, params) {
       const other = [];
       for (const r of rows) {
         if (r.choice === 'tie') {
-          other.push([r.iteration, r.ta[t], r.duel_id], [r.iteration, r.tb[t], r.duel_id]);
+          other.push([r.iteration, r.ta[t], r.duel_seq], [r.iteration, r.tb[t], r.duel_seq]);
           continue;
         }
         const [c, o] = r.choice === 'a' ? [r.ta, r.tb] : [r.tb, r.ta];
-        chosen.push([r.iteration, c[t], r.duel_id]);
-        other.push([r.iteration, o[t], r.duel_id]);
+        chosen.push([r.iteration, c[t], r.duel_seq]);
+        other.push([r.iteration, o[t], r.duel_seq]);
       }
       const color = TERM_COLORS[t];
       chartIn(termEls[i]).setOption(
