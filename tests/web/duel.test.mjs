@@ -2,7 +2,7 @@
 // changes after votes. Each result is checked on the page and through the API.
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
-import { startServer, launch, openPage, simCampaign, nextDuel, activeVotes, api, hasRoute, eventStreamOpen, holdEventStream, voteNext } from './harness.mjs';
+import { startServer, launch, openPage, simCampaign, nextDuel, activeVotes, api, hasRoute, eventStreamOpen, holdEventStream, voteNext, PHONE, TABLET } from './harness.mjs';
 
 let server, browser;
 before(async () => {
@@ -211,6 +211,36 @@ test('a duel whose pushes the lab runs opens once both are reported', async () =
   }
   await p.waitForFunction(() => !document.querySelector('#vote-a').disabled, null, { timeout: 20000 });
   assert.match(await p.textContent('#duel-status'), /Watch both, then vote/);
+  u.check();
+  await u.context.close();
+});
+
+// On a phone the exploration history's colour scale sits below the axes (beside them it cut
+// tau_theta's name), and turning to a wide window puts it back beside them.
+test('the exploration history moves its colour scale with the width', async () => {
+  const c = await simCampaign(server, server.admin, { name: 'parallel' });
+  await voteNext(server, c.id, 'a', 'par-1');
+  const u = await openPage(browser, server, { token: server.admin, viewport: PHONE });
+  await u.page.goto(`${server.url}/#/model/${c.id}`);
+  await u.page.waitForSelector('#parallel canvas');
+  const orient = () =>
+    u.page.evaluate(async () => {
+      const ec = await import('/node_modules/echarts/dist/echarts.esm.min.js');
+      const chart = ec.getInstanceByDom(document.querySelector('#parallel'));
+      return chart && chart.getOption().visualMap[0].orient;
+    });
+  await u.page.waitForFunction(async () => {
+    const ec = await import('/node_modules/echarts/dist/echarts.esm.min.js');
+    const chart = ec.getInstanceByDom(document.querySelector('#parallel'));
+    return chart && chart.getOption().series[0].data.length > 0;
+  });
+  assert.equal(await orient(), 'horizontal');
+  await u.page.setViewportSize(TABLET);
+  await u.page.waitForFunction(async () => {
+    const ec = await import('/node_modules/echarts/dist/echarts.esm.min.js');
+    return ec.getInstanceByDom(document.querySelector('#parallel')).getOption().visualMap[0].orient === 'vertical';
+  });
+  assert.equal(await orient(), 'vertical');
   u.check();
   await u.context.close();
 });

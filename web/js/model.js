@@ -210,6 +210,7 @@ export async function mount(root, params) {
     // On a phone the colour scale goes below the axes: beside them it left each axis too little
     // room for its name.
     const narrow = parEl.clientWidth < 560;
+    parEl.__narrow = narrow;
     const scale = narrow ? { orient: 'horizontal', left: 'center', bottom: 0, itemWidth: 14, itemHeight: 160 } : { right: 0, top: 'middle' };
     parEl.__chart.setOption(
       {
@@ -291,6 +292,7 @@ export async function mount(root, params) {
   }
 
   let refreshing = null;
+  let lastExperiments = null; // the last list drawn, for a redraw on resize
   async function refresh() {
     if (refreshing) return refreshing;
     refreshing = (async () => {
@@ -307,6 +309,7 @@ export async function mount(root, params) {
       renderRec();
       const [exps, hist, votes] = await Promise.all([get(`/campaigns/${cid}/experiments`), get(`/campaigns/${cid}/history`), get(`/campaigns/${cid}/votes`)]);
       const list = exps.experiments || [];
+      lastExperiments = list;
       await Promise.all([renderSlices(list), renderHeat()]);
       renderParallel(list);
       renderBest(hist);
@@ -324,7 +327,11 @@ export async function mount(root, params) {
   }
   pairA.addEventListener('change', renderHeat);
   pairB.addEventListener('change', renderHeat);
-  const onResize = () => charts.forEach((c) => c.resize());
+  // A phone turned, or a window narrowed: the exploration history's colour scale changes side.
+  const onResize = () => {
+    charts.forEach((c) => c.resize());
+    if (lastExperiments && parEl.__chart && (parEl.clientWidth < 560) !== parEl.__narrow) renderParallel(lastExperiments);
+  };
   window.addEventListener('resize', onResize);
 
   let timer = null;
