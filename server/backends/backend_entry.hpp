@@ -45,6 +45,9 @@ struct LiveState {
   bool reset_confirmed = false;
   std::string stop_reason;                // the last push's safety stop, empty if none
   std::optional<std::string> last_error;  // the last push that could not start, and why
+  // Whose push the stop reason and the last error are: another campaign's state does not show
+  // them (an attack probe saw one campaign's abort in another's).
+  std::optional<std::int64_t> stop_campaign_id, last_error_campaign_id;
   int control_step = 0;
   std::optional<hw::PusherState> state;  // latest slider state (cm, rad)
   std::optional<bool> tracked;

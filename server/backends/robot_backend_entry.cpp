@@ -121,11 +121,13 @@ PushResult RobotBackendEntry::run_for(std::int64_t campaign_id, const Eigen::Vec
   } catch (const std::exception& ex) {  // did not start: nothing moved
     std::lock_guard lock(mutex_);
     last_error_ = ex.what();
+    error_campaign_ = campaign_id;
     throw;
   }
   {
     std::lock_guard lock(mutex_);
     last_error_.reset();
+    ran_campaign_ = campaign_id;
   }
   r.status = hw::to_string(ep.status);
   r.steps = ep.steps;
@@ -167,6 +169,8 @@ std::optional<LiveState> RobotBackendEntry::live_state() const {
   out.busy = busy_;
   if (busy_) out.campaign_id = campaign_;
   out.last_error = last_error_;
+  out.stop_campaign_id = ran_campaign_;
+  out.last_error_campaign_id = error_campaign_;
   return out;
 }
 

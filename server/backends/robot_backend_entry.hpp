@@ -72,7 +72,9 @@ class RobotBackendEntry : public BackendEntry {
   std::unique_ptr<hw::robot::RobotBackend> backend_;
   std::mutex run_mutex_;  // one push at a time
   mutable std::mutex mutex_;
-  std::optional<std::int64_t> campaign_;  // whose push, while busy_
+  std::optional<std::int64_t> campaign_;        // whose push, while busy_
+  std::optional<std::int64_t> ran_campaign_;    // whose push ran last (the stop reason's)
+  std::optional<std::int64_t> error_campaign_;  // whose push last_error_ is
   bool busy_ = false;
   std::optional<std::string> last_error_;
   std::optional<hw::PusherState> fake_reset_pose_;

@@ -28,6 +28,9 @@ CellState Cell::make_state(const Found& f) {
   s.backend = f.row.backend;
   s.live = *f.backend->live_state();
   s.active = s.live.busy && s.live.campaign_id == f.row.id;
+  // Another campaign's safety stop and start error are its own.
+  if (s.live.stop_campaign_id != f.row.id) s.live.stop_reason.clear();
+  if (s.live.last_error_campaign_id != f.row.id) s.live.last_error.reset();
   s.worker_error = ctx_.demand.error(f.row.id);
   return s;
 }

@@ -226,6 +226,24 @@ TEST_F(RobotApi, CampaignsWaitingForTheCellLeaveTheOthersTheirDuels) {
   EXPECT_TRUE(state(first)["waiting_for_reset"]);  // the cell still waits, untouched
 }
 
+// An attack probe: after one campaign's push was aborted, another campaign's state showed that
+// abort as its own last error (and its Reset button took it as a reason to be enabled).
+TEST_F(RobotApi, ACampaignsStateShowsOnlyItsOwnStopsAndErrors) {
+  const auto first = make_campaign(srv.admin);
+  ASSERT_TRUE(wait_for(first, waiting));
+  ASSERT_EQ(c.post(path(first, ":pause"), srv.admin, json::object()).status, 200);
+  ASSERT_TRUE(wait_for(first, [](const json& s) { return s["last_error"].is_string(); }))
+      << state(first);
+  const auto second = make_campaign(srv.admin);
+  ASSERT_TRUE(wait_for(second, waiting)) << state(second);
+  EXPECT_TRUE(state(second)["last_error"].is_null()) << state(second);
+  EXPECT_TRUE(state(second)["stop_reason"].is_null()) << state(second);
+  EXPECT_TRUE(state(first)["last_error"].is_string()) << "the first keeps its own";
+  ASSERT_EQ(c.call("POST", path(second, "/robot:abort"), srv.admin, "").status, 200);
+  ASSERT_TRUE(wait_for(second, [](const json& s) { return s["last_error"].is_string(); }))
+      << state(second);
+}
+
 TEST_F(RobotApi, StartPoseIsCheckedBeforeThePush) {
   const hw::PusherParams p;
   // The operator's reset leaves the block 3 cm off its start (tolerance 1 cm).
