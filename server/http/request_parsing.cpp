@@ -7,7 +7,6 @@
 #include <algorithm>
 #include <cmath>
 #include <optional>
-#include <sstream>
 #include <vector>
 
 #include "core/message_text.hpp"
@@ -141,27 +140,45 @@ campaign::ExperimentReport parse_report(const json& body) {
       require_object(s, where);
       only_keys(s, {"t", "x", "y", "theta", "d", "ux", "uy"}, where);
       auto num = [&](const char* k) { return opt_number(s, k, where).value_or(0.0); };
-      t.push_back(hw::TrajectorySample{num("t"), num("x"), num("y"), num("theta"), num("d"),
-                                       num("ux"), num("uy")});
+      // A sample is a time: {} was stored as a zero sample, and times ran backwards (a probe).
+      const double time = req_number(s, "t", where);
+      if (time < 0 || (!t.empty() && time < t.back().t))
+        throw bad_request(where + ".t: times must be >= 0 and must not decrease");
+      t.push_back(hw::TrajectorySample{time, num("x"), num("y"), num("theta"), num("d"), num("ux"),
+                                       num("uy")});
     }
     r.trajectory = std::move(t);
   }
   return r;
 }
 
+namespace {
+
+// Every comma-separated field, empty ones too: getline dropped a trailing one, so "tau_x," and
+// "1,2,3,4," passed.
+std::vector<std::string> comma_fields(const std::string& text) {
+  std::vector<std::string> out;
+  for (std::size_t start = 0;;) {
+    const std::size_t comma = text.find(',', start);
+    out.push_back(text.substr(start, comma == std::string::npos ? comma : comma - start));
+    if (comma == std::string::npos) return out;
+    start = comma + 1;
+  }
+}
+
+}  // namespace
+
 campaign::ModelQuery parse_model_query(const httplib::Request& req) {
   if (!req.has_param("vary")) throw bad_request("vary: required (one or two parameter names)");
   campaign::ModelQuery q;
-  std::stringstream vs(req.get_param_value("vary"));
-  for (std::string name; std::getline(vs, name, ',');) q.vary.push_back(name);
+  q.vary = comma_fields(req.get_param_value("vary"));
   q.n = int_param(req, "n", 41, 2, 400);
   if (req.has_param("at")) {
     std::vector<double> vals;
-    std::stringstream ss(req.get_param_value("at"));
-    for (std::string item; std::getline(ss, item, ',');) {
+    for (const std::string& item : comma_fields(req.get_param_value("at"))) {
       double v = 0;
       if (!text::parse_whole(item, v) || !std::isfinite(v))
-        throw bad_request("at: '" + item + "' is not a finite number");
+        throw bad_request("at: '" + engine::excerpt(item) + "' is not a finite number");
       vals.push_back(v);
     }
     q.at = vals;
@@ -216,15 +233,12 @@ void require_no_fields(const httplib::Request& req, const std::string& route) {
 int int_param(const httplib::Request& req, const char* key, int def, int lo, int hi) {
   if (!req.has_param(key)) return def;
   const std::string v = req.get_param_value(key);
-  try {
-    std::size_t used = 0;
-    const long x = std::stol(v, &used);
-    if (used != v.size() || x < lo || x > hi) throw std::out_of_range(v);
-    return static_cast<int>(x);
-  } catch (const std::exception&) {
+  // The one strict way (text/whole_number.hpp): std::stol took "+41" and " 41".
+  int x = 0;
+  if (!text::parse_whole(v, x) || x < lo || x > hi)
     throw bad_request(std::string(key) + ": must be an integer in [" + std::to_string(lo) + ", " +
-                      std::to_string(hi) + "], got '" + v + "'");
-  }
+                      std::to_string(hi) + "], got '" + engine::excerpt(v) + "'");
+  return x;
 }
 
 bool bool_param(const httplib::Request& req, const char* key, bool def) {

@@ -446,6 +446,10 @@ TEST_F(Api, ClientReportsCostsForBackendNone) {
   expect_error(c.post(p, srv.admin, {{"metrics", {{"m", "x"}}}}), 400);
   expect_error(c.post(p, srv.admin, {{"cost_terms", {{"j1", 1}}}}), 400);
   expect_error(c.post(p, srv.admin, {{"trajectory", {{{"t", "x"}}}}}), 400);
+  // A sample without its time, or times running backwards (an attack probe: both stored).
+  expect_error(c.post(p, srv.admin, {{"cost", 1}, {"trajectory", {json::object()}}}), 400);
+  expect_error(c.post(p, srv.admin, {{"cost", 1}, {"trajectory", {{{"t", 5}}, {{"t", -3}}}}}), 400);
+  expect_error(c.post(p, srv.admin, {{"cost", 1}, {"trajectory", {{{"t", 5}}, {{"t", 4}}}}}), 400);
   expect_error(c.post("/api/v1/experiments/999:report", srv.admin, {{"cost", 1}}), 404);
   EXPECT_EQ(test::db_snapshot(srv.db), before);
   // A sim experiment takes no reports.
@@ -501,6 +505,12 @@ TEST_F(Api, ModelSliceAndExport) {
   expect_error(c.get(base + "/model?vary=x&at=5,1", srv.admin), 400);  // outside the box
   expect_error(c.get(base + "/model?vary=x&at=0", srv.admin), 400);
   expect_error(c.get(base + "/model?vary=x&at=0x0,1", srv.admin), 400);  // decimal text only
+  // An attack probe: "+41" and " 41" passed as n (std::stol), and a trailing comma in vary or at
+  // was dropped.
+  for (const char* q :
+       {"vary=x&n=%2B41", "vary=x&n=%2041", "vary=x,", "vary=x&at=0.5,0.5,", "vary=x,,y"})
+    expect_error(c.get(base + "/model?" + q, srv.admin), 400);
+  EXPECT_EQ(c.get(base + "/model?vary=x&n=041", srv.admin).status, 200);  // decimal, 41
   auto ex = c.get(base + "/export", srv.admin);
   ASSERT_EQ(ex.status, 200);
   EXPECT_EQ(ex.body["votes"].size(), 1u);
