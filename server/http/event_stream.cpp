@@ -14,6 +14,10 @@ namespace prefpush::http {
 void stream_events(Call& call, campaign::EventHub& hub, std::int64_t campaign_id,
                    std::shared_ptr<void> lease, std::function<bool()> still_valid) {
   auto last = std::make_shared<std::uint64_t>(hub.last_id());
+  // Two different values would leave the replay to whichever one was read (a probe).
+  for (std::size_t i = 1; i < call.req.get_header_value_count("Last-Event-ID"); ++i)
+    if (call.req.get_header_value("Last-Event-ID", i) != call.req.get_header_value("Last-Event-ID"))
+      throw bad_request("Last-Event-ID: given twice with different values");
   const std::string hdr = call.req.get_header_value("Last-Event-ID");
   if (!hdr.empty()) {
     if (!text::parse_whole(hdr, *last)) throw bad_request("Last-Event-ID: must be an event id");

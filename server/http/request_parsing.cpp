@@ -290,7 +290,10 @@ std::pair<analysis::AnalysisRequest, analysis::BoSettings> parse_bo_body(const j
                                 req_number(*it, "a3", "body.weights")};
   }
   if (auto it = body.find("experts"); it != body.end() && !it->is_null()) {
-    if (!it->is_array()) throw bad_request("body.experts: must be an array of expert ids");
+    // Empty: refused as ?experts= is (all experts is the key left out, not an empty list).
+    if (!it->is_array() || it->empty())
+      throw bad_request(
+          "body.experts: must be a non-empty array of expert ids (leave it out for all)");
     for (const auto& e : *it) {
       if (!e.is_number_integer() || e.get<std::int64_t>() < 1)
         throw bad_request("body.experts: must be an array of positive integer ids");

@@ -212,9 +212,10 @@ TEST_F(Analysis, BadInputIs4xx) {
     expect_error(r, 400);
     EXPECT_NE(r.text.find("body.budget"), std::string::npos) << r.text;
   }
-  for (const json& b : {json{{"budget", 1}}, json{{"seeds", 0}}, json{{"method", "nope"}},
-                        json{{"budget", "ten"}}, json{{"extra", 1}}, json{{"folds", 1}},
-                        json{{"weights", {{"a1", 1}}}}, json{{"experts", {"x"}}}})
+  for (const json& b :
+       {json{{"budget", 1}}, json{{"seeds", 0}}, json{{"method", "nope"}}, json{{"budget", "ten"}},
+        json{{"extra", 1}}, json{{"folds", 1}}, json{{"weights", {{"a1", 1}}}},
+        json{{"experts", {"x"}}}, json{{"experts", json::array()}}})  // as experts= (a probe)
     expect_error(c.post(path(id, "/analysis:bo"), srv.admin, b), 400);
   expect_error(c.post(path(999, "/analysis:bo"), srv.admin, json::object()), 404);
 }

@@ -297,6 +297,15 @@ TEST_F(HttpProtocol, LastEventIdIsDigitsOnly) {
   }
 }
 
+// Two different Last-Event-IDs would leave the replay to whichever was read (an attack probe).
+TEST_F(HttpProtocol, LastEventIdGivenTwiceDifferentlyIs400) {
+  const std::int64_t id = none_campaign();
+  const std::string head = "GET /api/v1/campaigns/" + std::to_string(id) +
+                           "/events HTTP/1.1\r\nHost: x\r\nAuthorization: Bearer " + srv.admin +
+                           "\r\nLast-Event-ID: 1\r\nLast-Event-ID: ";
+  EXPECT_EQ(test::status_of(exchange(head + "2\r\nConnection: close\r\n\r\n")), 400);
+}
+
 TEST(Bearer, SchemeInAnyCaseSpacesAroundOneWordToken) {
   EXPECT_EQ(http::bearer_token("Bearer abc"), "abc");
   EXPECT_EQ(http::bearer_token("bEaReR abc"), "abc");
