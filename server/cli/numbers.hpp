@@ -41,7 +41,7 @@ Int parse_integer(std::string_view text, const std::string& flag,
   const bool own_range =
       lo != std::numeric_limits<Int>::min() || hi != std::numeric_limits<Int>::max();
   if (why == std::errc::result_out_of_range && !own_range)
-    throw std::invalid_argument(flag + ": " + std::string(text) + " is too " +
+    throw std::invalid_argument(flag + ": '" + std::string(text) + "' is too " +
                                 (text.starts_with('-') ? "small" : "large"));
   if (why == std::errc::result_out_of_range || value < lo || value > hi)
     throw std::invalid_argument(flag + ": an integer in [" + std::to_string(lo) + ", " +

@@ -170,7 +170,7 @@ TEST(HelpCli, MessagesNameTheFlagAndWhatIsWrongWithIt) {
             "--mu-p: a friction coefficient in [0, 1], got -0.1"},
            {"bench",
             {"--problem", "branin", "--methods", "eubo", "--iters", "99999999999"},
-            "--iters: 99999999999 is too large"},
+            "--iters: '99999999999' is too large"},
            // It named int's range, not the flag's: a value that fits gets the real one.
            {"bench",
             {"--problem", "branin", "--methods", "eubo", "--iters", "2000"},
