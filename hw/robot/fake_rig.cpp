@@ -1,5 +1,7 @@
 #include "robot/fake_rig.hpp"
 
+#include <thread>
+
 #include "robot/rig_geometry.hpp"
 
 namespace prefpush::hw::robot {
@@ -49,6 +51,7 @@ void FakeRig::attach_robot(const Endpoint& pc) {
 void FakeRig::attach_robot(const Endpoint& pc, FakeRsiConfig robot) {
   robot.pc = pc;
   robot.period_s = rig_.rsi_period_s;
+  robot.timeout_cycles = static_cast<int>(rig_.rsi_timeout_cycles);
   robot.sen_type = rig_.sen_type;
   robot_ = std::make_unique<FakeRsiRobot>(
       robot, [this](const rsi::Frame6& tcp, double period) { on_cycle(tcp, period); });
@@ -56,6 +59,10 @@ void FakeRig::attach_robot(const Endpoint& pc, FakeRsiConfig robot) {
 
 void FakeRig::reset(const PusherState& x0) {
   robot_->stop();
+  // A program restarts in more than three periods, and starts once the PC listens: a datagram
+  // sooner after the last one, or after the PC's start, is taken for the same session
+  // (rsi_server.hpp).
+  std::this_thread::sleep_for(std::chrono::duration<double>(4 * rig_.rsi_period_s));
   Vec2 tcp;
   {
     std::lock_guard lock(mutex_);

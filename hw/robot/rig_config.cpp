@@ -117,6 +117,8 @@ void RigConfig::check() const {
   check_limit("rsi_silence_s", rsi_silence_s, 0.5, "a silent robot must stop the push");
   if (rsi_silence_s < 2 * rsi_period_s)
     fail("rsi_silence_s", rsi_silence_s, "must be at least two RSI periods");
+  if (rsi_timeout_cycles < 1 || rsi_timeout_cycles > 1000)
+    fail("rsi_timeout_cycles", rsi_timeout_cycles, "must be in [1, 1000]");
   if (max_robot_delay < 0 || max_robot_delay > 100)
     fail("max_robot_delay", max_robot_delay, "must be in [0, 100]");
   check_limit("rist_tolerance_mm", rist_tolerance_mm, 50, "a diverging robot must stop the push");

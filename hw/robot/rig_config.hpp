@@ -40,6 +40,10 @@ struct RigConfig {
   std::uint16_t rsi_port = 49152;
   std::string sen_type = "ImFree";
   double rsi_period_s = 0.012;  // 0.012 (#IPO) or 0.004 (#IPO_FAST)
+  // The controller's RSI Timeout (late cycles before it ends a session; KUKA's default 100).
+  // A session whose Stop=1 was not delivered may go on until then: no new session is armed
+  // before the robot has been silent that long (1.5 x, the counting rule being unclear).
+  long rsi_timeout_cycles = 100;
 
   // --- calibrated transforms ---
   Planar mocap_to_task;            // mocap plane (m, scaled by 100) -> task (cm)

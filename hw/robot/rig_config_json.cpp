@@ -93,6 +93,7 @@ const std::map<std::string, Field>& fields() {
       {"rsi_port", port(&RigConfig::rsi_port)},
       {"sen_type", plain(&RigConfig::sen_type)},
       {"rsi_period_s", plain(&RigConfig::rsi_period_s)},
+      {"rsi_timeout_cycles", plain(&RigConfig::rsi_timeout_cycles)},
       {"mocap_to_task", planar(&RigConfig::mocap_to_task)},
       {"body_yaw_offset_rad", plain(&RigConfig::body_yaw_offset_rad)},
       {"task_to_base", planar(&RigConfig::task_to_base)},

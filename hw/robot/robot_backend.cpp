@@ -38,8 +38,9 @@ double seconds(Clock::duration d) {
 }
 
 constexpr const char* kStillInSession =
-    "the robot is still in its last RSI session (it did not leave RSI after Stop=1) and is held "
-    "there; end RSI on the controller (ExitMoveCorr or stop the program)";
+    "the robot is still in its last RSI session (it did not leave RSI after Stop=1, or Stop=1 "
+    "did not reach it) and is held there; end RSI on the controller (ExitMoveCorr or stop the "
+    "program), or wait for the controller's RSI Timeout (rsi_timeout_cycles)";
 
 RsiServerConfig rsi_config(const RigConfig& rig) {
   RsiServerConfig c;
@@ -54,6 +55,7 @@ RsiServerConfig rsi_config(const RigConfig& rig) {
   c.limits.workspace_angle_rad = rig.task_to_base.angle_rad;
   c.limits.workspace_origin_mm = {rig.task_to_base.tx, rig.task_to_base.ty};
   c.target_valid_s = rig.target_valid_s;
+  c.session_end_s = 1.5 * static_cast<double>(rig.rsi_timeout_cycles) * rig.rsi_period_s;
   return c;
 }
 
@@ -285,6 +287,9 @@ RobotRun RobotBackend::run_detailed(const Tau& tau) {
   {
     std::lock_guard lock(mutex_);
     live_.reset_confirmed = false;  // every push needs its own reset
+    // The last push's jump is not this one's: the start check reads the tracker, which only the
+    // push feeds, so one marker swap refused every start after it (a probe).
+    pose_jump_.reset();
     live_.stop_reason.clear();
     live_.hold_time.reset();
     live_.stop_time.reset();

@@ -1,5 +1,6 @@
 #include "robot/rsi_server.hpp"
 
+#include <algorithm>
 #include <array>
 #include <stdexcept>
 
@@ -37,29 +38,42 @@ void RsiServer::request_stop() {
   stop_ = true;
 }
 
+double RsiServer::session_over_after_locked(double quiet_s) const {
+  // A delivered Stop=1 ends it at once, as does nothing having come; otherwise (Stop=1 lost, or
+  // a session this server did not see start) only the controller's Timeout does.
+  const bool left = !datagram_seen_ || status_.stop_sent;
+  return left ? quiet_s : std::max(quiet_s, config_.session_end_s);
+}
+
 bool RsiServer::rearm(double quiet_s) {
   std::lock_guard lock(mutex_);
-  if (status_.streaming &&
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - status_.last_packet)
-              .count() < quiet_s) {
+  const double silent =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - last_datagram_).count();
+  if (silent < session_over_after_locked(quiet_s)) {
     armed_ = false;  // still in its session: keep holding, Stop=1
     stop_ = true;
     target_ = {0, 0};
     return false;
   }
+  new_session_locked();
+  target_ = {0, 0};
+  return true;
+}
+
+void RsiServer::new_session_locked() {
+  datagram_seen_ = false;
   shaper_.reset();
   peer_.reset();
   arrivals_.clear();
-  stop_ = false;
+  stop_ = false;  // the last session's Stop=1 is not the new one's (the target was held at zero)
   armed_ = true;
-  target_ = {0, 0};
   RsiStatus fresh;
   fresh.packets = status_.packets;
   fresh.parse_errors = status_.parse_errors;
   fresh.foreign_packets = status_.foreign_packets;
   fresh.stale_packets = status_.stale_packets;
+  fresh.unanswered_packets = status_.unanswered_packets;
   status_ = fresh;
-  return true;
 }
 
 bool RsiServer::armed() const {
@@ -81,10 +95,26 @@ void RsiServer::run() {
     const auto t0 = std::chrono::steady_clock::now();
     {
       std::lock_guard lock(mutex_);
-      const bool other_address =
-          !config_.robot_address.empty() && got->from.address != config_.robot_address;
-      if (other_address || (peer_ && !(got->from == *peer_))) {
+      if (!config_.robot_address.empty() && got->from.address != config_.robot_address) {
         ++status_.foreign_packets;  // never answered, never a tick of the shaper
+        continue;
+      }
+      // After a silence that ends the last session (see rearm), this datagram begins a new one,
+      // whose start it sees. The first one within three periods of this server's start is of a
+      // session already going: a robot in a session sends every period.
+      if (std::chrono::duration<double>(t0 - last_datagram_).count() >=
+          session_over_after_locked(3 * config_.limits.period_s))
+        new_session_locked();
+      if (peer_ && !(got->from == *peer_)) {
+        ++status_.foreign_packets;
+        continue;
+      }
+      last_datagram_ = t0;
+      datagram_seen_ = true;
+      // A session this server did not see start (it was not armed and holds no shaper of its
+      // own): not answered, so the controller's Timeout ends it where it stands.
+      if (!armed_ && !shaper_) {
+        ++status_.unanswered_packets;
         continue;
       }
     }

@@ -25,6 +25,9 @@ struct RsiServerConfig {
   std::string sen_type = "ImFree";
   ShaperLimits limits;           // period, v_max, a_max, absolute Base workspace box (mm)
   double target_valid_s = 0.25;  // a target older than this is replaced by zero
+  // How long a session may outlive its last packet when its Stop=1 was not delivered (the
+  // controller's Timeout): it is not re-armed before the robot has been silent that long.
+  double session_end_s = 1.8;
 };
 
 struct RsiStatus {
@@ -32,6 +35,7 @@ struct RsiStatus {
   std::uint64_t packets = 0, parse_errors = 0;
   std::uint64_t foreign_packets = 0;  // dropped: another sender than the session's robot
   std::uint64_t stale_packets = 0;    // dropped: an IPOC not above the last one (replay, duplicate)
+  std::uint64_t unanswered_packets = 0;  // of a session this server did not see start
   std::uint64_t last_ipoc = 0;
   // The mean interval of the last 25 packets (s) when it is under 0.6 of the configured period:
   // a 4 ms robot on a 12 ms rig gets three shaper ticks per 12 ms and moves three times too fast.
@@ -60,15 +64,21 @@ class RsiServer {
   void hold();          // target zero: the shaper ramps to rest and holds the offset
   void request_stop();  // hold, and answer with Stop=1 from now on (ExitMoveCorr)
   // A new RSI session (after the robot re-ran RSI_ON): the next <Rob> sets the start pose. Only
-  // once the robot has left the last one, no <Rob> for quiet_s: a robot still in a session would
-  // take a new start's zero offset as "back to the RSI_ON pose" in one cycle. Returns whether it
-  // re-armed; if not, the session goes on holding with Stop=1.
+  // once the robot has left the last one: a robot still in a session would take a new start's
+  // zero offset as "back to the RSI_ON pose" in one cycle. Left means no datagram for quiet_s
+  // after a delivered Stop=1 (or with none since the last rearm), and for session_end_s
+  // otherwise (a Stop=1 that did not arrive, a session this server did not see start): the
+  // controller's Timeout has then ended the session. Returns whether it re-armed; if not, a
+  // session it knows goes on holding with Stop=1, and one it does not is not answered.
   bool rearm(double quiet_s);
   bool armed() const;  // no session since the last rearm, or a session begun after it
   RsiStatus status() const;
 
  private:
   void run();
+  // How long a silence since the last datagram ends the session (quiet_s or session_end_s).
+  double session_over_after_locked(double quiet_s) const;
+  void new_session_locked();  // forget the session: the next <Rob> sets the start pose
 
   RsiServerConfig config_;
   UdpSocket socket_;
@@ -76,7 +86,14 @@ class RsiServer {
   Vec2 target_;
   std::chrono::steady_clock::time_point target_time_;
   bool stop_ = false;
-  bool armed_ = true;
+  // Not armed until rearm(): a robot already streaming when this server starts (a server killed
+  // mid-push and restarted) is in a session whose start it never saw, and answering it at all
+  // would be a jump: its first answer's offset 0 is the RSI_ON pose under #ABSOLUTE.
+  bool armed_ = false;
+  // The last datagram from the robot, refused ones too (stale IPOC, malformed): a robot in a
+  // session is not quiet because its packets are refused. The constructor's time until one comes.
+  std::chrono::steady_clock::time_point last_datagram_ = std::chrono::steady_clock::now();
+  bool datagram_seen_ = false;                                  // since the last rearm
   std::optional<Endpoint> peer_;                                // the session's robot
   std::deque<std::chrono::steady_clock::time_point> arrivals_;  // the session's last packets
   std::optional<CorrectionShaper> shaper_;

@@ -54,6 +54,8 @@ TEST(RigConfig, DefaultsPassAndEachBadFieldIsNamed) {
       {[](RigConfig& r) { r.stale_pose_s = -1; }, "stale_pose_s"},
       {[](RigConfig& r) { r.rsi_silence_s = 0.012; }, "rsi_silence_s"},
       {[](RigConfig& r) { r.max_robot_delay = -1; }, "max_robot_delay"},
+      {[](RigConfig& r) { r.rsi_timeout_cycles = 0; }, "rsi_timeout_cycles"},
+      {[](RigConfig& r) { r.rsi_timeout_cycles = 5000; }, "rsi_timeout_cycles"},
       {[](RigConfig& r) { r.start_tolerance_cm = 0; }, "start_tolerance_cm"},
       {[](RigConfig& r) { r.rsi_robot_address = "robot"; }, "rsi_robot_address"},
       // Limits so large they disable their check (the watchdog on a stalled controller, a frozen

@@ -261,6 +261,18 @@ TEST(RobotLoopback, ABlockThatJumpsBetweenTwoFramesIsASafetyStopNotAnOutcome) {
   EXPECT_LE(ep.steps, 6);
 }
 
+// The jump's tracker kept the last push's move, and the start check reads it: every start after
+// one jump was refused ("push not started: implausible pose jump") until the server restarted.
+TEST(RobotLoopback, APushAfterAPoseJumpStarts) {
+  Cell cell;
+  ASSERT_EQ(push_with_jump(cell, false).status, EpisodeStatus::safety_stop);
+  cell.backend->set_command_hook({});
+  cell.fake.natnet().set_faults({});
+  cell.reset_and_confirm();
+  const Episode ep = cell.backend->run(kGoodTau, 1);
+  EXPECT_EQ(ep.status, EpisodeStatus::success) << ep.stop_reason;
+}
+
 TEST(RobotLoopback, ABlockThatFlipsBetweenTwoFramesIsASafetyStop) {
   Cell cell;
   cell.reset_and_confirm();

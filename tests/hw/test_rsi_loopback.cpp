@@ -3,6 +3,7 @@
 // Delay, Timeout late cycles shut RSI down, and a SENTYPE mismatch stops it. Bounded waits.
 #include <gtest/gtest.h>
 
+#include <memory>
 #include <optional>
 #include <thread>
 
@@ -36,10 +37,17 @@ RsiServerConfig server_config() {
 
 const rsi::Frame6 kStart{400, 0, 300, 0, 0, 180};
 
+// A controller starts its session once the PC listens: a first datagram within three periods of
+// the server's start is taken for a session already going, and not answered.
+void once_listening() {
+  std::this_thread::sleep_for(50ms);
+}
+
 }  // namespace
 
 TEST(RsiLoopback, CorrectionsMoveTheRobotAndStopEndsAtRest) {
   RsiServer pc(server_config());
+  once_listening();
   FakeRsiRobot robot({pc.local()});
   robot.start(kStart);
   ASSERT_TRUE(eventually([&] { return pc.status().packets >= 3; }));
@@ -60,6 +68,7 @@ TEST(RsiLoopback, ExpiredTargetRampsToZero) {
   auto cfg = server_config();
   cfg.target_valid_s = 0.05;
   RsiServer pc(cfg);
+  once_listening();
   FakeRsiRobot robot({pc.local()});
   robot.start(kStart);
   pc.set_target({80, 0});  // never refreshed
@@ -72,6 +81,7 @@ TEST(RsiLoopback, ExpiredTargetRampsToZero) {
 
 TEST(RsiLoopback, LateAnswersHoldAndRaiseDelayThenTimeOut) {
   RsiServer pc(server_config());
+  once_listening();
   FakeRsiConfig rc{pc.local()};
   rc.timeout_cycles = 10;
   FakeRsiRobot robot(rc);
@@ -92,6 +102,7 @@ TEST(RsiLoopback, SenTypeMismatchStopsTheRobot) {
   auto cfg = server_config();
   cfg.sen_type = "Other";
   RsiServer pc(cfg);
+  once_listening();
   FakeRsiRobot robot({pc.local()});
   robot.start(kStart);
   ASSERT_TRUE(eventually([&] { return !robot.state().running; }));
@@ -100,6 +111,7 @@ TEST(RsiLoopback, SenTypeMismatchStopsTheRobot) {
 
 TEST(RsiLoopback, MalformedRobotDatagramsAreCountedAndUnanswered) {
   RsiServer pc(server_config());
+  once_listening();
   UdpSocket s(Endpoint{"127.0.0.1", 0});
   s.send_to(pc.local(), std::string("<Rob><IPOC>oops</IPOC></Rob>"));
   s.send_to(pc.local(), std::string("not xml"));
@@ -110,6 +122,7 @@ TEST(RsiLoopback, MalformedRobotDatagramsAreCountedAndUnanswered) {
 
 TEST(RsiLoopback, StartOutsideWorkspaceNeverMoves) {
   RsiServer pc(server_config());
+  once_listening();
   FakeRsiRobot robot({pc.local()});
   robot.start({900, 0, 300, 0, 0, 180});
   pc.set_target({50, 0});
@@ -139,6 +152,7 @@ std::optional<rsi::SenMessage> rob_from(UdpSocket& s, const Endpoint& pc, std::u
 // cycle, and its first packet after a re-arm set the start.
 TEST(RsiLoopback, OnlyTheSessionsRobotIsAnswered) {
   RsiServer pc(server_config());
+  once_listening();
   UdpSocket robot(Endpoint{"127.0.0.1", 0}), other(Endpoint{"127.0.0.2", 0});
   ASSERT_TRUE(rob_from(robot, pc.local(), 12).has_value());
   pc.set_target({100, 0});
@@ -161,6 +175,7 @@ TEST(RsiLoopback, APinnedRobotAddressRefusesEvenTheFirstSender) {
   auto cfg = server_config();
   cfg.robot_address = "127.0.0.1";
   RsiServer pc(cfg);
+  once_listening();
   UdpSocket other(Endpoint{"127.0.0.2", 0});
   EXPECT_FALSE(rob_from(other, pc.local(), 12).has_value());
   EXPECT_FALSE(pc.status().streaming);
@@ -173,6 +188,7 @@ TEST(RsiLoopback, APinnedRobotAddressRefusesEvenTheFirstSender) {
 // did not have): only a rising IPOC is answered.
 TEST(RsiLoopback, AnIpocNotAboveTheLastIsDropped) {
   RsiServer pc(server_config());
+  once_listening();
   UdpSocket robot(Endpoint{"127.0.0.1", 0});
   ASSERT_TRUE(rob_from(robot, pc.local(), 120).has_value());
   EXPECT_FALSE(rob_from(robot, pc.local(), 120).has_value());
@@ -186,6 +202,7 @@ TEST(RsiLoopback, AnIpocNotAboveTheLastIsDropped) {
 // three times the speed limit; the arrival rate tells.
 TEST(RsiLoopback, ARobotCyclingFasterThanTheRigSaysIsFlagged) {
   RsiServer pc(server_config());  // 12 ms
+  once_listening();
   FakeRsiConfig rc{pc.local()};
   rc.period_s = 0.004;
   FakeRsiRobot robot(rc);
@@ -195,6 +212,7 @@ TEST(RsiLoopback, ARobotCyclingFasterThanTheRigSaysIsFlagged) {
   robot.stop();
   // A robot at the rig's period is not.
   RsiServer ok(server_config());
+  once_listening();
   FakeRsiRobot same({ok.local()});
   same.start(kStart);
   ASSERT_TRUE(eventually([&] { return ok.status().packets >= 40; }));
@@ -204,6 +222,7 @@ TEST(RsiLoopback, ARobotCyclingFasterThanTheRigSaysIsFlagged) {
 // A datagram larger than the receive buffer used to be cut to its first 2 KiB and answered.
 TEST(RsiLoopback, AnOversizedDatagramIsAParseErrorNotAnswered) {
   RsiServer pc(server_config());
+  once_listening();
   UdpSocket s(Endpoint{"127.0.0.1", 0});
   rsi::RobMessage m;
   m.ipoc = 7;
@@ -221,6 +240,7 @@ TEST(RsiLoopback, AnOversizedDatagramIsAParseErrorNotAnswered) {
 // with Stop=1 until the robot has left it.
 TEST(RsiLoopback, NoRearmWhileTheRobotStillStreams) {
   RsiServer pc(server_config());
+  once_listening();
   FakeRsiRobot robot({pc.local()});
   robot.start(kStart);
   pc.set_target({100, 0});
@@ -241,4 +261,66 @@ TEST(RsiLoopback, NoRearmWhileTheRobotStillStreams) {
   std::this_thread::sleep_for(60ms);
   EXPECT_TRUE(pc.rearm(0.036));
   EXPECT_TRUE(pc.armed());
+}
+
+// An attack probe: the robot went silent mid-session (Stop=1 never reached it) and came back in
+// the same session 1.5 s later; the server had re-armed in between, and its first answer, offset
+// 0 of a new start, sent the robot back to its RSI_ON pose in one cycle (45 mm). A session whose
+// Stop=1 was lost now ends only after the controller's Timeout (session_end_s) of silence.
+TEST(RsiLoopback, ARobotBackFromSilenceInItsSessionIsHeldNotSentBack) {
+  RsiServerConfig cfg = server_config();
+  cfg.session_end_s = 1.2;
+  RsiServer pc(cfg);
+  once_listening();
+  FakeRsiRobot robot({pc.local()});
+  robot.start(kStart);
+  pc.set_target({100, 0});
+  ASSERT_TRUE(eventually([&] { return robot.state().tcp.x >= 430; }));
+  robot.set_faults({.silent = true});
+  pc.hold();
+  pc.request_stop();
+  std::this_thread::sleep_for(300ms);  // far longer than quiet_s, shorter than session_end_s
+  EXPECT_FALSE(pc.status().stop_sent);
+  EXPECT_FALSE(pc.rearm(0.036));
+  const double held = robot.state().tcp.x;
+  robot.set_faults({});  // back, in the same session
+  ASSERT_TRUE(eventually([&] { return !robot.state().running; }));
+  EXPECT_EQ(robot.state().stop_reason, "Stop");
+  // Held where it was, not sent back to 400: at most the shaper's ramp to rest from 100 mm/s
+  // (v^2 / 2a = 2.5 mm) and a cycle at speed.
+  EXPECT_GE(robot.state().tcp.x, held - 1e-9);
+  EXPECT_LE(robot.state().tcp.x, held + 2.5 + 1.2);
+}
+
+// An attack probe: a server killed mid-push and restarted on the same port answered the
+// robot's running session as a new one: offset 0, the RSI_ON pose, a 49 mm jump. A session this
+// server did not see start is not answered; the controller's Timeout ends it where it stands,
+// and the next session is served.
+TEST(RsiLoopback, ASessionGoingWhenTheServerStartsIsNotAnswered) {
+  RsiServerConfig cfg = server_config();
+  cfg.session_end_s = 0.3;
+  FakeRsiConfig rc;
+  rc.timeout_cycles = 10;
+  auto first = std::make_unique<RsiServer>(cfg);
+  once_listening();
+  rc.pc = first->local();
+  FakeRsiRobot robot(rc);
+  robot.start(kStart);
+  first->set_target({100, 0});
+  ASSERT_TRUE(eventually([&] { return robot.state().tcp.x >= 430; }));
+  first->hold();
+  std::this_thread::sleep_for(100ms);  // at rest
+  const double held = robot.state().tcp.x;
+  cfg.listen = first->local();
+  first.reset();          // killed: no Stop=1
+  RsiServer second(cfg);  // the same port, at once
+  ASSERT_TRUE(eventually([&] { return !robot.state().running; }));
+  EXPECT_EQ(robot.state().stop_reason, "timeout");
+  EXPECT_GT(second.status().unanswered_packets, 0u);
+  EXPECT_NEAR(robot.state().tcp.x, held, 1e-9);  // never sent back to 400
+  std::this_thread::sleep_for(400ms);            // past session_end_s
+  robot.start(kStart);                           // the next session
+  ASSERT_TRUE(eventually([&] { return second.status().packets >= 5; }));
+  second.set_target({100, 0});
+  EXPECT_TRUE(eventually([&] { return robot.state().tcp.x > 401; }));
 }
