@@ -324,3 +324,24 @@ TEST(RsiLoopback, ASessionGoingWhenTheServerStartsIsNotAnswered) {
   second.set_target({100, 0});
   EXPECT_TRUE(eventually([&] { return robot.state().tcp.x > 401; }));
 }
+
+// An attack probe: a robot whose IPOC stuck kept streaming, every packet refused as stale; the
+// server saw it as gone, re-armed, and the robot's recovery got a new start's offset 0 (30 mm
+// back). Refused datagrams are the robot in its session too.
+TEST(RsiLoopback, RefusedDatagramsKeepTheSessionFromEnding) {
+  RsiServer pc(server_config());
+  once_listening();
+  UdpSocket robot(Endpoint{"127.0.0.1", 0});
+  pc.set_target({100, 0});
+  for (std::uint64_t k = 1; k <= 30; ++k) ASSERT_TRUE(rob_from(robot, pc.local(), 12 * k));
+  EXPECT_GT(pc.status().offset.x, 0);
+  pc.request_stop();  // not delivered: the shaper is still moving, and the IPOC sticks now
+  const auto until = std::chrono::steady_clock::now() + 200ms;
+  while (std::chrono::steady_clock::now() < until) {
+    EXPECT_FALSE(rob_from(robot, pc.local(), 12).has_value());  // stale: not answered
+    std::this_thread::sleep_for(10ms);
+  }
+  EXPECT_GE(pc.status().stale_packets, 3u);
+  EXPECT_FALSE(pc.status().stop_sent);
+  EXPECT_FALSE(pc.rearm(0.036));  // the robot is there: its session has not ended
+}
