@@ -294,6 +294,58 @@ test('a typo in a number field is an error, not the default', async () => {
   await u.context.close();
 });
 
+// A UI probe: clearing "Initial duels" (showing 3) created a campaign with the server's default
+// 0; and after a parameter row was removed, the server's error marked the row below the bad one.
+test('a cleared field is required, and an error marks the row it names after a row was removed', async () => {
+  const u = await openPage(browser, server, { token: server.admin });
+  const p = u.page;
+  await p.goto(`${server.url}/#/campaigns`);
+  await p.waitForSelector('#create-form');
+  const before = (await api(server, server.admin, 'GET', '/campaigns')).body.campaigns.length;
+  await p.fill('#f-name', 'cleared');
+  await p.fill('#f-init', '');
+  await p.click('#create');
+  await p.waitForFunction(() => /Initial duels is required/.test(document.querySelector('#form-error').textContent));
+  assert.ok(await p.evaluate(() => document.querySelector('[data-field="init_duels"]').classList.contains('invalid')));
+  assert.equal((await api(server, server.admin, 'GET', '/campaigns')).body.campaigns.length, before);
+  await p.fill('#f-init', '3');
+  await p.waitForSelector('#f-space tr:nth-child(3)');
+  await p.click('#f-space tr:nth-child(1) button[aria-label="remove parameter"]');
+  // Now the second row (tau_theta) gets bounds the wrong way round.
+  const row = p.locator('#f-space tr:nth-child(2)');
+  const named = await row.locator('.p-name').inputValue();
+  await row.locator('.p-low').fill('5');
+  await row.locator('.p-high').fill('1');
+  await p.click('#create');
+  await p.waitForFunction(() => /must be below high/.test(document.querySelector('#form-error').textContent));
+  const marked = await p.$$eval('#f-space tr.invalid .p-name', (els) => els.map((e) => e.value));
+  assert.deepEqual(marked, [named]);
+  assert.equal((await api(server, server.admin, 'GET', '/campaigns')).body.campaigns.length, before);
+  u.check();
+  await u.context.close();
+});
+
+// A UI probe: beside an expert with a long name, every row's "admin", "expert" and "human"
+// broke mid-word (each cell could wrap anywhere).
+test('a long expert name leaves the short cells whole', async () => {
+  assert.equal((await api(server, server.admin, 'POST', '/experts', { name: 'Zoë ' + 'long'.repeat(20), role: 'expert' })).status, 201);
+  const u = await openPage(browser, server, { token: server.admin });
+  const p = u.page;
+  await p.goto(`${server.url}/#/experts`);
+  await p.waitForSelector('#experts-table');
+  const lines = await p.$$eval('#experts-table tbody td:nth-child(2), #experts-table tbody td:nth-child(3)', (tds) =>
+    tds.map((td) => {
+      const r = document.createRange();
+      r.selectNodeContents(td);
+      return [td.textContent, new Set([...r.getClientRects()].map((q) => Math.round(q.top))).size];
+    }),
+  );
+  assert.ok(lines.length >= 4);
+  for (const [text, n] of lines) assert.equal(n, 1, `"${text}" is on ${n} lines`);
+  u.check();
+  await u.context.close();
+});
+
 test('markup in a parameter name is shown as text in the chart tooltip', async () => {
   const evil = '<b id="evil">P1</b><img src="/api/v1/health?from=tooltip">';
   const r = await api(server, server.admin, 'POST', '/campaigns', {

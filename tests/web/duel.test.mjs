@@ -102,9 +102,19 @@ test('undo and restore from the vote log', async () => {
   await u.page.click('#vote-table [data-act="undo"]');
   await u.page.waitForSelector('#vote-table tr.undone [data-act="restore"]');
   assert.equal((await activeVotes(server, c.id)).length, 0);
+  await u.page.waitForTimeout(450); // a button that just changed meaning ignores taps for 400 ms
   await u.page.click('#vote-table [data-act="restore"]');
   await u.page.waitForSelector('#vote-table [data-act="undo"]');
   assert.equal((await activeVotes(server, c.id)).length, 1);
+  // A double tap on Undo undid the vote and restored it at once (a UI probe): the second tap
+  // landed on the Restore button that took the Undo button's place. It is ignored now.
+  await u.page.waitForTimeout(450);
+  await u.page.click('#vote-table [data-act="undo"]');
+  await u.page.waitForSelector('#vote-table tr.undone [data-act="restore"]');
+  await u.page.click('#vote-table [data-act="restore"]');
+  await u.page.waitForTimeout(600);
+  assert.equal((await activeVotes(server, c.id)).length, 0, 'the second tap restored the vote');
+  assert.ok(await u.page.isVisible('#vote-table tr.undone [data-act="restore"]'));
   u.check();
   await u.context.close();
 });

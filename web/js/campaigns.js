@@ -111,10 +111,9 @@ export async function mount(root, _params, session) {
     const weightsField = h('div.field', { dataset: { field: 'cost_weights' } }, h('label', 'Cost weights a1·J1 + a2·J2 + a3·J3'), h('div.row3', weights), h('div.field-error', { role: 'alert' }));
     const paramRows = h('tbody#f-space');
     const addRow = (p = { name: '', low: '', high: '', unit: '' }) => {
-      const i = paramRows.children.length;
       const tr = h(
         'tr',
-        { dataset: { field: `space[${i}]` } },
+        { dataset: { field: 'space[]' } }, // numbered at submit
         h('td', h('input.p-name', { value: p.name, 'aria-label': 'parameter name' })),
         h('td', h('input.p-low', { type: 'number', step: 'any', value: p.low, 'aria-label': 'low' })),
         h('td', h('input.p-high', { type: 'number', step: 'any', value: p.high, 'aria-label': 'high' })),
@@ -159,18 +158,27 @@ export async function mount(root, _params, session) {
       for (const e of form.querySelectorAll('.invalid')) e.classList.remove('invalid');
       // A number field holding a typo ("1e", "12-") reads as empty: it would silently become the
       // default. It is marked instead, and nothing is sent.
+      // A cleared field that had a value (initial duels, budget, a weight) would silently become
+      // the server's default, which is not the value it showed (a UI probe): it is marked too.
+      // The seed's blank means a random one, as its placeholder says.
       const typo = [...form.querySelectorAll('input[type=number]')].find((el) => el.validity.badInput);
-      if (typo) {
-        const target = typo.closest('[data-field]');
-        const label = typo.getAttribute('aria-label') || (target && target.querySelector('label') ? target.querySelector('label').textContent : 'a field');
+      const cleared = [init, budget, ...(backend.value === 'sim' ? weights : [])].find((el) => el.value.trim() === '');
+      const bad = typo || cleared;
+      if (bad) {
+        const target = bad.closest('[data-field]');
+        const label = bad.getAttribute('aria-label') || (target && target.querySelector('label') ? target.querySelector('label').textContent : 'a field');
+        const why = typo ? 'is not a number' : 'is required';
         if (target) {
           target.classList.add('invalid');
-          target.querySelector('.field-error') && (target.querySelector('.field-error').textContent = `${label}: not a number`);
+          target.querySelector('.field-error') && (target.querySelector('.field-error').textContent = `${label} ${why}`);
         }
-        formError.textContent = `Please fix the marked field: ${label} is not a number.`;
-        typo.focus();
+        formError.textContent = `Please fix the marked field: ${label} ${why}.`;
+        bad.focus();
         return;
       }
+      // The server names a parameter by its place in the list: number the rows as they are now
+      // (a removed row left the later ones misnumbered, and the wrong row was marked).
+      [...paramRows.children].forEach((tr, i) => (tr.dataset.field = `space[${i}]`));
       const body = {
         name: name.value.trim(),
         backend: backend.value,

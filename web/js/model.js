@@ -243,7 +243,13 @@ export async function mount(root, params) {
     bestPushEl.__chart.setOption(opt(byPush, 'pushes run (robot time)'), true);
   }
 
+  // One undo or restore at a time, and none in the 400 ms after one: the row's button turns from
+  // Undo into Restore where it is, and a double tap undid a vote and restored it (a UI probe).
+  let logBusy = false;
+  let logArmedAt = 0;
   async function voteAction(v, undo) {
+    if (logBusy || performance.now() < logArmedAt) return;
+    logBusy = true;
     try {
       if (undo) await del(`/votes/${v.id}`);
       else await post(`/votes/${v.id}:restore`);
@@ -251,6 +257,9 @@ export async function mount(root, params) {
       await refresh();
     } catch (e) {
       showError(e, () => voteAction(v, undo));
+    } finally {
+      logBusy = false;
+      logArmedAt = performance.now() + 400;
     }
   }
 
