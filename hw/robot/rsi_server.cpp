@@ -5,6 +5,9 @@
 #include <stdexcept>
 
 namespace prefpush::hw::robot {
+namespace {
+constexpr std::uint64_t kMaxIpocStep = 1'000'000;
+}  // namespace
 
 RsiServer::RsiServer(RsiServerConfig config) : config_(std::move(config)), socket_(config_.listen) {
   // Fails early on bad limits rather than on the first packet.
@@ -134,6 +137,13 @@ void RsiServer::run() {
       std::lock_guard lock(mutex_);
       if (status_.streaming && m.ipoc <= status_.last_ipoc) {
         ++status_.stale_packets;  // a replay or duplicate would tick the shaper once more
+        continue;
+      }
+      // Nor may one datagram move the IPOC far ahead (2^63 from a corrupt packet made every
+      // real one after it stale, and the session went unanswered): a million is over 1,000 s
+      // in ms, the larger of the two units the manuals suggest.
+      if (status_.streaming && m.ipoc - status_.last_ipoc > kMaxIpocStep) {
+        ++status_.stale_packets;
         continue;
       }
       if (!peer_) peer_ = got->from;

@@ -345,3 +345,15 @@ TEST(RsiLoopback, RefusedDatagramsKeepTheSessionFromEnding) {
   EXPECT_FALSE(pc.status().stop_sent);
   EXPECT_FALSE(pc.rearm(0.036));  // the robot is there: its session has not ended
 }
+
+// A hardware probe: one datagram with IPOC 2^63 from the robot's address made every real packet
+// after it stale; the session went unanswered. An IPOC far ahead is refused instead.
+TEST(RsiLoopback, AnIpocFarAheadIsRefusedNotTakenAsTheNewLast) {
+  RsiServer pc(server_config());
+  once_listening();
+  UdpSocket robot(Endpoint{"127.0.0.1", 0});
+  ASSERT_TRUE(rob_from(robot, pc.local(), 12));
+  EXPECT_FALSE(rob_from(robot, pc.local(), std::uint64_t{1} << 63).has_value());
+  EXPECT_EQ(pc.status().stale_packets, 1u);
+  EXPECT_TRUE(rob_from(robot, pc.local(), 24).has_value());  // the session goes on
+}
