@@ -14,6 +14,9 @@ RigConfig loopback_rig() {
   r.task_to_base = {-0.5, 450.0, 20.0};
   r.stale_pose_s = 0.2;
   r.rsi_silence_s = 0.2;
+  // The recommended RSI Timeout (10-25): the shortest that leaves a new session told from a gap
+  // of rsi_silence_s (rig_config.cpp), so resets wait least.
+  r.rsi_timeout_cycles = 25;
   r.max_robot_delay = 15;
   r.rist_tolerance_mm = 15;
   return r;
@@ -59,10 +62,10 @@ void FakeRig::attach_robot(const Endpoint& pc, FakeRsiConfig robot) {
 
 void FakeRig::reset(const PusherState& x0) {
   robot_->stop();
-  // A program restarts in more than three periods, and starts once the PC listens: a datagram
-  // sooner after the last one, or after the PC's start, is taken for the same session
-  // (rsi_server.hpp).
-  std::this_thread::sleep_for(std::chrono::duration<double>(4 * rig_.rsi_period_s));
+  // The program starts its next session once the last is surely over for the PC: 1.5 x Timeout
+  // periods after its last datagram, or after the PC's start (rsi_server.hpp), and a little.
+  std::this_thread::sleep_for(std::chrono::duration<double>(
+      (1.5 * static_cast<double>(rig_.rsi_timeout_cycles) + 2) * rig_.rsi_period_s));
   Vec2 tcp;
   {
     std::lock_guard lock(mutex_);

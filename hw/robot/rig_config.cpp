@@ -119,6 +119,11 @@ void RigConfig::check() const {
     fail("rsi_silence_s", rsi_silence_s, "must be at least two RSI periods");
   if (rsi_timeout_cycles < 1 || rsi_timeout_cycles > 1000)
     fail("rsi_timeout_cycles", rsi_timeout_cycles, "must be in [1, 1000]");
+  // A new session is told from a gap in the last by a silence of 1.5 x Timeout periods: it must
+  // be longer than the silence that stops a push, or a gap would begin a session mid-push.
+  if (1.5 * static_cast<double>(rsi_timeout_cycles) * rsi_period_s < 2 * rsi_silence_s)
+    fail("rsi_timeout_cycles", rsi_timeout_cycles,
+         "must make 1.5 x rsi_timeout_cycles x rsi_period_s at least twice rsi_silence_s");
   if (max_robot_delay < 0 || max_robot_delay > 100)
     fail("max_robot_delay", max_robot_delay, "must be in [0, 100]");
   check_limit("rist_tolerance_mm", rist_tolerance_mm, 50, "a diverging robot must stop the push");

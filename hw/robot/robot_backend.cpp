@@ -38,9 +38,9 @@ double seconds(Clock::duration d) {
 }
 
 constexpr const char* kStillInSession =
-    "the robot is still in its last RSI session (it did not leave RSI after Stop=1, or Stop=1 "
-    "did not reach it) and is held there; end RSI on the controller (ExitMoveCorr or stop the "
-    "program), or wait for the controller's RSI Timeout (rsi_timeout_cycles)";
+    "the robot is still in its last RSI session (it did not leave RSI after Stop=1), or began one "
+    "sooner than 1.5 x rsi_timeout_cycles periods after the last; such a session is held with "
+    "Stop=1 or not answered; end RSI on the controller and start it again after that pause";
 
 RsiServerConfig rsi_config(const RigConfig& rig) {
   RsiServerConfig c;
@@ -56,6 +56,7 @@ RsiServerConfig rsi_config(const RigConfig& rig) {
   c.limits.workspace_origin_mm = {rig.task_to_base.tx, rig.task_to_base.ty};
   c.target_valid_s = rig.target_valid_s;
   c.session_end_s = 1.5 * static_cast<double>(rig.rsi_timeout_cycles) * rig.rsi_period_s;
+  c.continuity_s = rig.rsi_silence_s;
   return c;
 }
 
@@ -255,14 +256,14 @@ void RobotBackend::finish_session(bool safety) {
     if (safety) live_.stop_time = Clock::now();
     live_.phase = RobotPhase::stopped;
   }
-  // The robot leaves RSI after Stop; wait until its packets cease before re-arming. A robot
-  // still streaming then is not re-armed (it would go back to its RSI_ON pose in one cycle): it
-  // keeps getting the held offset with Stop=1, and the next push is refused until it has left.
+  // The robot leaves RSI after Stop. One still streaming half a second later ignored it: it
+  // keeps getting the held offset with Stop=1 (request_stop spent the session), and the next
+  // push, which needs a session begun after this one, is refused until it has left.
   const auto quiet_until = Clock::now() + std::chrono::milliseconds(500);
   while (Clock::now() < quiet_until &&
          seconds(Clock::now() - rsi_->status().last_packet) < quiet_s())
     std::this_thread::sleep_for(std::chrono::milliseconds(2));
-  if (!rsi_->rearm(quiet_s())) {
+  if (seconds(Clock::now() - rsi_->status().last_packet) < quiet_s()) {
     std::lock_guard lock(mutex_);
     live_.stop_reason = kStillInSession;
   }
@@ -275,7 +276,7 @@ Episode RobotBackend::run(const Tau& tau, std::uint64_t) {
 RobotRun RobotBackend::run_detailed(const Tau& tau) {
   params_.check_tau_in_box(tau);
   connect();
-  if (!rsi_->armed()) {  // the last session did not end: give it the connect time to go quiet
+  if (!rsi_->armed()) {  // no session begun since the last: give the last the connect time to end
     const auto until = Clock::now() + std::chrono::duration_cast<Clock::duration>(
                                           std::chrono::duration<double>(rig_.connect_timeout_s));
     while (!rsi_->rearm(quiet_s()) && Clock::now() < until)

@@ -39,36 +39,33 @@ void RsiServer::request_stop() {
   std::lock_guard lock(mutex_);
   target_ = {0, 0};
   stop_ = true;
+  armed_ = false;  // a stopped session is spent: the next push needs a session begun after it
 }
 
-double RsiServer::session_over_after_locked(double quiet_s) const {
-  // A delivered Stop=1 ends it at once, as does nothing having come; otherwise (Stop=1 lost, or
-  // a session this server did not see start) only the controller's Timeout does.
-  const bool left = !datagram_seen_ || status_.stop_sent;
-  return left ? quiet_s : std::max(quiet_s, config_.session_end_s);
+double RsiServer::silent_s_locked(std::chrono::steady_clock::time_point now) const {
+  return std::chrono::duration<double>(now - last_datagram_).count();
 }
 
-bool RsiServer::rearm(double quiet_s) {
+bool RsiServer::rearm(double) {
   std::lock_guard lock(mutex_);
-  const double silent =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - last_datagram_).count();
-  if (silent < session_over_after_locked(quiet_s)) {
-    armed_ = false;  // still in its session: keep holding, Stop=1
+  if (silent_s_locked(std::chrono::steady_clock::now()) < config_.session_end_s) {
+    armed_ = false;  // a session may still be going: a known one holds with Stop=1
     stop_ = true;
     target_ = {0, 0};
     return false;
   }
   new_session_locked();
-  target_ = {0, 0};
   return true;
 }
 
 void RsiServer::new_session_locked() {
-  datagram_seen_ = false;
+  known_ = true;
   shaper_.reset();
   peer_.reset();
   arrivals_.clear();
-  stop_ = false;  // the last session's Stop=1 is not the new one's (the target was held at zero)
+  stop_ = false;     // the last session's Stop=1 is not the new one's
+  target_ = {0, 0};  // nor its target: a push drives a session it saw start, after its checks
+  target_time_ = {};
   armed_ = true;
   RsiStatus fresh;
   fresh.packets = status_.packets;
@@ -102,21 +99,25 @@ void RsiServer::run() {
         ++status_.foreign_packets;  // never answered, never a tick of the shaper
         continue;
       }
-      // After a silence that ends the last session (see rearm), this datagram begins a new one,
-      // whose start it sees. The first one within three periods of this server's start is of a
-      // session already going: a robot in a session sends every period.
-      if (std::chrono::duration<double>(t0 - last_datagram_).count() >=
-          session_over_after_locked(3 * config_.limits.period_s))
+      // Which session is this? After session_end_s of silence the last one is over (a Stop=1
+      // or the controller's Timeout ended it): a new one, whose start this server sees. A
+      // datagram within continuity_s of the last goes on the session it is in. One in between
+      // may be either, the last session back from a gap or a new one begun soon after it, and no
+      // answer is safe for both (offset 0 is the new one's hold and the old one's jump back to
+      // its RSI_ON pose; the held offset the other way round): that session is not answered,
+      // and the controller's Timeout ends it where it stands. So is one going when this server
+      // starts, which it never saw start.
+      const double gap = silent_s_locked(t0);
+      if (gap >= config_.session_end_s)
         new_session_locked();
+      else if (gap >= config_.continuity_s && known_)
+        known_ = false, shaper_.reset(), peer_.reset();
       if (peer_ && !(got->from == *peer_)) {
-        ++status_.foreign_packets;
+        ++status_.foreign_packets;  // not the session's robot: its datagrams do not count
         continue;
       }
-      last_datagram_ = t0;
-      datagram_seen_ = true;
-      // A session this server did not see start (it was not armed and holds no shaper of its
-      // own): not answered, so the controller's Timeout ends it where it stands.
-      if (!armed_ && !shaper_) {
+      last_datagram_ = t0;  // refused ones too: a stale or malformed datagram is the robot there
+      if (!known_) {
         ++status_.unanswered_packets;
         continue;
       }

@@ -25,9 +25,12 @@ struct RsiServerConfig {
   std::string sen_type = "ImFree";
   ShaperLimits limits;           // period, v_max, a_max, absolute Base workspace box (mm)
   double target_valid_s = 0.25;  // a target older than this is replaced by zero
-  // How long a session may outlive its last packet when its Stop=1 was not delivered (the
-  // controller's Timeout): it is not re-armed before the robot has been silent that long.
+  // How long a session may outlive its last datagram (the controller's Timeout, which ends it
+  // when its Stop=1 did not arrive): a datagram after a silence this long begins a new session.
   double session_end_s = 1.8;
+  // A gap shorter than this between two datagrams stays in the session (the rig's rsi_silence_s):
+  // a gap between the two is a session that may be the last one or a new one, not answered.
+  double continuity_s = 0.06;
 };
 
 struct RsiStatus {
@@ -63,21 +66,19 @@ class RsiServer {
   void set_target(Vec2 velocity_mm_s);
   void hold();          // target zero: the shaper ramps to rest and holds the offset
   void request_stop();  // hold, and answer with Stop=1 from now on (ExitMoveCorr)
-  // A new RSI session (after the robot re-ran RSI_ON): the next <Rob> sets the start pose. Only
-  // once the robot has left the last one: a robot still in a session would take a new start's
-  // zero offset as "back to the RSI_ON pose" in one cycle. Left means no datagram for quiet_s
-  // after a delivered Stop=1 (or with none since the last rearm), and for session_end_s
-  // otherwise (a Stop=1 that did not arrive, a session this server did not see start): the
-  // controller's Timeout has then ended the session. Returns whether it re-armed; if not, a
-  // session it knows goes on holding with Stop=1, and one it does not is not answered.
+  // Ready for a new RSI session (the robot re-runs RSI_ON): the next <Rob> sets the start pose.
+  // Only once the last one is surely over, no datagram for session_end_s: a robot still in a
+  // session would take a new start's zero offset as "back to the RSI_ON pose" in one cycle, and
+  // whether a Stop=1 arrived cannot be known. Returns whether it is; if not, a session it knows
+  // goes on holding with Stop=1, and one it does not is not answered. (The argument is unused.)
   bool rearm(double quiet_s);
-  bool armed() const;  // no session since the last rearm, or a session begun after it
+  // A session begun after the last rearm() or request_stop(), or none yet since a rearm().
+  bool armed() const;
   RsiStatus status() const;
 
  private:
   void run();
-  // How long a silence since the last datagram ends the session (quiet_s or session_end_s).
-  double session_over_after_locked(double quiet_s) const;
+  double silent_s_locked(std::chrono::steady_clock::time_point now) const;
   void new_session_locked();  // forget the session: the next <Rob> sets the start pose
 
   RsiServerConfig config_;
@@ -86,14 +87,14 @@ class RsiServer {
   Vec2 target_;
   std::chrono::steady_clock::time_point target_time_;
   bool stop_ = false;
-  // Not armed until rearm(): a robot already streaming when this server starts (a server killed
-  // mid-push and restarted) is in a session whose start it never saw, and answering it at all
-  // would be a jump: its first answer's offset 0 is the RSI_ON pose under #ABSOLUTE.
   bool armed_ = false;
+  // The session going is one this server saw start (answered), or none is and the next datagram
+  // after session_end_s begins one. False at the start: a robot already streaming then (a server
+  // killed mid-push and restarted) is in a session whose start it never saw.
+  bool known_ = false;
   // The last datagram from the robot, refused ones too (stale IPOC, malformed): a robot in a
-  // session is not quiet because its packets are refused. The constructor's time until one comes.
+  // session is not silent because its packets are refused. At the start, the start.
   std::chrono::steady_clock::time_point last_datagram_ = std::chrono::steady_clock::now();
-  bool datagram_seen_ = false;                                  // since the last rearm
   std::optional<Endpoint> peer_;                                // the session's robot
   std::deque<std::chrono::steady_clock::time_point> arrivals_;  // the session's last packets
   std::optional<CorrectionShaper> shaper_;

@@ -56,6 +56,8 @@ TEST(RigConfig, DefaultsPassAndEachBadFieldIsNamed) {
       {[](RigConfig& r) { r.max_robot_delay = -1; }, "max_robot_delay"},
       {[](RigConfig& r) { r.rsi_timeout_cycles = 0; }, "rsi_timeout_cycles"},
       {[](RigConfig& r) { r.rsi_timeout_cycles = 5000; }, "rsi_timeout_cycles"},
+      // 1.5 x 5 x 12 ms is under twice rsi_silence_s (60 ms): a gap would begin a new session.
+      {[](RigConfig& r) { r.rsi_timeout_cycles = 5; }, "rsi_timeout_cycles"},
       {[](RigConfig& r) { r.start_tolerance_cm = 0; }, "start_tolerance_cm"},
       {[](RigConfig& r) { r.rsi_robot_address = "robot"; }, "rsi_robot_address"},
       // Limits so large they disable their check (the watchdog on a stalled controller, a frozen

@@ -32,15 +32,16 @@ RsiServerConfig server_config() {
   c.limits.a_max_mm_s2 = 2000;
   c.limits.workspace_mm = {300, 500, -100, 100};
   c.target_valid_s = 10;
+  c.session_end_s = 0.1;  // a Timeout of 5-6 cycles: the tests wait less
   return c;
 }
 
 const rsi::Frame6 kStart{400, 0, 300, 0, 0, 180};
 
-// A controller starts its session once the PC listens: a first datagram within three periods of
-// the server's start is taken for a session already going, and not answered.
+// A controller starts its session once the PC listens: a first datagram sooner than
+// session_end_s after the server's start is taken for a session already going, not answered.
 void once_listening() {
-  std::this_thread::sleep_for(50ms);
+  std::this_thread::sleep_for(150ms);
 }
 
 }  // namespace
@@ -71,6 +72,8 @@ TEST(RsiLoopback, ExpiredTargetRampsToZero) {
   once_listening();
   FakeRsiRobot robot({pc.local()});
   robot.start(kStart);
+  // A target is for a session under way: a new one starts from rest.
+  ASSERT_TRUE(eventually([&] { return pc.status().packets >= 1; }));
   pc.set_target({80, 0});  // never refreshed
   ASSERT_TRUE(eventually([&] { return pc.status().packets >= 40; }));
   EXPECT_EQ(pc.status().velocity.norm(), 0);
@@ -86,6 +89,8 @@ TEST(RsiLoopback, LateAnswersHoldAndRaiseDelayThenTimeOut) {
   rc.timeout_cycles = 10;
   FakeRsiRobot robot(rc);
   robot.start(kStart);
+  // A target is for a session under way: a new one starts from rest.
+  ASSERT_TRUE(eventually([&] { return pc.status().packets >= 1; }));
   pc.set_target({50, 0});
   ASSERT_TRUE(eventually([&] { return robot.state().tcp.x > 401; }));
   robot.set_faults({.late_replies = true});
@@ -243,6 +248,8 @@ TEST(RsiLoopback, NoRearmWhileTheRobotStillStreams) {
   once_listening();
   FakeRsiRobot robot({pc.local()});
   robot.start(kStart);
+  // A target is for a session under way: a new one starts from rest.
+  ASSERT_TRUE(eventually([&] { return pc.status().packets >= 1; }));
   pc.set_target({100, 0});
   ASSERT_TRUE(eventually([&] { return robot.state().tcp.x >= 430; }));
   robot.set_faults({.ignore_stop = true});
@@ -258,38 +265,39 @@ TEST(RsiLoopback, NoRearmWhileTheRobotStillStreams) {
   std::this_thread::sleep_for(50ms);
   EXPECT_NEAR(robot.state().tcp.x, held, 1e-9);
   robot.stop();
-  std::this_thread::sleep_for(60ms);
+  std::this_thread::sleep_for(150ms);  // past session_end_s
   EXPECT_TRUE(pc.rearm(0.036));
   EXPECT_TRUE(pc.armed());
 }
 
-// An attack probe: the robot went silent mid-session (Stop=1 never reached it) and came back in
+// A hardware probe: the robot went silent mid-session (Stop=1 never reached it) and came back in
 // the same session 1.5 s later; the server had re-armed in between, and its first answer, offset
-// 0 of a new start, sent the robot back to its RSI_ON pose in one cycle (45 mm). A session whose
-// Stop=1 was lost now ends only after the controller's Timeout (session_end_s) of silence.
-TEST(RsiLoopback, ARobotBackFromSilenceInItsSessionIsHeldNotSentBack) {
+// 0 of a new start, sent the robot back to its RSI_ON pose in one cycle (45 mm). A datagram
+// after such a gap may be the last session or a new one, and no answer is safe for both: it is
+// not answered, and the controller's Timeout ends the session where it stands.
+TEST(RsiLoopback, ARobotBackFromSilenceInItsSessionIsNotSentBack) {
   RsiServerConfig cfg = server_config();
-  cfg.session_end_s = 1.2;
+  cfg.session_end_s = 0.5;
   RsiServer pc(cfg);
-  once_listening();
+  std::this_thread::sleep_for(600ms);  // listening for session_end_s
   FakeRsiRobot robot({pc.local()});
   robot.start(kStart);
+  // A target is for a session under way: a new one starts from rest.
+  ASSERT_TRUE(eventually([&] { return pc.status().packets >= 1; }));
   pc.set_target({100, 0});
   ASSERT_TRUE(eventually([&] { return robot.state().tcp.x >= 430; }));
   robot.set_faults({.silent = true});
   pc.hold();
   pc.request_stop();
-  std::this_thread::sleep_for(300ms);  // far longer than quiet_s, shorter than session_end_s
+  std::this_thread::sleep_for(300ms);  // far longer than continuity_s, shorter than session_end_s
   EXPECT_FALSE(pc.status().stop_sent);
   EXPECT_FALSE(pc.rearm(0.036));
   const double held = robot.state().tcp.x;
   robot.set_faults({});  // back, in the same session
   ASSERT_TRUE(eventually([&] { return !robot.state().running; }));
-  EXPECT_EQ(robot.state().stop_reason, "Stop");
-  // Held where it was, not sent back to 400: at most the shaper's ramp to rest from 100 mm/s
-  // (v^2 / 2a = 2.5 mm) and a cycle at speed.
-  EXPECT_GE(robot.state().tcp.x, held - 1e-9);
-  EXPECT_LE(robot.state().tcp.x, held + 2.5 + 1.2);
+  EXPECT_EQ(robot.state().stop_reason, "timeout");
+  EXPECT_GT(pc.status().unanswered_packets, 0u);
+  EXPECT_NEAR(robot.state().tcp.x, held, 1e-9);  // held (HOLDON=1), not sent back to 400
 }
 
 // An attack probe: a server killed mid-push and restarted on the same port answered the
@@ -302,10 +310,12 @@ TEST(RsiLoopback, ASessionGoingWhenTheServerStartsIsNotAnswered) {
   FakeRsiConfig rc;
   rc.timeout_cycles = 10;
   auto first = std::make_unique<RsiServer>(cfg);
-  once_listening();
+  std::this_thread::sleep_for(400ms);  // listening for session_end_s
   rc.pc = first->local();
   FakeRsiRobot robot(rc);
   robot.start(kStart);
+  // A target is for a session under way: a new one starts from rest.
+  ASSERT_TRUE(eventually([&] { return first->status().packets >= 1; }));
   first->set_target({100, 0});
   ASSERT_TRUE(eventually([&] { return robot.state().tcp.x >= 430; }));
   first->hold();
@@ -325,24 +335,28 @@ TEST(RsiLoopback, ASessionGoingWhenTheServerStartsIsNotAnswered) {
   EXPECT_TRUE(eventually([&] { return robot.state().tcp.x > 401; }));
 }
 
-// An attack probe: a robot whose IPOC stuck kept streaming, every packet refused as stale; the
+// A hardware probe: a robot whose IPOC stuck kept streaming, every packet refused as stale; the
 // server saw it as gone, re-armed, and the robot's recovery got a new start's offset 0 (30 mm
-// back). Refused datagrams are the robot in its session too.
+// back). Refused datagrams are the robot in its session too: 300 ms of them, past
+// session_end_s (0.1 s here), do not end it.
 TEST(RsiLoopback, RefusedDatagramsKeepTheSessionFromEnding) {
   RsiServer pc(server_config());
   once_listening();
   UdpSocket robot(Endpoint{"127.0.0.1", 0});
+  ASSERT_TRUE(rob_from(robot, pc.local(), 12));
   pc.set_target({100, 0});
-  for (std::uint64_t k = 1; k <= 30; ++k) ASSERT_TRUE(rob_from(robot, pc.local(), 12 * k));
+  for (std::uint64_t k = 2; k <= 30; ++k) ASSERT_TRUE(rob_from(robot, pc.local(), 12 * k));
   EXPECT_GT(pc.status().offset.x, 0);
   pc.request_stop();  // not delivered: the shaper is still moving, and the IPOC sticks now
-  const auto until = std::chrono::steady_clock::now() + 200ms;
-  while (std::chrono::steady_clock::now() < until) {
-    EXPECT_FALSE(rob_from(robot, pc.local(), 12).has_value());  // stale: not answered
+  rsi::RobMessage stuck;
+  stuck.ipoc = 12;
+  stuck.actual = kStart;
+  const auto until = std::chrono::steady_clock::now() + 300ms;
+  while (std::chrono::steady_clock::now() < until) {  // a robot in its session, every 10 ms
+    robot.send_to(pc.local(), rsi::write_rob(stuck));
     std::this_thread::sleep_for(10ms);
   }
-  EXPECT_GE(pc.status().stale_packets, 3u);
-  EXPECT_FALSE(pc.status().stop_sent);
+  EXPECT_GE(pc.status().stale_packets, 10u);
   EXPECT_FALSE(pc.rearm(0.036));  // the robot is there: its session has not ended
 }
 
