@@ -23,7 +23,9 @@ void FakeRsiRobot::start(const rsi::Frame6& start) {
     state_ = {};
     state_.running = true;
     state_.tcp = start;
-    ipoc_ = 1000;
+    // The IPOC is the controller's clock, not the session's: it goes on across sessions (a
+    // restart to 1000 made a new session's packets stale, which hid a jump from the tests).
+    if (ipoc_ == 0) ipoc_ = 1000;
   }
   running_ = true;
   thread_ = std::thread([this] { run(); });

@@ -51,7 +51,7 @@ class FakeRsiRobot {
   FakeRsiRobot(const FakeRsiRobot&) = delete;
   FakeRsiRobot& operator=(const FakeRsiRobot&) = delete;
 
-  // RSI_ON at TCP pose start (a new session: IPOC restarts, corrections zero).
+  // RSI_ON at TCP pose start (a new session: corrections zero; the IPOC goes on).
   void start(const rsi::Frame6& start);
   // Ends the session from the robot side (program stopped); waits for the thread.
   void stop();

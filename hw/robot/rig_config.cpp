@@ -138,6 +138,10 @@ void RigConfig::check() const {
   check_limit("start_tolerance_rad", start_tolerance_rad, 0.5, "about 30 degrees");
   check_limit("contact_tolerance_cm", contact_tolerance_cm, 5, "the block's half width");
   check_limit("connect_timeout_s", connect_timeout_s, 60, "a minute");
+  // A push waits up to connect_timeout_s for the last session to be surely over.
+  if (connect_timeout_s < 1.5 * static_cast<double>(rsi_timeout_cycles) * rsi_period_s + 0.1)
+    fail("connect_timeout_s", connect_timeout_s,
+         "must exceed 1.5 x rsi_timeout_cycles x rsi_period_s (a session's end) by 0.1 s");
 }
 
 }  // namespace prefpush::hw::robot

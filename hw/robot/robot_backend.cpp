@@ -259,11 +259,12 @@ void RobotBackend::finish_session(bool safety) {
   // The robot leaves RSI after Stop. One still streaming half a second later ignored it: it
   // keeps getting the held offset with Stop=1 (request_stop spent the session), and the next
   // push, which needs a session begun after this one, is refused until it has left.
+  // (Its datagrams, answered or not: one no longer answered is still in its session.)
   const auto quiet_until = Clock::now() + std::chrono::milliseconds(500);
   while (Clock::now() < quiet_until &&
-         seconds(Clock::now() - rsi_->status().last_packet) < quiet_s())
+         seconds(Clock::now() - rsi_->status().last_datagram) < quiet_s())
     std::this_thread::sleep_for(std::chrono::milliseconds(2));
-  if (seconds(Clock::now() - rsi_->status().last_packet) < quiet_s()) {
+  if (seconds(Clock::now() - rsi_->status().last_datagram) < quiet_s()) {
     std::lock_guard lock(mutex_);
     live_.stop_reason = kStillInSession;
   }

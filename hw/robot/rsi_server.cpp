@@ -48,6 +48,7 @@ double RsiServer::silent_s_locked(std::chrono::steady_clock::time_point now) con
 
 bool RsiServer::rearm(double) {
   std::lock_guard lock(mutex_);
+  if (armed_) return true;  // a session begun since the last stop (failing here would end it)
   if (silent_s_locked(std::chrono::steady_clock::now()) < config_.session_end_s) {
     armed_ = false;  // a session may still be going: a known one holds with Stop=1
     stop_ = true;
@@ -73,6 +74,7 @@ void RsiServer::new_session_locked() {
   fresh.foreign_packets = status_.foreign_packets;
   fresh.stale_packets = status_.stale_packets;
   fresh.unanswered_packets = status_.unanswered_packets;
+  fresh.last_datagram = status_.last_datagram;
   status_ = fresh;
 }
 
@@ -95,47 +97,59 @@ void RsiServer::run() {
     const auto t0 = std::chrono::steady_clock::now();
     {
       std::lock_guard lock(mutex_);
-      if (!config_.robot_address.empty() && got->from.address != config_.robot_address) {
-        ++status_.foreign_packets;  // never answered, never a tick of the shaper
-        continue;
-      }
-      // Which session is this? After session_end_s of silence the last one is over (a Stop=1
-      // or the controller's Timeout ended it): a new one, whose start this server sees. A
-      // datagram within continuity_s of the last goes on the session it is in. One in between
-      // may be either, the last session back from a gap or a new one begun soon after it, and no
-      // answer is safe for both (offset 0 is the new one's hold and the old one's jump back to
-      // its RSI_ON pose; the held offset the other way round): that session is not answered,
-      // and the controller's Timeout ends it where it stands. So is one going when this server
-      // starts, which it never saw start.
-      const double gap = silent_s_locked(t0);
-      if (gap >= config_.session_end_s)
-        new_session_locked();
-      else if (gap >= config_.continuity_s && known_)
-        known_ = false, shaper_.reset(), peer_.reset();
-      if (peer_ && !(got->from == *peer_)) {
-        ++status_.foreign_packets;  // not the session's robot: its datagrams do not count
-        continue;
-      }
-      last_datagram_ = t0;  // refused ones too: a stale or malformed datagram is the robot there
-      if (!known_) {
-        ++status_.unanswered_packets;
+      // Another sender than the session's robot (while it may still be in its session): never
+      // answered, never a tick of the shaper, and it does not count as the robot being there.
+      const bool other_address =
+          !config_.robot_address.empty() && got->from.address != config_.robot_address;
+      if (other_address ||
+          (peer_ && !(got->from == *peer_) && silent_s_locked(t0) < config_.session_end_s)) {
+        ++status_.foreign_packets;
         continue;
       }
     }
     rsi::RobMessage m;
+    rsi::SenMessage reply;
+    bool parsed = true;
     try {
       if (truncated) throw rsi::RsiError("datagram larger than " + std::to_string(buf.size()));
       m = rsi::parse_rob(std::string_view(reinterpret_cast<const char*>(buf.data()), got->size));
     } catch (const rsi::RsiError&) {
-      std::lock_guard lock(mutex_);
-      ++status_.parse_errors;
-      continue;  // no reply: the robot counts it late (Delay), which the safety monitor limits
+      parsed = false;
     }
-    rsi::SenMessage reply;
-    reply.type = config_.sen_type;
-    reply.ipoc = m.ipoc;
     {
       std::lock_guard lock(mutex_);
+      if (!parsed) {
+        ++status_.parse_errors;
+        // The session's robot is there (a malformed packet is no silence); a stray one is not.
+        if (peer_ && got->from == *peer_) last_datagram_ = t0, status_.last_datagram = t0;
+        continue;  // no reply: the robot counts it late (Delay), which the safety monitor limits
+      }
+      reply.type = config_.sen_type;
+      reply.ipoc = m.ipoc;
+      // Which session is this <Rob> in? After session_end_s of silence the last one is over (a
+      // Stop=1 or the controller's Timeout ended it): a new one, whose start this server sees.
+      // One within continuity_s of the last goes on the session it is in; but after Stop=1 was
+      // sent, within 2.5 periods only (a robot that ignores it streams on; one that left and
+      // runs RSI_ON again at once begins a new session, which the held offset would move). One
+      // in between may be either, the last session back from a gap or a new one begun soon
+      // after it, and no answer is safe for both (offset 0 is the old one's jump back to its
+      // RSI_ON pose, the held offset the new one's jump): it is not answered, and the
+      // controller's Timeout ends that session where it stands. So is one going when this
+      // server starts, which it never saw start.
+      const double gap = silent_s_locked(t0);
+      const double continuity = status_.stop_sent
+                                    ? std::min(config_.continuity_s, 2.5 * config_.limits.period_s)
+                                    : config_.continuity_s;
+      if (gap >= config_.session_end_s)
+        new_session_locked();
+      else if (gap >= continuity && known_)
+        known_ = false, shaper_.reset(), peer_.reset();
+      last_datagram_ = t0;  // refused ones too: a stale datagram is the robot there
+      status_.last_datagram = t0;
+      if (!known_) {
+        ++status_.unanswered_packets;
+        continue;
+      }
       if (status_.streaming && m.ipoc <= status_.last_ipoc) {
         ++status_.stale_packets;  // a replay or duplicate would tick the shaper once more
         continue;

@@ -44,11 +44,12 @@ struct RsiStatus {
   // a 4 ms robot on a 12 ms rig gets three shaper ticks per 12 ms and moves three times too fast.
   // Measured on arrival times, not IPOC steps, whose unit the controller's manuals leave open.
   std::optional<double> cycle_too_fast_s;
-  std::optional<rsi::Frame6> actual;  // last RIst
-  long robot_delay = 0;               // last <Delay D>
-  std::chrono::steady_clock::time_point last_packet;
-  Vec2 start, offset, velocity;  // mm, mm, mm/s
-  Vec2 previous_offset;          // the offset sent before the last one: the last RIst applies it
+  std::optional<rsi::Frame6> actual;                    // last RIst
+  long robot_delay = 0;                                 // last <Delay D>
+  std::chrono::steady_clock::time_point last_packet;    // the last answered <Rob>
+  std::chrono::steady_clock::time_point last_datagram;  // the robot's last, refused ones too
+  Vec2 start, offset, velocity;                         // mm, mm, mm/s
+  Vec2 previous_offset;  // the offset sent before the last one: the last RIst applies it
   bool clamped = false;
   bool start_outside_workspace = false;  // first RIst outside the box: no motion
   bool stop_sent = false;

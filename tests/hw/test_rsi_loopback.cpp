@@ -371,3 +371,29 @@ TEST(RsiLoopback, AnIpocFarAheadIsRefusedNotTakenAsTheNewLast) {
   EXPECT_EQ(pc.status().stale_packets, 1u);
   EXPECT_TRUE(rob_from(robot, pc.local(), 24).has_value());  // the session goes on
 }
+
+// A review: a robot that left after Stop=1 and ran RSI_ON again at once (a KRL loop without a
+// pause) was answered with the last session's held offset, which moved it by that offset from
+// its new start (32 mm each restart). After a Stop=1, a gap of 2.5 periods ends the session's
+// continuity: the new one is not answered, and its Timeout ends it.
+TEST(RsiLoopback, ARobotRestartingRsiAtOnceAfterStopIsNotMovedByTheHeldOffset) {
+  RsiServer pc(server_config());
+  once_listening();
+  FakeRsiConfig rc{pc.local()};
+  rc.timeout_cycles = 10;
+  FakeRsiRobot robot(rc);
+  robot.start(kStart);
+  ASSERT_TRUE(eventually([&] { return pc.status().packets >= 1; }));
+  pc.set_target({100, 0});
+  ASSERT_TRUE(eventually([&] { return robot.state().tcp.x >= 430; }));
+  pc.request_stop();
+  ASSERT_TRUE(eventually([&] { return !robot.state().running; }));
+  ASSERT_EQ(robot.state().stop_reason, "Stop");
+  rsi::Frame6 here = robot.state().tcp;
+  std::this_thread::sleep_for(36ms);  // RSI_OFF, RSI_ON: a new session where it stands
+  robot.start(here);
+  ASSERT_TRUE(eventually([&] { return !robot.state().running; }));
+  EXPECT_EQ(robot.state().stop_reason, "timeout");
+  EXPECT_NEAR(robot.state().tcp.x, here.x, 1e-9);  // not moved by the last session's offset
+  EXPECT_GT(pc.status().unanswered_packets, 0u);
+}
