@@ -58,6 +58,8 @@ TEST(RigConfig, DefaultsPassAndEachBadFieldIsNamed) {
       {[](RigConfig& r) { r.rsi_timeout_cycles = 5000; }, "rsi_timeout_cycles"},
       // 1.5 x 5 x 12 ms is under twice rsi_silence_s (60 ms): a gap would begin a new session.
       {[](RigConfig& r) { r.rsi_timeout_cycles = 5; }, "rsi_timeout_cycles"},
+      // A push could never wait out the last session: 1.5 x 100 x 12 ms is 1.8 s.
+      {[](RigConfig& r) { r.connect_timeout_s = 1.5; }, "connect_timeout_s"},
       {[](RigConfig& r) { r.start_tolerance_cm = 0; }, "start_tolerance_cm"},
       {[](RigConfig& r) { r.rsi_robot_address = "robot"; }, "rsi_robot_address"},
       // Limits so large they disable their check (the watchdog on a stalled controller, a frozen
