@@ -44,6 +44,15 @@ void once_listening() {
   std::this_thread::sleep_for(150ms);
 }
 
+// Starts the robot's session and drives it along X at v mm/s until it passes x (a target is for
+// a session under way: a new one starts from rest).
+void drive(RsiServer& pc, FakeRsiRobot& robot, double v, double x) {
+  robot.start(kStart);
+  ASSERT_TRUE(eventually([&] { return pc.status().packets >= 1; }));
+  pc.set_target({v, 0});
+  ASSERT_TRUE(eventually([&] { return robot.state().tcp.x >= x; }));
+}
+
 }  // namespace
 
 TEST(RsiLoopback, CorrectionsMoveTheRobotAndStopEndsAtRest) {
@@ -247,11 +256,7 @@ TEST(RsiLoopback, NoRearmWhileTheRobotStillStreams) {
   RsiServer pc(server_config());
   once_listening();
   FakeRsiRobot robot({pc.local()});
-  robot.start(kStart);
-  // A target is for a session under way: a new one starts from rest.
-  ASSERT_TRUE(eventually([&] { return pc.status().packets >= 1; }));
-  pc.set_target({100, 0});
-  ASSERT_TRUE(eventually([&] { return robot.state().tcp.x >= 430; }));
+  ASSERT_NO_FATAL_FAILURE(drive(pc, robot, 100, 430));
   robot.set_faults({.ignore_stop = true});
   pc.request_stop();
   ASSERT_TRUE(eventually([&] { return pc.status().stop_sent; }));
@@ -281,11 +286,7 @@ TEST(RsiLoopback, ARobotBackFromSilenceInItsSessionIsNotSentBack) {
   RsiServer pc(cfg);
   std::this_thread::sleep_for(600ms);  // listening for session_end_s
   FakeRsiRobot robot({pc.local()});
-  robot.start(kStart);
-  // A target is for a session under way: a new one starts from rest.
-  ASSERT_TRUE(eventually([&] { return pc.status().packets >= 1; }));
-  pc.set_target({100, 0});
-  ASSERT_TRUE(eventually([&] { return robot.state().tcp.x >= 430; }));
+  ASSERT_NO_FATAL_FAILURE(drive(pc, robot, 100, 430));
   robot.set_faults({.silent = true});
   pc.hold();
   pc.request_stop();
@@ -382,10 +383,7 @@ TEST(RsiLoopback, ARobotRestartingRsiAtOnceAfterStopIsNotMovedByTheHeldOffset) {
   FakeRsiConfig rc{pc.local()};
   rc.timeout_cycles = 10;
   FakeRsiRobot robot(rc);
-  robot.start(kStart);
-  ASSERT_TRUE(eventually([&] { return pc.status().packets >= 1; }));
-  pc.set_target({100, 0});
-  ASSERT_TRUE(eventually([&] { return robot.state().tcp.x >= 430; }));
+  ASSERT_NO_FATAL_FAILURE(drive(pc, robot, 100, 430));
   pc.request_stop();
   ASSERT_TRUE(eventually([&] { return !robot.state().running; }));
   ASSERT_EQ(robot.state().stop_reason, "Stop");
