@@ -250,6 +250,7 @@ test('the exploration history moves its colour scale with the width', async () =
     const ec = await import('/node_modules/echarts/dist/echarts.esm.min.js');
     return ec.getInstanceByDom(document.querySelector('#parallel')).getOption().visualMap[0].orient === 'vertical';
   });
+  await u.page.waitForTimeout(1000); // and it stays there, refreshes or not
   assert.equal(await orient(), 'vertical');
   u.check();
   await u.context.close();

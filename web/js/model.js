@@ -10,6 +10,9 @@ const echarts = () => (echartsP ||= import('/node_modules/echarts/dist/echarts.e
 
 const AXIS = { axisLabel: { color: '#222', fontSize: 12 }, nameTextStyle: { color: '#222', fontSize: 12 }, axisLine: { lineStyle: { color: '#555' } } };
 
+// Narrower than this, the exploration history's colour scale goes below its axes.
+const NARROW_CHART_PX = 480;
+
 export async function mount(root, params) {
   const cid = Number(params[0]) || currentCampaign.get();
   if (!cid) {
@@ -208,8 +211,8 @@ export async function mount(root, params) {
     const data = done.map((e, k) => [...space.map((s) => e.params[s.name]), e.cost ?? null, k + 1]);
     if (!parEl.__chart) parEl.__chart = chartIn(parEl);
     // On a phone the colour scale goes below the axes: beside them it left each axis too little
-    // room for its name.
-    const narrow = parEl.clientWidth < 560;
+    // room for its name. (The chart is 348 px wide on a phone, 597 px on a 1280 px tablet.)
+    const narrow = parEl.clientWidth < NARROW_CHART_PX;
     parEl.__narrow = narrow;
     const scale = narrow ? { orient: 'horizontal', left: 'center', bottom: 0, itemWidth: 14, itemHeight: 160 } : { right: 0, top: 'middle' };
     parEl.__chart.setOption(
@@ -336,12 +339,14 @@ export async function mount(root, params) {
   }
   pairA.addEventListener('change', renderHeat);
   pairB.addEventListener('change', renderHeat);
-  // A phone turned, or a window narrowed: the exploration history's colour scale changes side.
-  const onResize = () => {
-    charts.forEach((c) => c.resize());
-    if (lastExperiments && parEl.__chart && (parEl.clientWidth < 560) !== parEl.__narrow) renderParallel(lastExperiments);
-  };
+  const onResize = () => charts.forEach((c) => c.resize());
   window.addEventListener('resize', onResize);
+  // A phone turned, or a window narrowed: the exploration history's colour scale changes side,
+  // once the chart's own box has its new width.
+  const parWatch = new ResizeObserver(() => {
+    if (lastExperiments && parEl.__chart && parEl.clientWidth > 0 && (parEl.clientWidth < NARROW_CHART_PX) !== parEl.__narrow) renderParallel(lastExperiments);
+  });
+  parWatch.observe(parEl);
 
   let timer = null;
   const later = () => {
@@ -359,6 +364,7 @@ export async function mount(root, params) {
     events.close();
     stopRecClock();
     window.removeEventListener('resize', onResize);
+    parWatch.disconnect();
     charts.forEach((c) => c.dispose());
   };
 }
