@@ -280,7 +280,7 @@ RobotRun RobotBackend::run_detailed(const Tau& tau) {
   if (!rsi_->armed()) {  // no session begun since the last: give the last the connect time to end
     const auto until = Clock::now() + std::chrono::duration_cast<Clock::duration>(
                                           std::chrono::duration<double>(rig_.connect_timeout_s));
-    while (!rsi_->rearm(quiet_s()) && Clock::now() < until)
+    while (!rsi_->rearm() && Clock::now() < until)
       std::this_thread::sleep_for(std::chrono::milliseconds(5));
     if (!rsi_->armed())
       throw std::runtime_error(std::string("push not started: ") + kStillInSession);
@@ -325,7 +325,7 @@ RobotRun RobotBackend::run_detailed(const Tau& tau) {
     if (rsi_->status().streaming)
       finish_session(false);
     else
-      rsi_->rearm(quiet_s());
+      rsi_->rearm();
     std::lock_guard lock(mutex_);
     abort_reason_.reset();
     live_.reset_confirmed = false;  // a confirmation pressed during the start is spent too

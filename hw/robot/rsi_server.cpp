@@ -46,12 +46,11 @@ double RsiServer::silent_s_locked(std::chrono::steady_clock::time_point now) con
   return std::chrono::duration<double>(now - last_datagram_).count();
 }
 
-bool RsiServer::rearm(double) {
+bool RsiServer::rearm() {
   std::lock_guard lock(mutex_);
   if (armed_) return true;  // a session begun since the last stop (failing here would end it)
   if (silent_s_locked(std::chrono::steady_clock::now()) < config_.session_end_s) {
-    armed_ = false;  // a session may still be going: a known one holds with Stop=1
-    stop_ = true;
+    stop_ = true;  // a session may still be going: a known one holds with Stop=1
     target_ = {0, 0};
     return false;
   }

@@ -71,8 +71,8 @@ class RsiServer {
   // Only once the last one is surely over, no datagram for session_end_s: a robot still in a
   // session would take a new start's zero offset as "back to the RSI_ON pose" in one cycle, and
   // whether a Stop=1 arrived cannot be known. Returns whether it is; if not, a session it knows
-  // goes on holding with Stop=1, and one it does not is not answered. (The argument is unused.)
-  bool rearm(double quiet_s);
+  // goes on holding with Stop=1, and one it does not is not answered.
+  bool rearm();
   // A session begun after the last rearm() or request_stop(), or none yet since a rearm().
   bool armed() const;
   RsiStatus status() const;

@@ -92,7 +92,7 @@ nlohmann::json to_json(const bench::BenchResult& r) {
           {"iters", r.config.iters},
           {"seeds", r.seeds},
           {"interrupted", r.interrupted},
-          {"seeds_requested", r.seeds_requested},
+          {"seeds_requested", r.config.seeds},
           {"oracle_noise", r.config.oracle_noise},
           {"cost_range", r.cost_range > 0 ? nlohmann::json(r.cost_range) : nlohmann::json(nullptr)},
           {"oracle", r.config.oracle},

@@ -261,7 +261,7 @@ TEST(RsiLoopback, NoRearmWhileTheRobotStillStreams) {
   pc.request_stop();
   ASSERT_TRUE(eventually([&] { return pc.status().stop_sent; }));
   const double held = robot.state().tcp.x;
-  EXPECT_FALSE(pc.rearm(0.036));
+  EXPECT_FALSE(pc.rearm());
   EXPECT_FALSE(pc.armed());
   std::this_thread::sleep_for(100ms);
   EXPECT_TRUE(robot.state().running);
@@ -271,7 +271,7 @@ TEST(RsiLoopback, NoRearmWhileTheRobotStillStreams) {
   EXPECT_NEAR(robot.state().tcp.x, held, 1e-9);
   robot.stop();
   std::this_thread::sleep_for(150ms);  // past session_end_s
-  EXPECT_TRUE(pc.rearm(0.036));
+  EXPECT_TRUE(pc.rearm());
   EXPECT_TRUE(pc.armed());
 }
 
@@ -292,7 +292,7 @@ TEST(RsiLoopback, ARobotBackFromSilenceInItsSessionIsNotSentBack) {
   pc.request_stop();
   std::this_thread::sleep_for(300ms);  // far longer than continuity_s, shorter than session_end_s
   EXPECT_FALSE(pc.status().stop_sent);
-  EXPECT_FALSE(pc.rearm(0.036));
+  EXPECT_FALSE(pc.rearm());
   const double held = robot.state().tcp.x;
   robot.set_faults({});  // back, in the same session
   ASSERT_TRUE(eventually([&] { return !robot.state().running; }));
@@ -358,7 +358,7 @@ TEST(RsiLoopback, RefusedDatagramsKeepTheSessionFromEnding) {
     std::this_thread::sleep_for(10ms);
   }
   EXPECT_GE(pc.status().stale_packets, 10u);
-  EXPECT_FALSE(pc.rearm(0.036));  // the robot is there: its session has not ended
+  EXPECT_FALSE(pc.rearm());  // the robot is there: its session has not ended
 }
 
 // A hardware probe: one datagram with IPOC 2^63 from the robot's address made every real packet

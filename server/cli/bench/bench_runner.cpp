@@ -321,10 +321,8 @@ BenchResult run_bench(const BenchConfig& config,
     for (int m = 0; m < nm; ++m) whole = whole && finished[m][seed];
     if (whole) out.seeds.push_back(seed);
   }
-  out.seeds_requested = cfg.seeds;
   out.interrupted = static_cast<int>(out.seeds.size()) < cfg.seeds;
   if (out.seeds.empty()) throw BenchStopped("stopped before any seed was finished by every method");
-  out.config.seeds = static_cast<int>(out.seeds.size());
   for (int m = 0; m < nm; ++m) {
     MethodResult mr;
     mr.name = cfg.methods[m];

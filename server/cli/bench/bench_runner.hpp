@@ -112,10 +112,9 @@ struct BenchResult {
   // Halton points less the known minimum (or the smallest of those points).
   double cost_range = 0;
   std::vector<MethodResult> methods;
-  // The seeds every method finished: all of them, unless the bench was stopped (interrupted),
-  // when the runs still going were dropped.
+  // The seeds every method finished: all of config.seeds, unless the bench was stopped
+  // (interrupted), when the runs still going were dropped.
   std::vector<int> seeds;
-  int seeds_requested = 0;  // --seeds
   bool interrupted = false;
 };
 
