@@ -17,7 +17,7 @@ void BoSettings::check() const {
 }
 
 BoOnLearned bo_on_learned(const engine::LearnedCost& cost, const Dataset& campaign,
-                          const BoSettings& s, const StopAsked& stop) {
+                          const BoSettings& s, const Watch& watch) {
   s.check();
   BoOnLearned out;
   out.settings = s;
@@ -28,6 +28,7 @@ BoOnLearned bo_on_learned(const engine::LearnedCost& cost, const Dataset& campai
   std::vector<std::vector<double>> best(static_cast<std::size_t>(s.seeds));
   out.optimum_cost = std::numeric_limits<double>::infinity();
   for (int seed = 0; seed < s.seeds; ++seed) {
+    watch.begin({"bo", seed + 1, s.seeds}, "BO on the learned cost");
     engine::Optimizer opt(cost.space(), s.method, options, static_cast<std::uint64_t>(seed));
     auto& b = best[static_cast<std::size_t>(seed)];
     std::vector<std::pair<Eigen::VectorXd, double>> seen;
@@ -44,7 +45,7 @@ BoOnLearned bo_on_learned(const engine::LearnedCost& cost, const Dataset& campai
     };
     // A guard against a method that keeps proposing known points.
     for (int duel = 0; static_cast<int>(b.size()) < s.budget && duel < 4 * s.budget; ++duel) {
-      stop_if_asked(stop, "BO on the learned cost");
+      watch.stop_if_asked("BO on the learned cost");
       const engine::Duel d = opt.next_duel();
       const double ca = evaluate(d.a, d.a_is_known);
       const double cb = static_cast<int>(b.size()) < s.budget ? evaluate(d.b, d.b_is_known) : ca;

@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "analysis/dataset.hpp"
-#include "analysis/stop.hpp"
+#include "analysis/watch.hpp"
 #include "model/learned_cost.hpp"
 
 namespace prefpush::analysis {
@@ -38,8 +38,9 @@ struct BoOnLearned {
   std::vector<double> seed_best;  // final best of each seed
 };
 
-// Throws Stopped (analysis/stop.hpp) when `stop` answers true (asked before every duel).
+// Steps of `watch` (analysis/watch.hpp): stage "bo", one a seed; its stop is asked before
+// every duel (throws Stopped).
 BoOnLearned bo_on_learned(const engine::LearnedCost& cost, const Dataset& campaign,
-                          const BoSettings& settings, const StopAsked& stop = {});
+                          const BoSettings& settings, const Watch& watch = {});
 
 }  // namespace prefpush::analysis

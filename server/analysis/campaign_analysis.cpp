@@ -34,7 +34,7 @@ std::vector<const Vote*> select_votes(const Dataset& d, const std::vector<std::i
 CampaignAnalysis analyse(std::int64_t campaign_id, std::shared_ptr<const Dataset> data,
                          const AnalysisRequest& request,
                          const std::optional<hw::CostWeights>& campaign_weights,
-                         const StopAsked& stop) {
+                         const Watch& watch) {
   request.check();
   CampaignAnalysis a;
   a.campaign_id = campaign_id;
@@ -47,8 +47,8 @@ CampaignAnalysis analyse(std::int64_t campaign_id, std::shared_ptr<const Dataset
   a.linear = fit_linear_cost(d, a.votes, a.plan);
   engine::LearnedCostOptions lo;
   lo.seed = static_cast<std::uint64_t>(campaign_id);
-  a.learned = fit_learned(d, a.votes, a.plan, lo, stop);
-  a.experts = experts_agreement(d, lo, stop);
+  a.learned = fit_learned(d, a.votes, a.plan, lo, watch);
+  a.experts = experts_agreement(d, lo, watch);
   return a;
 }
 

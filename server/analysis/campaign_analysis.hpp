@@ -36,12 +36,13 @@ struct CampaignAnalysis {
   std::optional<BoOnLearned> bo;
 };
 
-// `campaign_weights`: the campaign's own (used when the request names none). Throws Stopped
-// when `stop` answers true (asked before every fit of the learned cost).
+// `campaign_weights`: the campaign's own (used when the request names none). Tells `watch`
+// each fit as it begins (the learned cost's, then the experts'; analysis/watch.hpp) and throws
+// Stopped when its stop answers true.
 CampaignAnalysis analyse(std::int64_t campaign_id, std::shared_ptr<const Dataset> data,
                          const AnalysisRequest& request,
                          const std::optional<hw::CostWeights>& campaign_weights,
-                         const StopAsked& stop = {});
+                         const Watch& watch = {});
 
 // The votes a request analyses. Throws std::invalid_argument when a named expert has no vote.
 std::vector<const Vote*> select_votes(const Dataset& d, const std::vector<std::int64_t>& experts);

@@ -92,13 +92,14 @@ LinearFit fit_linear_cost(const Dataset& d, const std::vector<const Vote*>& vote
 
 LearnedFit fit_learned(const Dataset& d, const std::vector<const Vote*>& votes,
                        const FoldPlan& plan, const engine::LearnedCostOptions& options,
-                       const StopAsked& stop) {
+                       const Watch& watch) {
   LearnedFit out;
   if (votes.empty()) {
     out.unavailable = "no votes";
     return out;
   }
-  stop_if_asked(stop, "the analysis");
+  const int fits = 1 + plan.folds;
+  watch.begin({"learned cost", 1, fits}, "the analysis");
   out.model = engine::fit_learned_cost(d.space, comparisons_of(d, votes), options);
   Eigen::MatrixXd X(static_cast<Eigen::Index>(d.pushes.size()), d.space.dim());
   for (std::size_t i = 0; i < d.pushes.size(); ++i)
@@ -111,7 +112,7 @@ LearnedFit fit_learned(const Dataset& d, const std::vector<const Vote*>& votes,
     std::vector<const Vote*> train, test;
     for (std::size_t i = 0; i < votes.size(); ++i)
       (plan.fold_of(i) == f ? test : train).push_back(votes[i]);
-    stop_if_asked(stop, "the analysis");
+    watch.begin({"learned cost", 2 + f, fits}, "the analysis");
     const engine::LearnedCost m =
         engine::fit_learned_cost(d.space, comparisons_of(d, train), options);
     std::vector<double> c(d.pushes.size(), kNaN);

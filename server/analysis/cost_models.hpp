@@ -9,7 +9,7 @@
 
 #include "analysis/consistency.hpp"
 #include "analysis/dataset.hpp"
-#include "analysis/stop.hpp"
+#include "analysis/watch.hpp"
 #include "model/learned_cost.hpp"
 
 namespace prefpush::analysis {
@@ -37,10 +37,11 @@ struct LearnedFit {
   Tally in_sample, heldout;
   std::vector<double> push_cost, push_std;  // the model at every push of the dataset
 };
-// Throws Stopped when `stop` answers true (asked before every fit).
+// Steps of `watch`: stage "learned cost", one a fit (all votes, then each fold); throws Stopped
+// when its stop answers true.
 LearnedFit fit_learned(const Dataset& d, const std::vector<const Vote*>& votes,
                        const FoldPlan& plan, const engine::LearnedCostOptions& options,
-                       const StopAsked& stop = {});
+                       const Watch& watch = {});
 
 std::vector<engine::Comparison> comparisons_of(const Dataset& d,
                                                const std::vector<const Vote*>& votes);

@@ -9,7 +9,7 @@
 namespace prefpush::analysis {
 
 ExpertsAgreement experts_agreement(const Dataset& d, const engine::LearnedCostOptions& options,
-                                   const StopAsked& stop) {
+                                   const Watch& watch) {
   ExpertsAgreement out;
   std::map<std::int64_t, std::map<std::int64_t, engine::Outcome>> by_duel;  // duel -> expert
   std::map<std::int64_t, std::vector<const Vote*>> by_expert;
@@ -38,6 +38,7 @@ ExpertsAgreement experts_agreement(const Dataset& d, const engine::LearnedCostOp
     }
     return out;
   }
+  int step = 0;
   for (const auto& [id, votes] : by_expert) {
     ExpertAgainstOthers e;
     e.expert_id = id;
@@ -47,7 +48,7 @@ ExpertsAgreement experts_agreement(const Dataset& d, const engine::LearnedCostOp
     for (const auto& v : d.votes)
       if (v.expert_id != id) others.push_back(&v);
     e.others_votes = static_cast<int>(others.size());
-    stop_if_asked(stop, "the analysis");
+    watch.begin({"experts", ++step, static_cast<int>(by_expert.size())}, "the analysis");
     const engine::LearnedCost m =
         engine::fit_learned_cost(d.space, comparisons_of(d, others), options);
     std::vector<double> c(d.pushes.size(), std::numeric_limits<double>::quiet_NaN());

@@ -8,7 +8,7 @@
 
 #include "analysis/consistency.hpp"
 #include "analysis/dataset.hpp"
-#include "analysis/stop.hpp"
+#include "analysis/watch.hpp"
 #include "model/learned_cost.hpp"
 
 namespace prefpush::analysis {
@@ -37,8 +37,9 @@ struct ExpertsAgreement {
 };
 
 // All active votes of the dataset count (method and pool duels alike).
-// Throws Stopped when `stop` answers true (asked before every fit).
+// Steps of `watch`: stage "experts", one fit an expert (none with fewer than two experts);
+// throws Stopped when its stop answers true.
 ExpertsAgreement experts_agreement(const Dataset& d, const engine::LearnedCostOptions& options,
-                                   const StopAsked& stop = {});
+                                   const Watch& watch = {});
 
 }  // namespace prefpush::analysis

@@ -65,7 +65,7 @@ void check_caller_and_request(const store::ExpertRow& caller,
 }
 
 Analysed analysed(store::Store& store, const store::ExpertRow& caller, std::int64_t campaign_id,
-                  const analysis::AnalysisRequest& req, const analysis::StopAsked& stop) {
+                  const analysis::AnalysisRequest& req, const analysis::Watch& watch) {
   check_caller_and_request(caller, req);
   auto [campaign, data] = store.read([&](store::Repo& r) {
     CampaignData c = load_campaign(r, campaign_id);
@@ -74,7 +74,7 @@ Analysed analysed(store::Store& store, const store::ExpertRow& caller, std::int6
     return std::pair{std::move(c), std::move(d)};
   });
   try {
-    auto a = analysis::analyse(campaign_id, data, req, campaign.weights, stop);
+    auto a = analysis::analyse(campaign_id, data, req, campaign.weights, watch);
     return {std::move(campaign), std::move(a)};
   } catch (const std::invalid_argument& e) {
     throw invalid(e.what());
@@ -102,26 +102,26 @@ void Analyses::check(const store::ExpertRow& caller, std::int64_t campaign_id,
 analysis::CampaignAnalysis Analyses::analyse(const store::ExpertRow& caller,
                                              std::int64_t campaign_id,
                                              const analysis::AnalysisRequest& req,
-                                             const analysis::StopAsked& stop) {
-  return analysed(store_, caller, campaign_id, req, stop).analysis;
+                                             const analysis::Watch& watch) {
+  return analysed(store_, caller, campaign_id, req, watch).analysis;
 }
 
 BoResult Analyses::bo(const store::ExpertRow& caller, std::int64_t campaign_id,
                       const analysis::AnalysisRequest& req, const analysis::BoSettings& settings,
-                      const analysis::StopAsked& stop) {
+                      const analysis::Watch& watch) {
   try {
     settings.check();
   } catch (const std::invalid_argument& e) {
     throw invalid(e.what());
   }
-  Analysed done = analysed(store_, caller, campaign_id, req, stop);
+  Analysed done = analysed(store_, caller, campaign_id, req, watch);
   BoResult out{std::move(done.analysis), std::nullopt};
   auto& a = out.analysis;
   if (!a.learned.model)
     throw conflict("campaign " + std::to_string(campaign_id) +
                    " has no votes to learn a cost from (" + a.learned.unavailable.value_or("") +
                    ")");
-  a.bo = analysis::bo_on_learned(*a.learned.model, *a.data, settings, stop);
+  a.bo = analysis::bo_on_learned(*a.learned.model, *a.data, settings, watch);
   backends::BackendEntry* be = backends_.find(done.campaign.row.backend);
   if (be && be->simulates()) {  // never an extra push on a robot cell
     const auto seed = static_cast<std::uint64_t>(campaign_id) ^ 0xB0ULL;

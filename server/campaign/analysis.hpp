@@ -35,15 +35,15 @@ class Analyses {
   void check(const store::ExpertRow& caller, std::int64_t campaign_id,
              const analysis::AnalysisRequest& req);
   // Throws DomainError: not_found (campaign), forbidden (remote experts), invalid (request);
-  // analysis::Stopped when `stop` answers true between fits.
+  // analysis::Stopped when `watch`'s stop answers true between fits (analysis/watch.hpp).
   analysis::CampaignAnalysis analyse(const store::ExpertRow& caller, std::int64_t campaign_id,
                                      const analysis::AnalysisRequest& req,
-                                     const analysis::StopAsked& stop = {});
+                                     const analysis::Watch& watch = {});
   // The analysis with its "bo" member. Throws DomainError (conflict) without votes, and
-  // analysis::Stopped when `stop` answers true between fits or duels.
+  // analysis::Stopped when `watch`'s stop answers true between fits or duels.
   BoResult bo(const store::ExpertRow& caller, std::int64_t campaign_id,
               const analysis::AnalysisRequest& req, const analysis::BoSettings& settings,
-              const analysis::StopAsked& stop = {});
+              const analysis::Watch& watch = {});
 
  private:
   store::Store& store_;

@@ -46,6 +46,21 @@ void check_db(const std::string& path) {
     throw std::invalid_argument("--db: '" + path + "' is not a prefpush database");
 }
 
+// Each step of the run on stderr as it begins: a campaign of a few hundred duels takes minutes.
+analysis::Watch stderr_progress() {
+  return {{}, [](const analysis::Step& step) {
+            static const std::pair<const char*, const char*> kNames[] = {
+                {"learned cost", "learned cost: fit"},
+                {"experts", "each expert against the others: fit"},
+                {"bo", "BO on the learned cost: seed"}};
+            const char* name = step.stage.c_str();
+            for (const auto& [stage, text] : kNames)
+              if (step.stage == stage) name = text;
+            std::cerr << "prefpush analyse: " << name << " " << step.index << " of " << step.count
+                      << "\n";
+          }};
+}
+
 bool write_text(const std::string& file, const std::string& text, const char* who) {
   if (write_whole_file(file, text + "\n")) return true;
   std::cerr << "prefpush " << who << ": cannot write " << file << "\n";
@@ -83,10 +98,10 @@ int run_analyse(const AnalyseOptions& o, const CLI::App& app) {
   nlohmann::json j;
   try {
     if (bo) {
-      const auto r = analyses.bo(cli_caller(), id, req, *bo);
+      const auto r = analyses.bo(cli_caller(), id, req, *bo, stderr_progress());
       j = http::analysis_view(r.analysis, r.push);
     } else {
-      j = http::analysis_view(analyses.analyse(cli_caller(), id, req));
+      j = http::analysis_view(analyses.analyse(cli_caller(), id, req, stderr_progress()));
     }
   } catch (const campaign::DomainError& e) {
     std::cerr << "prefpush analyse: " << e.what() << "\n";
@@ -169,6 +184,7 @@ int run_learn(const LearnOptions& o, const CLI::App& app) {
   }
   engine::LearnedCostOptions lo;
   lo.seed = static_cast<std::uint64_t>(ids[0]);
+  std::cerr << "prefpush learn-cost: fitting on " << comps.size() << " votes\n";
   const engine::LearnedCost cost = engine::fit_learned_cost(space, comps, lo);
   if (!write_text(o.out, engine::to_json(cost).dump(1), "learn-cost")) return 1;
   std::cerr << "learned cost from " << comps.size() << " votes written to " << o.out

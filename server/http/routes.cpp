@@ -140,7 +140,8 @@ struct Api {
                                           "an analysis of yours, or two in all, is being "
                                           "computed; retry when it ends");
     try {
-      send_json(c.res, 200, analysis_view(s.analyses.analyse(c.caller, c.id(), q, client_gone)));
+      send_json(c.res, 200,
+                analysis_view(s.analyses.analyse(c.caller, c.id(), q, watch(c, "analysis"))));
     } catch (const analysis::Stopped&) {
       client_left(c);
     }
@@ -151,7 +152,7 @@ struct Api {
         c, q, info.bo_runs,
         "an analysis:bo run of yours, or two in all, is going; retry when it ends");
     try {
-      const auto r = s.analyses.bo(c.caller, c.id(), q, settings, client_gone);
+      const auto r = s.analyses.bo(c.caller, c.id(), q, settings, watch(c, "bo"));
       send_json(c.res, 200, analysis_view(r.analysis, r.push));
     } catch (const analysis::Stopped&) {
       client_left(c);
@@ -165,6 +166,20 @@ struct Api {
     auto place = caps->try_acquire(c.caller.id);
     if (!place) throw ApiError(429, "too_many_runs", refused);
     return place;
+  }
+  // An analysis stops once its client has left, and tells each step as an `analysis-progress`
+  // event of the campaign, about its caller, so their page can say how far the run is.
+  analysis::Watch watch(Call& c, const char* run) {
+    return {client_gone, [&events = s.ctx.events, id = c.id(), expert = c.caller.id,
+                          run](const analysis::Step& step) {
+              events.publish(id, "analysis-progress",
+                             json{{"run", run},
+                                  {"expert_id", expert},
+                                  {"stage", step.stage},
+                                  {"step", step.index},
+                                  {"steps", step.count}},
+                             expert);
+            }};
   }
   // The client left (a closed page, a cancelled fetch) during an analysis: nobody reads the
   // answer, so the run stopped and freed its place. 499 as nginx logs it; the access log names

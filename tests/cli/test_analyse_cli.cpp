@@ -39,15 +39,22 @@ TEST_F(AnalyseCli, WritesTheAnalysisJsonAndALearnedCostTheBenchRuns) {
   EXPECT_EQ(a["designed"]["tie"], 1);
   EXPECT_EQ(a["designed"]["agree"], 5);  // the fake backend's cost is the designed cost
   EXPECT_NE(r.err.find("learned cost share (held out)"), std::string::npos) << r.err;
+  // Progress on stderr, a line a fit as it begins: all votes, then each of the 5 folds.
+  EXPECT_NE(r.err.find("prefpush analyse: learned cost: fit 1 of 6\n"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("prefpush analyse: learned cost: fit 6 of 6\n"), std::string::npos) << r.err;
   r = run_prefpush("analyse", {"--db", srv.db, "--campaign", std::to_string(id), "--bo-budget", "6",
                                "--bo-seeds", "2"});
   ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("prefpush analyse: BO on the learned cost: seed 2 of 2\n"),
+            std::string::npos)
+      << r.err;
   const json b = json::parse(r.out);
   EXPECT_EQ(b["bo"]["curve"].size(), 6u);
   EXPECT_FALSE(b["bo"]["optimum"]["push"].is_null());  // the real simulator ran it
   r = run_prefpush("learn-cost",
                    {"--db", srv.db, "--campaign", std::to_string(id), "--out", model});
   ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("prefpush learn-cost: fitting on 6 votes\n"), std::string::npos) << r.err;
   EXPECT_EQ(json::parse(cli_test::slurp(model))["comparisons"].size(), 6u);
   r = run_prefpush("bench", {"--problem", "learned:" + model, "--methods", "bo-ei,random",
                              "--seeds", "1", "--init", "2", "--iters", "2"});

@@ -407,4 +407,49 @@ TEST_F(Analysis, SeveralExpertsAgreementAndEachAgainstTheOthers) {
   EXPECT_EQ(both.body["duels"], 6);
 }
 
+// The page that waits for an analysis reads how far it is: each fit, and each BO seed, as an
+// analysis-progress event of the campaign about its caller (before, only "Computing…" for the
+// minutes a campaign of a few hundred duels takes).
+TEST_F(Analysis, EachStepIsToldAsAnEventAboutTheCaller) {
+  const auto id = voted_campaign(6, {}, {});
+  std::atomic<bool> connected{false};
+  std::string received;
+  const std::string last = R"("run":"bo","stage":"bo","step":2,"steps":2)";
+  std::thread listener([&] {
+    httplib::Client sse("127.0.0.1", srv.port);
+    sse.set_read_timeout(60, 0);
+    httplib::Headers h{{"Authorization", "Bearer " + srv.admin}};
+    sse.Get(path(id, "/events").c_str(), h, [&](const char* data, size_t n) {
+      received.append(data, n);
+      connected = true;
+      return received.find(last) == std::string::npos;
+    });
+  });
+  while (!connected) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  ASSERT_EQ(c.get(path(id, "/analysis?folds=2"), srv.admin).status, 200);
+  const auto bo = c.post(path(id, "/analysis:bo"), srv.admin,
+                         {{"method", "random"}, {"budget", 4}, {"seeds", 2}, {"folds", 2}});
+  ASSERT_EQ(bo.status, 200) << bo.text;
+  listener.join();
+  std::vector<json> told;
+  for (auto at = received.find("event: analysis-progress\n"); at != std::string::npos;
+       at = received.find("event: analysis-progress\n", at + 1)) {
+    const auto data = received.find("data: ", at) + 6;
+    told.push_back(json::parse(received.substr(data, received.find('\n', data) - data)));
+  }
+  const auto me = c.get("/api/v1/me", srv.admin).body["id"];
+  std::vector<std::string> steps;
+  for (const json& e : told) {
+    EXPECT_EQ(e["expert_id"], me) << e;
+    steps.push_back(e["run"].get<std::string>() + ":" + e["stage"].get<std::string>() + " " +
+                    std::to_string(e["step"].get<int>()) + "/" +
+                    std::to_string(e["steps"].get<int>()));
+  }
+  EXPECT_EQ(steps, (std::vector<std::string>{
+                       "analysis:learned cost 1/3", "analysis:learned cost 2/3",
+                       "analysis:learned cost 3/3", "bo:learned cost 1/3", "bo:learned cost 2/3",
+                       "bo:learned cost 3/3", "bo:bo 1/2", "bo:bo 2/2"}))
+      << received;
+}
+
 }  // namespace

@@ -1,5 +1,6 @@
 // Issue 12, item 8 (unit part): the lexicographic simulated expert's rule and flips, and the
-// consistency counts against a brute-force recount (ties, even and unscored duels apart).
+// consistency counts against a brute-force recount (ties, even and unscored duels apart), and
+// the steps a long analysis tells as it goes.
 #include "analysis_expert_support.hpp"
 
 using namespace prefpush;
@@ -75,4 +76,40 @@ TEST(Consistency, CountsMatchABruteForceRecount) {
   const Tally flat = score(std::vector<double>(d->pushes.size(), 1.0), votes);
   EXPECT_EQ(flat.even, static_cast<int>(d->votes.size()) - tie);
   EXPECT_DOUBLE_EQ(*flat.share(), 0.5);
+}
+
+// Each step of a long analysis is told as it begins, in order and with its stage's count, and a
+// stop asked for ends the run before the next step: the CLI and the page show these steps.
+TEST(AnalysisSteps, EachFitAndSeedIsToldBeforeItRunsAndAStopEndsTheRun) {
+  auto d = expert_campaign(LexicographicExpert{}, 12, 20, 3);
+  for (std::size_t i = 0; i < d->votes.size(); ++i) {  // two experts, every vote the model's
+    d->votes[i].expert_id = 1 + static_cast<std::int64_t>(i % 2);
+    d->votes[i].expert_name = i % 2 ? "bea" : "al";
+  }
+  AnalysisRequest req;
+  req.folds = 3;
+  std::vector<std::string> told;
+  Watch watch{
+      {}, [&](const Step& s) {
+        told.push_back(s.stage + " " + std::to_string(s.index) + "/" + std::to_string(s.count));
+      }};
+  const CampaignAnalysis a = analyse(1, d, req, std::nullopt, watch);
+  EXPECT_EQ(told,
+            (std::vector<std::string>{"learned cost 1/4", "learned cost 2/4", "learned cost 3/4",
+                                      "learned cost 4/4", "experts 1/2", "experts 2/2"}));
+  ASSERT_TRUE(a.learned.model);
+
+  told.clear();
+  BoSettings bo;
+  bo.method = "random";
+  bo.budget = 4;
+  bo.seeds = 3;
+  bo_on_learned(*a.learned.model, *d, bo, watch);
+  EXPECT_EQ(told, (std::vector<std::string>{"bo 1/3", "bo 2/3", "bo 3/3"}));
+
+  // Asked to stop once two steps were told: the third is neither told nor run.
+  told.clear();
+  watch.stop = [&] { return told.size() == 2; };
+  EXPECT_THROW(analyse(1, d, req, std::nullopt, watch), Stopped);
+  EXPECT_EQ(told, (std::vector<std::string>{"learned cost 1/4", "learned cost 2/4"}));
 }

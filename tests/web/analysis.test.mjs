@@ -271,6 +271,34 @@ test('leaving the analysis page aborts its request', async () => {
   await u.context.close();
 });
 
+// A campaign of a few hundred duels takes minutes to analyse: a visit computes it once (before,
+// again when the event stream opened), and the page says which fit the server is at, from the
+// analysis-progress events about its expert (before, only "Computing…").
+test('the analysis page says which fit the server is at', async () => {
+  const u = await openPage(browser, server, { token: server.admin });
+  const p = u.page;
+  let asked = 0;
+  p.on('request', (r) => /\/analysis(\?|$)/.test(r.url()) && (asked += 1));
+  await p.goto(`${server.url}/#/analysis/${cid}`);
+  await p.waitForSelector('#an-exp-table', { timeout: 15000 });
+  await p.waitForFunction(() => document.querySelector('#view').dataset.events === 'open' && document.querySelector('#an-status').textContent === '');
+  await new Promise((r) => setTimeout(r, 800)); // a reload on the stream's opening came 400 ms after it
+  assert.equal(asked, 1, 'a visit computes the analysis once'); // before, twice
+  let release;
+  const held = new Promise((r) => (release = r));
+  await p.route(/\/analysis(\?|$)/, async (route) => {
+    const res = await route.fetch(); // the server computes it all; the page waits
+    await held;
+    await route.fulfill({ response: res }).catch(() => {});
+  });
+  await p.click('#w-apply');
+  await p.waitForFunction(() => /^ Computing the analysis: fitting the learned cost, 6 of 6 \(all votes, then one a fold\) · \d+ s$/.test(document.querySelector('#an-status')?.textContent || ''));
+  release();
+  await p.waitForFunction(() => document.querySelector('#an-status').textContent === '');
+  u.check();
+  await u.context.close();
+});
+
 test('BO on the learned cost runs on request with progress shown', async () => {
   const u = await openPage(browser, server, { token: server.admin, viewport: PHONE, hasTouch: true, isMobile: true });
   const p = u.page;
@@ -290,6 +318,8 @@ test('BO on the learned cost runs on request with progress shown', async () => {
   await p.waitForFunction(() => document.querySelector('#view').dataset.boState === 'running');
   assert.match(await p.textContent('#bo-status'), /BO running on the server/);
   assert.ok(await p.isDisabled('#bo-run'));
+  // The run's steps, told by the server as events while the answer is held: its last seed.
+  await p.waitForFunction(() => /: seed 2 of 2 · \d+ s$/.test(document.querySelector('#bo-status').textContent));
   release();
   await p.waitForFunction(() => document.querySelector('#view').dataset.boState === 'done', null, { timeout: 120000 });
   const s = Object.fromEntries((await chartData(p, '#an-bo')).map((x) => [x.name, x]));

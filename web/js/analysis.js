@@ -41,7 +41,16 @@ export function duelTerms(an) {
   return { all: false, rows: dis };
 }
 
-export async function mount(root, params) {
+// What a step of a long run on the server is doing (analysis-progress events; watch.hpp).
+function stepText(e) {
+  const at = `${e.step} of ${e.steps}`;
+  if (e.stage === 'learned cost') return `fitting the learned cost, ${at} (all votes, then one a fold)`;
+  if (e.stage === 'experts') return `each expert against the others, ${at}`;
+  if (e.stage === 'bo') return `seed ${at}`;
+  return `${e.stage}, ${at}`;
+}
+
+export async function mount(root, params, session) {
   const cid = Number(params[0]) || currentCampaign.get();
   if (!cid) {
     clear(root, h('section.card.pad', h('h1', 'No campaign chosen'), h('a', { href: '#/campaigns' }, 'Pick one in Campaigns')));
@@ -143,6 +152,8 @@ export async function mount(root, params) {
   // typed during a load were lost.
   let loading = false;
   let again = false;
+  let anTick = null; // shows the status of the analysis being computed; null when none is
+  let anStep = '';
   async function load() {
     if (loading) {
       again = true;
@@ -171,7 +182,11 @@ export async function mount(root, params) {
       return;
     }
     recompute.setAttribute('aria-busy', 'true');
-    anStatus.textContent = 'Computing the analysis…';
+    const started = Date.now();
+    anStep = '';
+    anTick = () => anStatus.replaceChildren(h('span.spinner.inline-spin'), ` Computing the analysis${anStep ? ': ' + anStep : '…'} · ${Math.round((Date.now() - started) / 1000)} s`);
+    anTick();
+    const ticking = setInterval(anTick, 1000);
     try {
       an = await get(`/campaigns/${cid}/analysis${q}`, { signal: leaving.signal });
       if (destroyed) return; // the view was left during the request: its charts are gone
@@ -192,6 +207,8 @@ export async function mount(root, params) {
         else showError(e, load);
       }
     } finally {
+      clearInterval(ticking);
+      anTick = null;
       recompute.removeAttribute('aria-busy');
     }
   }
@@ -462,6 +479,8 @@ export async function mount(root, params) {
   }
 
   let boTimer = null;
+  let boTick = null; // shows the status of the BO run going; null when none is
+  let boStep = '';
   async function runBo() {
     const budget = Number(boBudget.value);
     const seeds = Number(boSeeds.value);
@@ -473,7 +492,9 @@ export async function mount(root, params) {
     boBtn.disabled = true;
     const started = Date.now();
     boStatus.className = 'status-line';
-    const tick = () => (boStatus.replaceChildren(h('span.spinner.inline-spin'), ` BO running on the server: ${method()} × ${seeds} seeds, ${budget} evaluations each · ${Math.round((Date.now() - started) / 1000)} s`));
+    boStep = '';
+    const tick = () => (boStatus.replaceChildren(h('span.spinner.inline-spin'), ` BO running on the server: ${method()} × ${seeds} seeds, ${budget} evaluations each${boStep ? ': ' + boStep : ''} · ${Math.round((Date.now() - started) / 1000)} s`));
+    boTick = tick;
     const method = () => boMethod.value;
     tick();
     root.dataset.boState = 'running';
@@ -499,6 +520,7 @@ export async function mount(root, params) {
       root.dataset.boState = 'error';
     } finally {
       clearInterval(boTimer);
+      boTick = null;
       boBtn.disabled = false;
     }
   }
@@ -514,16 +536,38 @@ export async function mount(root, params) {
     clearTimeout(timer);
     timer = setTimeout(load, 400);
   };
-  // Events sent while the stream was down (refused at first, dropped) are missed: catch up when it
-  // (re)opens.
-  const events = campaignEvents(cid, { 'vote-recorded': later, 'vote-undone': later, 'vote-restored': later }, (state) => state === 'open' && later());
-  load(); // not awaited: the view can be left during the first load, which then is aborted
+  // Events sent while the stream was down (refused at first, dropped) are missed: the first load
+  // waits for the stream to open (at most a second), and a reopened stream loads again. Before,
+  // the page loaded at once and again when the stream opened: a campaign of a few hundred duels
+  // was analysed twice for every visit.
+  // How far this expert's runs are (one analysis and one BO run of an expert at a time, so the
+  // events about them are this page's, or another tab's while this one waits its turn).
+  const me = session && session.me ? session.me.id : null;
+  const progress = (e) => {
+    if (!e || e.expert_id !== me) return;
+    if (e.run === 'analysis' && anTick) (anStep = stepText(e)), anTick();
+    else if (e.run === 'bo' && boTick) (boStep = stepText(e)), boTick();
+  };
+  // Not awaited: the view can be left during the first load, which then is aborted.
+  let firstTimer = null;
+  let firstLoad = () => {
+    firstLoad = null;
+    clearTimeout(firstTimer);
+    load();
+  };
+  const events = campaignEvents(cid, { 'vote-recorded': later, 'vote-undone': later, 'vote-restored': later, 'analysis-progress': progress }, (state) => {
+    root.dataset.events = state; // for the tests: events sent before 'open' are not replayed
+    if (firstLoad) firstLoad();
+    else if (state === 'open') later();
+  });
+  firstTimer = setTimeout(() => firstLoad && firstLoad(), 1000);
 
   return () => {
     destroyed = true;
     leaving.abort();
     clearTimeout(timer);
     clearInterval(boTimer);
+    clearTimeout(firstTimer);
     events.close();
     window.removeEventListener('resize', onResize);
     charts.forEach((c) => c.dispose());
