@@ -33,6 +33,8 @@ import os
 import subprocess
 import sys
 
+from bench_stats import mean_se  # beside this script
+
 BOTORCH = {('branin', 15): (0.909, 0.14), ('hartmann6', 15): (0.749, 0.082),
            ('ackley4', 15): (10.8, 0.69), ('levy4', 15): (1.47, 0.29),
            ('hartmann6', 50): (0.205, 0.032), ('branin', 50): (0.41, 0.099)}
@@ -133,12 +135,6 @@ def read_takeno_runs(path, iters):
         return None
     mean, se = mean_se(list(by_seed.values()))
     return mean, se, len(by_seed), by_seed, all(r.get('initial_from_bench') for r in rows)
-
-
-def mean_se(values):
-    mean = sum(values) / len(values)
-    var = sum((v - mean) ** 2 for v in values) / max(len(values) - 1, 1)
-    return mean, math.sqrt(var / len(values))
 
 
 def paired_difference(cell, by_seed):

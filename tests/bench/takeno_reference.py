@@ -38,6 +38,8 @@ import warnings
 
 import numpy as np
 
+from bench_stats import mean_se  # beside this script
+
 # Method -> (optimiser class, GP model, first acquisition, second acquisition), as their script.
 METHODS = {
     'LA-EI': ('PreferentialBO_GaussApprox', 'Laplace', 'max_mean', 'EI'),
@@ -220,14 +222,6 @@ def seed_range(text):
     except ValueError:
         pass
     raise argparse.ArgumentTypeError(f'seeds must be N or N-M with N <= M, not {text!r}')
-
-
-def mean_se(values):
-    m = sum(values) / len(values)
-    if len(values) < 2:
-        return m, float('nan')
-    var = sum((v - m) ** 2 for v in values) / (len(values) - 1)
-    return m, math.sqrt(var / len(values))
 
 
 def main():
