@@ -281,7 +281,7 @@ test('the analysis page says which fit the server is at', async () => {
   p.on('request', (r) => /\/analysis(\?|$)/.test(r.url()) && (asked += 1));
   await p.goto(`${server.url}/#/analysis/${cid}`);
   await p.waitForSelector('#an-exp-table', { timeout: 15000 });
-  await p.waitForFunction(() => document.querySelector('#view').dataset.events === 'open' && document.querySelector('#an-status').textContent === '');
+  await p.waitForFunction(() => document.querySelector('#stream-state').dataset.state === 'open' && document.querySelector('#an-status').textContent === '');
   await new Promise((r) => setTimeout(r, 800)); // a reload on the stream's opening came 400 ms after it
   assert.equal(asked, 1, 'a visit computes the analysis once'); // before, twice
   let release;

@@ -2,7 +2,7 @@
 // is sent again with the same vote_id and counted once; a dropped event stream reconnects.
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
-import { startServer, launch, openPage, simCampaign, nextDuel, activeVotes, api } from './harness.mjs';
+import { startServer, launch, openPage, simCampaign, nextDuel, activeVotes, api, voteNext } from './harness.mjs';
 
 let server, browser;
 before(async () => {
@@ -74,6 +74,26 @@ test('a dropped event stream reconnects by itself', async () => {
   const v = await api(server, server.admin, 'POST', `/duels/${duel}/vote`, { outcome: 'a', vote_id: 'elsewhere-1' });
   assert.equal(v.status, 201);
   await u.page.waitForFunction(() => /^1 \//.test(document.querySelector('#duel-progress').textContent), null, { timeout: 10000 });
+  u.check();
+  await u.context.close();
+});
+
+// The model and analysis views follow the campaign live too: when their stream is down they say
+// so, as the duel view does (before, they went on showing stale data with no sign).
+test('the model and analysis views show when their event stream is down', async () => {
+  const c = await simCampaign(server, server.admin, { name: 'stream views' });
+  await voteNext(server, c.id, 'a', 'sv1');
+  const u = await openPage(browser, server, { token: server.admin });
+  let down = true;
+  await u.page.route('**/events?*', (route) => (down ? route.abort('connectionrefused') : route.continue()));
+  for (const view of ['model', 'analysis']) {
+    down = true;
+    await u.page.goto(`${server.url}/#/${view}/${c.id}`);
+    await u.page.waitForFunction(() => document.querySelector('#stream-state')?.textContent === '○ reconnecting', null, { timeout: 10000 });
+    assert.ok(await u.page.locator('#stream-state.down').isVisible(), `${view}: the badge is not shown as down`);
+    down = false;
+    await u.page.waitForFunction(() => document.querySelector('#stream-state').textContent === '● live', null, { timeout: 20000 });
+  }
   u.check();
   await u.context.close();
 });

@@ -4,7 +4,7 @@
 // BO on the learned cost (run on the server on request). Data: GET /campaigns/{id}/analysis
 // (notes/analysis-contract.md) and POST /campaigns/{id}/analysis:bo.
 import { get, post, campaignEvents, showError, clearError, ApiError } from './api.js';
-import { h, clear, fmt, currentCampaign, campaignRefused } from './dom.js';
+import { h, clear, fmt, currentCampaign, campaignRefused, streamBadge } from './dom.js';
 
 let echartsP = null;
 const echarts = () => (echartsP ||= import('/node_modules/echarts/dist/echarts.esm.min.js'));
@@ -98,7 +98,8 @@ export async function mount(root, params, session) {
   const boStatus = h('p.status-line#bo-status', { role: 'status' });
   const boEl = h('div.chart.tall#an-bo', { hidden: true });
   const boOpt = h('div#bo-optimum');
-  const head = h('div.card-head', h('h1#an-title', `Analysis · campaign #${cid}`), h('a.btn.small#an-model-link', { href: `#/model/${cid}` }, '← Model'));
+  const stream = streamBadge();
+  const head = h('div.card-head', h('h1#an-title', `Analysis · campaign #${cid}`), h('a.btn.small#an-model-link', { href: `#/model/${cid}` }, '← Model'), stream.el);
 
   clear(
     root,
@@ -556,7 +557,7 @@ export async function mount(root, params, session) {
     load();
   };
   const events = campaignEvents(cid, { 'vote-recorded': later, 'vote-undone': later, 'vote-restored': later, 'analysis-progress': progress }, (state) => {
-    root.dataset.events = state; // for the tests: events sent before 'open' are not replayed
+    stream.set(state);
     if (firstLoad) firstLoad();
     else if (state === 'open') later();
   });

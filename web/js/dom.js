@@ -68,5 +68,17 @@ export function campaignRefused(root, cid, err) {
 
 // Text for an HTML string (ECharts' tooltips are HTML): a parameter name is whatever the
 // campaign's creator typed.
+// The campaign's event stream as a badge, "● live" or "○ reconnecting" (the server or the network
+// is down): the pages that follow a campaign live show it, since their data stops updating.
+export function streamBadge() {
+  const el = h('span.stream#stream-state', { title: 'event stream: this page updates live while it is open' }, '');
+  const set = (state) => {
+    el.textContent = state === 'open' ? '● live' : '○ reconnecting';
+    el.classList.toggle('down', state !== 'open');
+    el.dataset.state = state;
+  };
+  return { el, set };
+}
+
 export const escapeHtml = (s) =>
   String(s).replace(/[&<>"']/g, (c) => ({ '&': '&amp;', '<': '&lt;', '>': '&gt;', '"': '&quot;', "'": '&#39;' })[c]);

@@ -1,7 +1,7 @@
 // Duel view: both pushes side by side on one clock, blind voting (A / B / tie / skip, undo) by
 // mouse, touch or keyboard, and the next duel fetched as soon as the server has it (SSE).
 import { get, post, del, request, uuid, voteWithRetry, campaignEvents, showError, clearError, ApiError } from './api.js';
-import { h, clear, fmt, currentCampaign, campaignRefused } from './dom.js';
+import { h, clear, fmt, currentCampaign, campaignRefused, streamBadge } from './dom.js';
 import { Clock, TopView, sceneFor } from './player.js';
 import { robotPanel } from './robot_panel.js';
 
@@ -60,7 +60,7 @@ export async function mount(root, params, session) {
   const chip = h('span.chip#campaign-status', '…');
   const progress = h('span.progress-text#duel-progress', '');
   const statusLine = h('p.status-line#duel-status', { 'aria-live': 'polite' }, 'Loading…');
-  const streamState = h('span.stream#stream-state', { title: 'event stream' }, '');
+  const stream = streamBadge();
   const canvasA = h('canvas#canvas-a', { 'aria-label': 'push A, top view' });
   const canvasB = h('canvas#canvas-b', { 'aria-label': 'push B, top view' });
   const infoA = h('div.info#info-a');
@@ -105,7 +105,7 @@ export async function mount(root, params, session) {
     root,
     h(
       'section.duel',
-      h('div.duel-head', title, chip, progress, streamState),
+      h('div.duel-head', title, chip, progress, stream.el),
       statusLine,
       h('div#robot-slot'),
       stage,
@@ -542,8 +542,7 @@ export async function mount(root, params, session) {
       },
     },
     (s) => {
-      streamState.textContent = s === 'open' ? '● live' : '○ reconnecting';
-      streamState.classList.toggle('down', s !== 'open');
+      stream.set(s);
       if (s === 'open' && !duel && !busy) fetchNext();
     },
   );

@@ -2,7 +2,7 @@
 // pair, exploration history (parallel coordinates coloured by iteration), best-so-far over duels
 // and over pushes, the recommendation with a button to play its push, and the vote log.
 import { get, post, del, campaignEvents, showError, clearError, guarded } from './api.js';
-import { h, clear, fmt, when, currentCampaign, escapeHtml, campaignRefused } from './dom.js';
+import { h, clear, fmt, when, currentCampaign, escapeHtml, campaignRefused, streamBadge } from './dom.js';
 import { Clock, TopView, sceneFor, COLORS } from './player.js';
 
 let echartsP = null;
@@ -35,7 +35,8 @@ export async function mount(root, params) {
     return c;
   };
 
-  const head = h('div.card-head', h('h1#model-title', `Campaign #${cid}`), h('span.muted#model-summary'), h('a.btn.small#analysis-link', { href: `#/analysis/${cid}` }, 'Analysis →'));
+  const stream = streamBadge();
+  const head = h('div.card-head', h('h1#model-title', `Campaign #${cid}`), h('span.muted#model-summary'), h('a.btn.small#analysis-link', { href: `#/analysis/${cid}` }, 'Analysis →'), stream.el);
   const recBox = h('div#rec-box');
   const slicesBox = h('div.slices#slices');
   const pairA = h('select#pair-a', { 'aria-label': 'first parameter' });
@@ -355,7 +356,10 @@ export async function mount(root, params) {
   };
   // Events sent while the stream was down (refused at first, dropped) are missed: catch up when it
   // (re)opens.
-  const events = campaignEvents(cid, { 'duel-ready': later, 'vote-recorded': later, 'vote-undone': later, 'vote-restored': later, 'campaign-status': later }, (state) => state === 'open' && later());
+  const events = campaignEvents(cid, { 'duel-ready': later, 'vote-recorded': later, 'vote-undone': later, 'vote-restored': later, 'campaign-status': later }, (state) => {
+    stream.set(state);
+    if (state === 'open') later();
+  });
   await refresh();
 
   return () => {
