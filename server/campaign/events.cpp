@@ -1,13 +1,41 @@
 #include "campaign/events.hpp"
 
+#include <algorithm>
+
 namespace prefpush::campaign {
+
+EventHub::EventHub(std::size_t ring, std::size_t transient_ring)
+    : ring_(ring),
+      transient_ring_(transient_ring),
+      next_id_(static_cast<std::uint64_t>(std::chrono::duration_cast<std::chrono::microseconds>(
+                                              std::chrono::system_clock::now().time_since_epoch())
+                                              .count()) +
+               1) {}
 
 void EventHub::publish(std::int64_t campaign, const std::string& type, const nlohmann::json& data,
                        std::int64_t expert) {
+  add(campaign, Event{0, type, data.dump(), expert, false});
+}
+
+void EventHub::publish_transient(std::int64_t campaign, const std::string& type,
+                                 const nlohmann::json& data, std::int64_t expert) {
+  add(campaign, Event{0, type, data.dump(), expert, true});
+}
+
+void EventHub::add(std::int64_t campaign, Event e) {
   {
     std::lock_guard lk(mutex_);
     auto& q = events_[campaign];
-    q.push_back(Event{next_id_++, type, data.dump(), expert});
+    e.id = next_id_++;
+    const bool transient = e.transient;
+    q.push_back(std::move(e));
+    auto oldest_transient = [&q] {
+      return std::find_if(q.begin(), q.end(), [](const Event& x) { return x.transient; });
+    };
+    if (transient && static_cast<std::size_t>(std::count_if(q.begin(), q.end(), [](const Event& x) {
+                       return x.transient;
+                     })) > transient_ring_)
+      q.erase(oldest_transient());
     while (q.size() > ring_) q.pop_front();
   }
   cv_.notify_all();
@@ -31,6 +59,11 @@ std::vector<Event> EventHub::wait(std::int64_t campaign, std::uint64_t after,
 std::uint64_t EventHub::last_id() const {
   std::lock_guard lk(mutex_);
   return next_id_ - 1;
+}
+
+std::uint64_t EventHub::resume_after(std::uint64_t last_seen) const {
+  std::lock_guard lk(mutex_);
+  return std::min(last_seen, next_id_ - 1);
 }
 
 void EventHub::shutdown() {

@@ -1,7 +1,10 @@
 #pragma once
 // Per-campaign event stream behind Server-Sent Events and the long-poll of duels:next. Events
 // are kept in a short ring per campaign so a client reconnecting with Last-Event-ID misses none
-// of the recent ones. Ids increase over the whole process.
+// of the recent ones. Ids increase over the whole process and across restarts: they start at the
+// process's start time in microseconds, so a browser reconnecting to a restarted server with the
+// old process's last id gets the new process's events (they restarted at 1, and a stream
+// reconnected with id 500 heard nothing until the new process had sent 500 events).
 #include <chrono>
 #include <condition_variable>
 #include <cstdint>
@@ -21,6 +24,9 @@ struct Event {
   std::string data;  // JSON text
   // The expert the event is about (their vote, skip or pool duel); 0: the campaign as a whole.
   std::int64_t expert = 0;
+  // Progress of a run (an analysis step): kept for replay only among the last few of its kind, so
+  // a flood of them never pushes a vote or a ready duel out of the ring.
+  bool transient = false;
   // Lab experts see every event; a remote expert only those about the campaign or about them,
   // as /votes and /duels show them only their own.
   bool visible_to(std::int64_t viewer, bool viewer_is_remote) const {
@@ -30,24 +36,32 @@ struct Event {
 
 class EventHub {
  public:
-  explicit EventHub(std::size_t ring = 256) : ring_(ring) {}
+  explicit EventHub(std::size_t ring = 256, std::size_t transient_ring = 16);
   void publish(std::int64_t campaign, const std::string& type, const nlohmann::json& data,
                std::int64_t expert = 0);
+  // An event of progress (Event::transient): the ring keeps at most `transient_ring` of them.
+  void publish_transient(std::int64_t campaign, const std::string& type, const nlohmann::json& data,
+                         std::int64_t expert);
   // Events of the campaign with id > after; waits up to `timeout` when there are none. Returns
   // empty on timeout or shutdown.
   std::vector<Event> wait(std::int64_t campaign, std::uint64_t after,
                           std::chrono::milliseconds timeout);
   std::uint64_t last_id() const;
+  // The id after which a stream resuming from `last_seen` (its Last-Event-ID) starts: that id, or
+  // now when it is later than any this process has sent (the id of a future event is none).
+  std::uint64_t resume_after(std::uint64_t last_seen) const;
   // Wakes every waiter for good (server stop).
   void shutdown();
   bool is_shut_down() const;
 
  private:
-  std::size_t ring_;
+  void add(std::int64_t campaign, Event e);
+
+  std::size_t ring_, transient_ring_;
   mutable std::mutex mutex_;
   std::condition_variable cv_;
   std::map<std::int64_t, std::deque<Event>> events_;
-  std::uint64_t next_id_ = 1;
+  std::uint64_t next_id_;
   bool shut_down_ = false;
 };
 

@@ -20,7 +20,9 @@ void stream_events(Call& call, campaign::EventHub& hub, std::int64_t campaign_id
       throw bad_request("Last-Event-ID: given twice with different values");
   const std::string hdr = call.req.get_header_value("Last-Event-ID");
   if (!hdr.empty()) {
-    if (!text::parse_whole(hdr, *last)) throw bad_request("Last-Event-ID: must be an event id");
+    std::uint64_t seen = 0;
+    if (!text::parse_whole(hdr, seen)) throw bad_request("Last-Event-ID: must be an event id");
+    *last = hub.resume_after(seen);
   }
   campaign::EventHub* h = &hub;
   const std::int64_t viewer = call.caller.id;

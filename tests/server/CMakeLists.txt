@@ -21,6 +21,7 @@ prefpush_test(test_server_http_access_log LABEL slow SOURCES test_http_access_lo
 target_compile_definitions(test_server_http_access_log PRIVATE PREFPUSH_BINARY="$<TARGET_FILE:prefpush>")
 add_dependencies(test_server_http_access_log prefpush)
 prefpush_test(test_server_services LABEL unit SOURCES test_services.cpp LIBS prefpush_server)
+prefpush_test(test_server_events LABEL unit SOURCES test_events.cpp LIBS prefpush_server)
 # Issue 12: the analysis routes (consistency, fitted and learned costs, BO, several experts).
 prefpush_test(test_server_analysis_api LABEL unit SOURCES test_analysis_api.cpp LIBS prefpush_server)
 # Issue 12, item 8: the lexicographic simulated expert; learned against fitted linear cost.

@@ -812,6 +812,31 @@ TEST_F(Api, ARemoteExpertSeesNoOtherExpertsVotesAnywhere) {
 }
 
 // ------------------------------------------------------------------ events
+// A browser resuming with an id this process never sent (the last one of a server since
+// restarted, or 2^64 - 1 from a probe) gets the events from now on: it heard none of them.
+TEST_F(Api, AStreamResumingFromAnIdNeverSentGetsTheNextEvents) {
+  const auto id = make_campaign(none_campaign(3, 1));
+  const auto duel = next(id, srv.admin)["duel"]["id"].get<std::int64_t>();
+  std::atomic<bool> connected{false};
+  std::string received;
+  std::thread listener([&] {
+    httplib::Client sse("127.0.0.1", srv.port);
+    sse.set_read_timeout(10, 0);
+    httplib::Headers h{{"Authorization", "Bearer " + srv.admin},
+                       {"Last-Event-ID", "18446744073709551615"}};
+    sse.Get(("/api/v1/campaigns/" + std::to_string(id) + "/events").c_str(), h,
+            [&](const char* data, size_t n) {
+              received.append(data, n);
+              connected = true;
+              return received.find("event: vote-recorded") == std::string::npos;
+            });
+  });
+  while (!connected) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  ASSERT_EQ(vote(duel, srv.admin, "a", "resume-1").status, 201);
+  listener.join();
+  EXPECT_NE(received.find("event: vote-recorded"), std::string::npos) << received;
+}
+
 TEST_F(Api, EventsAnnounceVotesAndReadyDuels) {
   const auto id = make_campaign(none_campaign(3, 1));
   const auto duel = next(id, srv.admin)["duel"]["id"].get<std::int64_t>();
