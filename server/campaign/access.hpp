@@ -31,10 +31,27 @@ inline bool sees_vote(const store::ExpertRow& caller, const store::VoteRow& v) {
   return !is_remote(caller) || v.expert_id == caller.id;
 }
 
+// The campaign's model (its optimiser state, posterior and recommendation) is fitted on the lab's
+// votes: a remote expert votes without it, so their votes do not lean on it and they cannot read
+// the lab's votes back from it (an attack probe read every lab vote off the export's optimiser
+// state, and could rank the pushes by /model).
+inline bool sees_model(const store::ExpertRow& caller) {
+  return !is_remote(caller);
+}
+
+inline void require_model(const store::ExpertRow& caller, std::int64_t campaign_id) {
+  if (!sees_model(caller))
+    throw forbidden("campaign " + std::to_string(campaign_id) +
+                    ": its model is fitted on the lab's votes, and a remote expert votes "
+                    "without it");
+}
+
 // A duel row as the caller may see it: a remote expert is not told which lab expert it was given
-// to (with the votes hidden, assigned_expert_id still named who voted).
+// to (with the votes hidden, assigned_expert_id still named who voted), nor the recommendation
+// the model made with it.
 inline store::DuelRow as_seen_by(const store::ExpertRow& caller, store::DuelRow d) {
   if (is_remote(caller) && d.assigned_expert_id != caller.id) d.assigned_expert_id.reset();
+  if (!sees_model(caller)) d.recommended_json.reset();
   return d;
 }
 

@@ -25,9 +25,11 @@ CampaignStatus campaign_status(const store::CampaignRow& row, const store::Campa
   return CampaignStatus::active;
 }
 
-CampaignSummary Campaigns::summary(store::Repo& r, const store::CampaignRow& row) {
+CampaignSummary Campaigns::summary(store::Repo& r, const store::CampaignRow& row,
+                                   const store::ExpertRow& caller) {
   CampaignSummary s;
   s.data = campaign_data(row);
+  if (!sees_model(caller)) drop_model(s.data);
   s.counts = r.counts(row.id);
   s.status = campaign_status(row, s.counts);
   s.preparing = ctx_.demand.busy(row.id);
@@ -103,7 +105,7 @@ CampaignSummary Campaigns::get(const store::ExpertRow& caller, std::int64_t id) 
     auto row = r.campaign(id);
     if (!row) throw not_found("campaign " + std::to_string(id) + " does not exist");
     check_visible(caller, *row);
-    return summary(r, *row);
+    return summary(r, *row, caller);
   });
 }
 
@@ -121,7 +123,7 @@ std::vector<CampaignListEntry> Campaigns::list(const store::ExpertRow& caller) {
       if (is_remote(caller) && !row.remote_open) continue;
       CampaignListEntry e{row.id, row.name, std::nullopt, std::nullopt};
       try {
-        e.summary = summary(r, row);
+        e.summary = summary(r, row, caller);
       } catch (const std::exception& ex) {
         e.error = ex.what();
       }

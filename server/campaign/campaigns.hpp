@@ -49,7 +49,9 @@ class Campaigns {
                              const std::string& status);
 
  private:
-  CampaignSummary summary(store::Repo& r, const store::CampaignRow& row);
+  // As the caller may see it: a remote expert gets no recommendation (access.hpp, sees_model).
+  CampaignSummary summary(store::Repo& r, const store::CampaignRow& row,
+                          const store::ExpertRow& caller);
   Context& ctx_;
 };
 

@@ -49,7 +49,7 @@ CellState Cell::abort(const store::ExpertRow& caller, std::int64_t campaign_id) 
                    " (phase " + before.live.phase + ")");
   f.backend->abort("by expert " + std::to_string(caller.id));
   ctx_.events.publish(campaign_id, "robot-abort", nlohmann::json{{"expert_id", caller.id}},
-                      caller.id);
+                      {.expert = caller.id});
   return make_state(f);
 }
 
@@ -69,7 +69,7 @@ CellState Cell::confirm_reset(const store::ExpertRow& caller, std::int64_t campa
                    std::to_string(before.live.campaign_id.value_or(0)));
   f.backend->confirm_reset();
   ctx_.events.publish(campaign_id, "robot-reset", nlohmann::json{{"expert_id", caller.id}},
-                      caller.id);
+                      {.expert = caller.id});
   // A duel whose push could not start (or stopped for safety too often) runs again now.
   ctx_.trigger(campaign_id);
   return make_state(f);

@@ -190,7 +190,8 @@ void Duels::skip(const store::ExpertRow& caller, std::int64_t duel_id) {
     r.skip_assignment(duel_id, caller.id);
   });
   ctx_.events.publish(campaign_id, "duel-skipped",
-                      nlohmann::json{{"duel_id", duel_id}, {"expert_id", caller.id}}, caller.id);
+                      nlohmann::json{{"duel_id", duel_id}, {"expert_id", caller.id}},
+                      {.expert = caller.id});
   ctx_.trigger(campaign_id);
 }
 

@@ -13,29 +13,16 @@ EventHub::EventHub(std::size_t ring, std::size_t transient_ring)
                1) {}
 
 void EventHub::publish(std::int64_t campaign, const std::string& type, const nlohmann::json& data,
-                       std::int64_t expert) {
-  add(campaign, Event{0, type, data.dump(), expert, false});
-}
-
-void EventHub::publish_transient(std::int64_t campaign, const std::string& type,
-                                 const nlohmann::json& data, std::int64_t expert) {
-  add(campaign, Event{0, type, data.dump(), expert, true});
-}
-
-void EventHub::add(std::int64_t campaign, Event e) {
+                       EventScope scope) {
   {
     std::lock_guard lk(mutex_);
     auto& q = events_[campaign];
-    e.id = next_id_++;
-    const bool transient = e.transient;
-    q.push_back(std::move(e));
-    auto oldest_transient = [&q] {
-      return std::find_if(q.begin(), q.end(), [](const Event& x) { return x.transient; });
-    };
-    if (transient && static_cast<std::size_t>(std::count_if(q.begin(), q.end(), [](const Event& x) {
-                       return x.transient;
-                     })) > transient_ring_)
-      q.erase(oldest_transient());
+    q.push_back(
+        Event{next_id_++, type, data.dump(), scope.expert, scope.transient, scope.lab_only});
+    const auto is_transient = [](const Event& x) { return x.transient; };
+    if (scope.transient &&
+        static_cast<std::size_t>(std::count_if(q.begin(), q.end(), is_transient)) > transient_ring_)
+      q.erase(std::find_if(q.begin(), q.end(), is_transient));  // the oldest of them
     while (q.size() > ring_) q.pop_front();
   }
   cv_.notify_all();

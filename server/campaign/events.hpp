@@ -27,21 +27,29 @@ struct Event {
   // Progress of a run (an analysis step): kept for replay only among the last few of its kind, so
   // a flood of them never pushes a vote or a ready duel out of the ring.
   bool transient = false;
+  // About the campaign's model (its recommendation), which remote experts do not see
+  // (campaign/access.hpp, sees_model).
+  bool lab_only = false;
   // Lab experts see every event; a remote expert only those about the campaign or about them,
-  // as /votes and /duels show them only their own.
+  // as /votes and /duels show them only their own, and none about the model.
   bool visible_to(std::int64_t viewer, bool viewer_is_remote) const {
-    return !viewer_is_remote || expert == 0 || expert == viewer;
+    return !viewer_is_remote || (!lab_only && (expert == 0 || expert == viewer));
   }
+};
+
+// Who an event is for and how long it is kept (the fields of Event of the same names).
+struct EventScope {
+  std::int64_t expert = 0;
+  bool transient = false;
+  bool lab_only = false;
 };
 
 class EventHub {
  public:
   explicit EventHub(std::size_t ring = 256, std::size_t transient_ring = 16);
+  // Of the transient events (EventScope), the ring keeps at most `transient_ring`.
   void publish(std::int64_t campaign, const std::string& type, const nlohmann::json& data,
-               std::int64_t expert = 0);
-  // An event of progress (Event::transient): the ring keeps at most `transient_ring` of them.
-  void publish_transient(std::int64_t campaign, const std::string& type, const nlohmann::json& data,
-                         std::int64_t expert);
+               EventScope scope = {});
   // Events of the campaign with id > after; waits up to `timeout` when there are none. Returns
   // empty on timeout or shutdown.
   std::vector<Event> wait(std::int64_t campaign, std::uint64_t after,
@@ -55,8 +63,6 @@ class EventHub {
   bool is_shut_down() const;
 
  private:
-  void add(std::int64_t campaign, Event e);
-
   std::size_t ring_, transient_ring_;
   mutable std::mutex mutex_;
   std::condition_variable cv_;

@@ -59,7 +59,8 @@ ExperimentDetail Experiments::claim(const store::ExpertRow& caller, std::int64_t
     return ExperimentDetail{*r.experiment(id), c.space, std::nullopt};
   });
   ctx_.events.publish(out.row.campaign_id, "experiment-claimed",
-                      nlohmann::json{{"experiment_id", id}, {"expert_id", caller.id}}, caller.id);
+                      nlohmann::json{{"experiment_id", id}, {"expert_id", caller.id}},
+                      {.expert = caller.id});
   return out;
 }
 

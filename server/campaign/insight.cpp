@@ -52,6 +52,7 @@ ModelSlice Insight::model(const store::ExpertRow& caller, std::int64_t campaign_
   const CampaignData c = ctx_.store.read([&](store::Repo& r) {
     CampaignData c = load_campaign(r, campaign_id, Load::model);
     check_visible(caller, c.row);
+    require_model(caller, campaign_id);
     return c;
   });
   ModelSlice s;
@@ -115,6 +116,7 @@ SimulatedPush Insight::simulate_recommended(const store::ExpertRow& caller,
   const CampaignData c = ctx_.store.read([&](store::Repo& r) {
     CampaignData c = load_campaign(r, campaign_id);
     check_visible(caller, c.row);
+    require_model(caller, campaign_id);
     return c;
   });
   backends::BackendEntry* backend = ctx_.backends.find(c.row.backend);
@@ -137,6 +139,7 @@ ExportData Insight::export_all(const store::ExpertRow& caller, std::int64_t camp
     const CampaignData c = load_campaign(r, campaign_id);
     check_visible(caller, c.row);
     out.campaign.data = c;
+    if (!sees_model(caller)) drop_model(out.campaign.data);
     out.campaign.counts = r.counts(campaign_id);
     out.campaign.status = campaign_status(c.row, out.campaign.counts);
     for (auto& e : r.experiments(campaign_id)) {

@@ -147,7 +147,8 @@ void Proposer::recommend_final(const CampaignData& row_only) {
     std::lock_guard lk(mutex_);
     recommended_from_[id] = c.comparisons.size();
   }
-  ctx_.events.publish(id, "recommendation", json{{"recommended", named(c.space, rec)}});
+  ctx_.events.publish(id, "recommendation", json{{"recommended", named(c.space, rec)}},
+                      {.lab_only = true});
 }
 
 bool Proposer::propose_live(const Plan& plan) {
@@ -317,7 +318,7 @@ void Proposer::propose_pool(const Plan& plan) {
                         json{{"stage", "fit"},
                              {"expert_id", expert},
                              {"message", "choosing a pair among the stored pushes"}},
-                        expert);
+                        {.expert = expert});
     engine::OptimizerState state =
         saved[expert]
             ? engine::state_from_json(json::parse(*saved[expert]))
@@ -352,7 +353,7 @@ void Proposer::propose_pool(const Plan& plan) {
     ctx_.demand.drop_pool(id, m.expert);
     ctx_.events.publish(id, "duel-ready",
                         json{{"duel_id", m.duel_id}, {"source", "pool"}, {"expert_id", m.expert}},
-                        m.expert);
+                        {.expert = m.expert});
   }
 }
 

@@ -55,6 +55,12 @@ engine::OptimizerState CampaignData::state() const {
   return s;
 }
 
+void drop_model(CampaignData& d) {
+  d.row.state_json.reset();
+  d.row.recommended_json.reset();
+  d.recommended.reset();
+}
+
 CampaignData campaign_data(const store::CampaignRow& row) {
   CampaignData d;
   d.row = row;

@@ -46,6 +46,9 @@ enum class Load { row, model };
 // the campaign when a stored row is corrupt.
 CampaignData load_campaign(store::Repo& repo, std::int64_t id, Load what = Load::row);
 // The parsed form of a row already read.
+// The campaign without its model: optimiser state and recommendation (what a remote expert is
+// shown of it; access.hpp, sees_model).
+void drop_model(CampaignData& d);
 CampaignData campaign_data(const store::CampaignRow& row);
 
 // The state to store: everything but the data, which the vote log and the experiments hold.

@@ -72,7 +72,7 @@ std::pair<store::VoteRow, bool> Votes::vote(const store::ExpertRow& caller, std:
     out = *r.vote(v.id);
   });
   if (retry) return {out, false};
-  ctx_.events.publish(campaign_id, "vote-recorded", vote_event(out), out.expert_id);
+  ctx_.events.publish(campaign_id, "vote-recorded", vote_event(out), {.expert = out.expert_id});
   // A remote expert's next pool duel is prepared while they look at the answer.
   if (is_remote(caller)) ctx_.demand.want_pool(campaign_id, caller.id);
   if (feeds_model) ctx_.trigger(campaign_id);
@@ -120,7 +120,7 @@ store::VoteRow Votes::mark(const store::ExpertRow& caller, std::int64_t vote_id,
   });
   if (changed) {
     ctx_.events.publish(campaign_id, undo ? "vote-undone" : "vote-restored", vote_event(out),
-                        out.expert_id);
+                        {.expert = out.expert_id});
     ctx_.trigger(campaign_id);
   }
   return out;

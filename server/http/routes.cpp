@@ -172,13 +172,13 @@ struct Api {
   analysis::Watch watch(Call& c, const char* run) {
     return {client_gone, [&events = s.ctx.events, id = c.id(), expert = c.caller.id,
                           run](const analysis::Step& step) {
-              events.publish_transient(id, "analysis-progress",
-                                       json{{"run", run},
-                                            {"expert_id", expert},
-                                            {"stage", step.stage},
-                                            {"step", step.index},
-                                            {"steps", step.count}},
-                                       expert);
+              events.publish(id, "analysis-progress",
+                             json{{"run", run},
+                                  {"expert_id", expert},
+                                  {"stage", step.stage},
+                                  {"step", step.index},
+                                  {"steps", step.count}},
+                             campaign::EventScope{.expert = expert, .transient = true});
             }};
   }
   // The client left (a closed page, a cancelled fetch) during an analysis: nobody reads the

@@ -736,6 +736,68 @@ TEST_F(Api, RemoteExpertsReplayExistingDuelsThenGetPoolDuels) {
 // A remote expert sees only their own votes: in /votes, and also in the export (JSON and CSV)
 // and the event stream, which showed the lab's votes; once remote voting is closed they can no
 // longer undo theirs.
+// The campaign's model is fitted on the lab's votes, and a remote expert votes without it: an
+// attack probe read every lab vote back off the export's optimiser state (the signs of its warm
+// start) and could rank the pushes by /model.
+TEST_F(Api, ARemoteExpertGetsNoneOfTheLabsModel) {
+  const auto id = make_campaign(none_campaign(3, 1));
+  for (int i = 0; i < 3; ++i)
+    ASSERT_EQ(
+        vote(next(id, srv.admin)["duel"]["id"], srv.admin, i ? "a" : "b", "lab" + std::to_string(i))
+            .status,
+        201);
+  srv.idle();
+  const std::string base = "/api/v1/campaigns/" + std::to_string(id);
+  ASSERT_EQ(c.post(base + ":remote", srv.admin, {{"open", true}, {"budget", 2}}).status, 200);
+  const auto rita = make_expert("rita", "remote");
+  const json duel = next(id, rita)["duel"];  // a recorded lab duel, handed to her
+  ASSERT_TRUE(duel.is_object()) << duel;
+
+  // What the lab sees, so that each check below can fail.
+  EXPECT_EQ(c.get(base + "/model?vary=x&n=5", srv.admin).status, 200);
+  EXPECT_FALSE(c.get(base, srv.admin).body["recommended"].is_null());
+  EXPECT_FALSE(c.get(base + "/export", srv.admin).body["optimizer_state"].is_null());
+  EXPECT_FALSE(c.get("/api/v1/duels/" + std::to_string(duel["id"].get<std::int64_t>()) +
+                         "?trajectories=false",
+                     srv.admin)
+                   .body["recommended"]
+                   .is_null());
+
+  expect_error(c.get(base + "/model?vary=x&n=5", rita), 403);
+  expect_error(c.post(base + "/recommended:simulate", rita, json::object()), 403);
+  EXPECT_TRUE(c.get(base, rita).body["recommended"].is_null());
+  for (const json& listed : c.get("/api/v1/campaigns", rita).body["campaigns"])
+    EXPECT_TRUE(listed["recommended"].is_null()) << listed;
+  const json ex = c.get(base + "/export", rita).body;
+  EXPECT_TRUE(ex["optimizer_state"].is_null()) << ex["optimizer_state"];
+  EXPECT_TRUE(ex["campaign"]["recommended"].is_null());
+  EXPECT_TRUE(duel["recommended"].is_null()) << duel;
+  EXPECT_TRUE(c.get("/api/v1/duels/" + std::to_string(duel["id"].get<std::int64_t>()) +
+                        "?trajectories=false",
+                    rita)
+                  .body["recommended"]
+                  .is_null());
+  for (const json& row : c.get(base + "/history", rita).body["duels"])
+    EXPECT_TRUE(row["recommended"].is_null()) << row;
+
+  // The event stream's replay: the lab's has the model's recommendation, hers not.
+  auto replay = [&](const std::string& token) {
+    std::string got;
+    httplib::Client sse("127.0.0.1", srv.port);
+    sse.set_read_timeout(1, 0);
+    httplib::Headers h{{"Authorization", "Bearer " + token}, {"Last-Event-ID", "0"}};
+    sse.Get((base + "/events").c_str(), h, [&](const char* data, size_t n) {
+      got.append(data, n);
+      return true;
+    });
+    return got;
+  };
+  EXPECT_NE(replay(srv.admin).find("event: recommendation"), std::string::npos);
+  const std::string hers = replay(rita);
+  EXPECT_NE(hers.find("event: "), std::string::npos) << hers;  // she does get the others
+  EXPECT_EQ(hers.find("event: recommendation"), std::string::npos) << hers;
+}
+
 TEST_F(Api, ARemoteExpertSeesNoOtherExpertsVotesAnywhere) {
   const auto id = make_campaign(none_campaign(3, 1));
   std::vector<std::int64_t> lab;

@@ -52,7 +52,8 @@ TEST(EventHub, AResumePointNeverSentIsNow) {
 TEST(EventHub, ProgressEventsNeverPushOthersOutOfTheRing) {
   campaign::EventHub hub(8, 2);
   hub.publish(1, "vote-recorded", nlohmann::json::object());
-  for (int i = 0; i < 50; ++i) hub.publish_transient(1, "analysis-progress", {{"step", i}}, 3);
+  for (int i = 0; i < 50; ++i)
+    hub.publish(1, "analysis-progress", {{"step", i}}, {.expert = 3, .transient = true});
   hub.publish(1, "duel-ready", nlohmann::json::object());
   const auto got = hub.wait(1, 0, 0ms);
   EXPECT_EQ(types(got), (std::vector<std::string>{"vote-recorded", "analysis-progress",

@@ -57,6 +57,18 @@ test('the remote expert signs in by pasting the token and votes on recorded duel
   await u.page.click('#signin');
   await u.page.waitForFunction(() => /rita · remote/.test(document.querySelector('#who').textContent));
   await u.page.waitForSelector(`#campaigns-table tr[data-campaign-id="${campaign.id}"]`);
+  // The model and the analysis are the lab's (the server refuses them to her): no links to them,
+  // and a typed address says why instead of an error.
+  assert.equal(await u.page.locator('#nav a[data-view="model"]').isHidden(), true);
+  assert.equal(await u.page.locator('#nav a[data-view="analysis"]').isHidden(), true);
+  assert.equal(await u.page.locator(`#campaigns-table tr[data-campaign-id="${campaign.id}"] a:text("Model")`).count(), 0);
+  for (const view of ['model', 'analysis']) {
+    await u.page.goto(`${server.url}/#/${view}/${campaign.id}`);
+    await u.page.waitForSelector('#lab-only');
+    assert.match(await u.page.textContent('#lab-only'), /for the lab’s experts/);
+    assert.equal(await u.page.locator('#banner').isHidden(), true);
+  }
+  await u.page.goto(`${server.url}/#/campaigns`);
   await u.page.click(`#campaigns-table tr[data-campaign-id="${campaign.id}"] a:text("Vote")`);
   const recorded = (await api(server, server.admin, 'GET', `/campaigns/${campaign.id}/duels`)).body.duels.map((d) => d.id);
   let id = null;

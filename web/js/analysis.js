@@ -4,7 +4,7 @@
 // BO on the learned cost (run on the server on request). Data: GET /campaigns/{id}/analysis
 // (notes/analysis-contract.md) and POST /campaigns/{id}/analysis:bo.
 import { get, post, campaignEvents, showError, clearError, ApiError } from './api.js';
-import { h, clear, fmt, currentCampaign, campaignRefused, streamBadge } from './dom.js';
+import { h, clear, fmt, currentCampaign, campaignRefused, streamBadge, labOnly } from './dom.js';
 
 let echartsP = null;
 const echarts = () => (echartsP ||= import('/node_modules/echarts/dist/echarts.esm.min.js'));
@@ -51,6 +51,7 @@ function stepText(e) {
 }
 
 export async function mount(root, params, session) {
+  if (labOnly(root, session, 'Analysis')) return;
   const cid = Number(params[0]) || currentCampaign.get();
   if (!cid) {
     clear(root, h('section.card.pad', h('h1', 'No campaign chosen'), h('a', { href: '#/campaigns' }, 'Pick one in Campaigns')));

@@ -50,9 +50,12 @@ export async function mount(root, _params, session) {
       const pct = Math.min(100, Math.round((100 * (p.primary_votes || 0)) / Math.max(1, c.budget)));
       const actions = [
         h('a.btn.small.primary', { href: `#/duel/${c.id}`, onclick: () => currentCampaign.set(c.id) }, 'Vote'),
-        h('a.btn.small', { href: `#/model/${c.id}`, onclick: () => currentCampaign.set(c.id) }, 'Model'),
-        h('a.btn.small', { href: `#/analysis/${c.id}`, onclick: () => currentCampaign.set(c.id), dataset: { act: 'analysis' } }, 'Analysis'),
       ];
+      if (canCreate)
+        actions.push(
+          h('a.btn.small', { href: `#/model/${c.id}`, onclick: () => currentCampaign.set(c.id) }, 'Model'),
+          h('a.btn.small', { href: `#/analysis/${c.id}`, onclick: () => currentCampaign.set(c.id), dataset: { act: 'analysis' } }, 'Analysis'),
+        );
       if (canCreate) {
         if (c.status === 'active') actions.push(h('button.btn.small', { onclick: () => act(c, 'pause'), dataset: { act: 'pause' } }, 'Pause'));
         if (c.status === 'paused') actions.push(h('button.btn.small', { onclick: () => act(c, 'resume'), dataset: { act: 'resume' } }, 'Resume'));

@@ -66,8 +66,15 @@ export function campaignRefused(root, cid, err) {
   return true;
 }
 
-// Text for an HTML string (ECharts' tooltips are HTML): a parameter name is whatever the
-// campaign's creator typed.
+// The model and the analysis of a campaign are for the lab's experts (the server refuses them to
+// a remote expert: its model is fitted on the lab's votes, and a remote expert votes without it).
+// Draws that in root for a remote expert and answers true.
+export function labOnly(root, session, what) {
+  if (!session || !session.me || session.me.role !== 'remote') return false;
+  clear(root, h('section.card.pad#lab-only', h('h1', what), h('p', 'This is for the lab’s experts: the campaign’s model is fitted on their votes, and a remote expert votes without it.'), h('p', h('a.btn', { href: '#/duel' }, 'Go to your duels'))));
+  return true;
+}
+
 // The campaign's event stream as a badge, "● live" or "○ reconnecting" (the server or the network
 // is down): the pages that follow a campaign live show it, since their data stops updating.
 export function streamBadge() {
@@ -80,5 +87,7 @@ export function streamBadge() {
   return { el, set };
 }
 
+// Text for an HTML string (ECharts' tooltips are HTML): a parameter name is whatever the
+// campaign's creator typed.
 export const escapeHtml = (s) =>
   String(s).replace(/[&<>"']/g, (c) => ({ '&': '&amp;', '<': '&lt;', '>': '&gt;', '"': '&quot;', "'": '&#39;' })[c]);

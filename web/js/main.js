@@ -73,6 +73,8 @@ function renderHeader() {
   for (const a of document.querySelectorAll('#nav a')) {
     a.classList.toggle('active', a.dataset.view === (name || 'campaigns'));
     if (a.dataset.view === 'experts') a.hidden = !session.me || session.me.role !== 'admin';
+    // The model and analysis are the lab's (dom.js, labOnly).
+    if (a.dataset.view === 'model' || a.dataset.view === 'analysis') a.hidden = !session.me || session.me.role === 'remote';
   }
 }
 

@@ -2,7 +2,7 @@
 // pair, exploration history (parallel coordinates coloured by iteration), best-so-far over duels
 // and over pushes, the recommendation with a button to play its push, and the vote log.
 import { get, post, del, campaignEvents, showError, clearError, guarded } from './api.js';
-import { h, clear, fmt, when, currentCampaign, escapeHtml, campaignRefused, streamBadge } from './dom.js';
+import { h, clear, fmt, when, currentCampaign, escapeHtml, campaignRefused, streamBadge, labOnly } from './dom.js';
 import { Clock, TopView, sceneFor, COLORS } from './player.js';
 
 let echartsP = null;
@@ -13,7 +13,8 @@ const AXIS = { axisLabel: { color: '#222', fontSize: 12 }, nameTextStyle: { colo
 // Narrower than this, the exploration history's colour scale goes below its axes.
 const NARROW_CHART_PX = 480;
 
-export async function mount(root, params) {
+export async function mount(root, params, session) {
+  if (labOnly(root, session, 'Model')) return;
   const cid = Number(params[0]) || currentCampaign.get();
   if (!cid) {
     clear(root, h('section.card.pad', h('h1', 'No campaign chosen'), h('a', { href: '#/campaigns' }, 'Pick one in Campaigns')));
