@@ -36,6 +36,12 @@ std::optional<NewToken> Experts::ensure_admin(const std::optional<std::string>& 
               "--admin-token-file: the token belongs to a non-admin expert");
         return std::nullopt;
       }
+      // A revoked token stays revoked (the file may be the leaked copy); before, the start failed
+      // on the database's unique key with an SQL message.
+      if (r.token_by_sha256(h))
+        throw std::invalid_argument(
+            "--admin-token-file: the token in this file was revoked; remove the file to have a "
+            "new admin token written to it, or put a valid admin token in it");
       std::int64_t admin_id = 0;
       for (const auto& e : r.experts())
         if (e.role == "admin") {
@@ -91,6 +97,12 @@ store::TokenRow Experts::revoke(const store::ExpertRow& caller, std::int64_t tok
     if (!t) throw not_found("token " + std::to_string(token_id) + " does not exist");
     if (caller.role != "admin" && t->expert_id != caller.id)
       throw forbidden("token " + std::to_string(token_id) + " belongs to another expert");
+    // The last admin token would leave nobody to manage experts until a restart with a new token
+    // file (a probe revoked it, and the server then refused its own token file at start).
+    const auto owner = r.expert(t->expert_id);
+    if (!t->revoked_at && owner && owner->role == "admin" && r.count_live_admin_tokens() == 1)
+      throw conflict("token " + std::to_string(token_id) +
+                     " is the last admin token; issue another admin token first");
     r.revoke_token(token_id);
     cache_.erase(t->sha256);
     // An expert left without a token can never vote on the live duels they hold: those go back

@@ -190,6 +190,20 @@ std::optional<TokenRow> Repo::token(std::int64_t id) {
   return first(s, read_token);
 }
 
+std::optional<TokenRow> Repo::token_by_sha256(const std::string& sha256_hex) {
+  Stmt s = db_.prepare(
+      "SELECT id, expert_id, sha256, created_at, revoked_at FROM tokens WHERE sha256 = ?");
+  s.bind(1, sha256_hex);
+  return first(s, read_token);
+}
+
+int Repo::count_live_admin_tokens() {
+  Stmt s = db_.prepare(
+      "SELECT COUNT(*) FROM tokens t JOIN experts e ON e.id = t.expert_id WHERE e.role = 'admin' "
+      "AND t.revoked_at IS NULL");
+  return count(s);
+}
+
 void Repo::revoke_token(std::int64_t id) {
   db_.prepare("UPDATE tokens SET revoked_at = ? WHERE id = ? AND revoked_at IS NULL")
       .bind_all(now_iso(), id)

@@ -27,6 +27,9 @@ class Repo {
   int count_role(const std::string& role);
   std::vector<TokenRow> tokens_of(std::int64_t expert_id);
   std::optional<TokenRow> token(std::int64_t id);
+  std::optional<TokenRow> token_by_sha256(const std::string& sha256_hex);  // revoked ones too
+  // Tokens not revoked of every admin.
+  int count_live_admin_tokens();
   void revoke_token(std::int64_t id);  // no-op when already revoked
 
   // campaigns

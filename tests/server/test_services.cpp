@@ -141,4 +141,37 @@ TEST(Services, RulesAreDomainErrorsNotHttpCodes) {
             campaign::ErrorKind::conflict);
 }
 
+// An attack probe revoked the only admin token, and the server then refused to start with its own
+// token file (an SQL unique-key message). The last admin token is kept, and a revoked token in the
+// file is refused by name.
+TEST(Services, TheLastAdminTokenIsKeptAndARevokedOneIsNotTakenBack) {
+  Harness h;
+  const auto first = h.services.experts.ensure_admin(std::nullopt);
+  ASSERT_TRUE(first);
+  const auto admin = first->expert;
+  try {
+    h.services.experts.revoke(admin, first->token_id);
+    ADD_FAILURE() << "the last admin token was revoked";
+  } catch (const campaign::DomainError& e) {
+    EXPECT_EQ(e.kind(), campaign::ErrorKind::conflict);
+    EXPECT_NE(std::string(e.what()).find("issue another admin token first"), std::string::npos);
+  }
+  EXPECT_TRUE(h.services.experts.authenticate(first->token));
+  const auto second = h.services.experts.issue_token(admin.id);
+  EXPECT_FALSE(h.services.experts.revoke(admin, first->token_id).revoked_at->empty());
+  EXPECT_FALSE(h.services.experts.authenticate(first->token));
+  // The revoked token as --admin-token-file: refused by name, not taken back.
+  try {
+    h.services.experts.ensure_admin(first->token);
+    ADD_FAILURE() << "a revoked token was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("was revoked"), std::string::npos) << e.what();
+  }
+  EXPECT_FALSE(h.services.experts.authenticate(first->token));
+  EXPECT_TRUE(h.services.experts.authenticate(second.token));
+  // An expert's own last token is theirs to revoke.
+  const auto eve = h.services.experts.create({"eve", "expert", "human"});
+  EXPECT_TRUE(h.services.experts.revoke(eve.expert, eve.token_id).revoked_at);
+}
+
 }  // namespace
