@@ -220,6 +220,63 @@ test('weights sent twice during a load go one at a time, the last ones win', asy
   await u.context.close();
 });
 
+// A UI probe typed weights while the first analysis was computed and pressed Recompute: the
+// answer wrote the old weights back into the fields, and the recompute sent those. Typed weights
+// now stay, the recompute sends them, and the fields show the campaign's weights from the start.
+test('weights typed during a load stay and are the ones the recompute sends', async () => {
+  const u = await openPage(browser, server, { token: server.admin });
+  const p = u.page;
+  const asked = [];
+  let release;
+  const held = new Promise((r) => (release = r));
+  await p.route(/\/analysis(\?|$)/, async (route) => {
+    asked.push(new URL(route.request().url()).searchParams.get('weights'));
+    if (asked.length === 1) await held;
+    await route.continue();
+  });
+  const c = (await api(server, server.admin, 'GET', `/campaigns/${cid}`)).body;
+  await p.goto(`${server.url}/#/analysis/${cid}`);
+  await p.waitForFunction(() => /Computing the analysis/.test(document.querySelector('#an-status')?.textContent || ''));
+  assert.equal(await p.inputValue('#w-a2'), String(c.cost_weights.a2), 'the fields are empty during the first load');
+  await p.fill('#w-a1', '2');
+  await p.fill('#w-a2', '3');
+  await p.fill('#w-a3', '4');
+  await p.click('#w-apply');
+  await p.waitForFunction(() => /then again, with the weights as typed then/.test(document.querySelector('#an-status').textContent));
+  release();
+  for (let t = 0; t < 100 && asked.length < 2; t++) await new Promise((r) => setTimeout(r, 100));
+  assert.equal(asked[1], '2,3,4', `the recompute asked for ${asked[1]}`);
+  await p.waitForFunction(() => document.querySelector('#an-status').textContent === '');
+  assert.deepEqual([await p.inputValue('#w-a1'), await p.inputValue('#w-a2'), await p.inputValue('#w-a3')], ['2', '3', '4']);
+  u.check();
+  await u.context.close();
+});
+
+// A UI probe's campaign of 300 pushes listed them all, and BO ended 12,000 px down the page: the
+// best 20 are listed, all on request, and the heading says the order.
+test('the pushes list shows the best 20, and all on request', async () => {
+  const c = await simCampaign(server, server.admin, { name: 'many pushes', method: 'random', init_duels: 2, budget: 12, seed: 8 });
+  for (let i = 0; i < 12; i++) await voteNext(server, c.id, 'a', 'many');
+  const n = (await api(server, server.admin, 'GET', `/campaigns/${c.id}/analysis`)).body.experiments.length;
+  assert.ok(n > 20, `${n} pushes`);
+  const u = await openPage(browser, server, { token: server.admin });
+  const p = u.page;
+  await p.goto(`${server.url}/#/analysis/${c.id}`);
+  await p.waitForSelector('#an-exp-table');
+  const count = () => p.$$eval('#an-exp-table tbody tr', (trs) => trs.length);
+  assert.equal(await count(), 20);
+  assert.equal(await p.textContent('#an-exp-more'), `Show all ${n} pushes`);
+  await p.click('#an-exp-more');
+  assert.equal(await count(), n);
+  await p.selectOption('#an-sort', 'designed');
+  assert.equal(await count(), n, 'the choice holds across a new order');
+  assert.equal(await p.textContent('#an-exp-title'), 'Pushes by designed cost');
+  await p.click('#an-exp-more');
+  assert.equal(await count(), 20);
+  u.check();
+  await u.context.close();
+});
+
 // Every open analysis page reloads on a vote and the server computes two analyses at a time:
 // a page answered 429 waits its turn and says so, with no error banner.
 test('an analysis refused as busy (429) is retried, not shown as an error', async () => {
@@ -236,7 +293,7 @@ test('an analysis refused as busy (429) is retried, not shown as an error', asyn
     return route.continue();
   });
   await p.goto(`${server.url}/#/analysis/${cid}`);
-  await p.waitForFunction(() => /computing other analyses/.test(document.querySelector('#an-status')?.textContent || ''));
+  await p.waitForFunction(() => /An analysis of yours is still being computed/.test(document.querySelector('#an-status')?.textContent || ''));
   assert.equal(await p.locator('#banner').isHidden(), true, 'a busy server is shown as an error');
   await p.waitForSelector('#an-exp-table', { timeout: 15000 });
   await p.waitForFunction(() => document.querySelector('#an-status').textContent === ''); // a reload on the stream's opening may still run
@@ -275,7 +332,11 @@ test('leaving the analysis page aborts its request', async () => {
 // again when the event stream opened), and the page says which fit the server is at, from the
 // analysis-progress events about its expert (before, only "Computing…").
 test('the analysis page says which fit the server is at', async () => {
-  const u = await openPage(browser, server, { token: server.admin });
+  // An expert of its own: the admin's streams of the tests before may still hold its places
+  // (four an expert), and a stream refused at first is a reason to load again once it opens.
+  const made = await api(server, server.admin, 'POST', '/experts', { name: 'fit watcher', role: 'expert' });
+  assert.equal(made.status, 201, JSON.stringify(made.body));
+  const u = await openPage(browser, server, { token: made.body.token });
   const p = u.page;
   let asked = 0;
   p.on('request', (r) => /\/analysis(\?|$)/.test(r.url()) && (asked += 1));
@@ -292,7 +353,7 @@ test('the analysis page says which fit the server is at', async () => {
     await route.fulfill({ response: res }).catch(() => {});
   });
   await p.click('#w-apply');
-  await p.waitForFunction(() => /^ Computing the analysis: fitting the learned cost, 6 of 6 \(all votes, then one a fold\) · \d+ s$/.test(document.querySelector('#an-status')?.textContent || ''));
+  await p.waitForFunction(() => /^ Computing the analysis: fitting the learned cost, 6 of 6 \(one on all votes, then one per held-out fold\) · \d+ s$/.test(document.querySelector('#an-status')?.textContent || ''));
   release();
   await p.waitForFunction(() => document.querySelector('#an-status').textContent === '');
   u.check();

@@ -44,7 +44,7 @@ export function duelTerms(an) {
 // What a step of a long run on the server is doing (analysis-progress events; watch.hpp).
 function stepText(e) {
   const at = `${e.step} of ${e.steps}`;
-  if (e.stage === 'learned cost') return `fitting the learned cost, ${at} (all votes, then one a fold)`;
+  if (e.stage === 'learned cost') return `fitting the learned cost, ${at} (one on all votes, then one per held-out fold)`;
   if (e.stage === 'experts') return `each expert against the others, ${at}`;
   if (e.stage === 'bo') return `seed ${at}`;
   return `${e.stage}, ${at}`;
@@ -57,8 +57,9 @@ export async function mount(root, params, session) {
     clear(root, h('section.card.pad', h('h1', 'No campaign chosen'), h('a', { href: '#/campaigns' }, 'Pick one in Campaigns')));
     return;
   }
+  let campaign = null; // its cost weights fill the fields while the first analysis is computed
   try {
-    await get(`/campaigns/${cid}`);
+    campaign = await get(`/campaigns/${cid}`);
   } catch (e) {
     if (campaignRefused(root, cid, e)) return;
   }
@@ -78,7 +79,17 @@ export async function mount(root, params, session) {
   // gone and frees its place (one of an expert at a time).
   const leaving = new AbortController();
 
-  const wIn = ['a1', 'a2', 'a3'].map((k) => h(`input#w-${k}`, { type: 'number', step: 'any', min: '0', inputmode: 'decimal', 'aria-label': `weight ${k}` }));
+  // Weights typed since the answer being computed was asked for stay as typed when it arrives (a
+  // UI probe typed weights during a load: the answer wrote the old ones back, and the recompute
+  // that had been asked for sent those).
+  let edits = 0;
+  const staleHint = () => (anStatus.textContent = 'The results below are for the weights before these: press Recompute (or Enter) to apply them.');
+  const onWeightInput = () => {
+    edits += 1;
+    if (!anTick) staleHint(); // during a load the status says what is being computed
+  };
+  const cw = (campaign && campaign.cost_weights) || {};
+  const wIn = ['a1', 'a2', 'a3'].map((k) => h(`input#w-${k}`, { type: 'number', step: 'any', min: '0', inputmode: 'decimal', 'aria-label': `weight ${k}`, value: cw[k] ?? '', oninput: onWeightInput }));
   const wErr = h('p.field-error#w-error', { role: 'alert' });
   const anStatus = h('p.status-line#an-status', { role: 'status' });
   const recompute = h('button.btn.primary#w-apply', { type: 'submit' }, 'Recompute');
@@ -90,6 +101,11 @@ export async function mount(root, params, session) {
   const scatterEl = h('div.chart.tall#an-scatter');
   const subsetsEl = h('div.chart#an-subsets');
   const expBox = h('div.table-wrap#an-experiments');
+  const expTitle = h('h2#an-exp-title', 'Pushes by learned cost');
+  // A campaign of a few hundred pushes listed them all, and the BO form below ended 12,000 px down
+  // the tablet's page (a UI probe): the best EXP_FIRST, and all on request.
+  const EXP_FIRST = 20;
+  let expAll = false;
   const sortSel = h('select#an-sort', { 'aria-label': 'sort pushes by' }, h('option', { value: 'learned' }, 'learned cost'), h('option', { value: 'designed' }, 'designed cost'));
   const disBox = h('div.table-wrap#an-disagreements');
   const boMethod = h('select#bo-method', { 'aria-label': 'BO method' }, h('option', { value: 'bo-ei' }, 'bo-ei'), h('option', { value: 'random' }, 'random'));
@@ -123,7 +139,7 @@ export async function mount(root, params, session) {
     h('section.card', h('h2', 'Agreement per iteration'), h('p.muted.small', 'Each vote against the designed cost: agree (dot at 1), disagree (× at 0, shaded), tie (0.5); the line is the share agreeing so far (ties apart).'), agreeEl),
     h('section.card', h('h2', 'Cost terms per duel'), termNote, h('div.terms', termEls)),
     h('section.card.two', h('div', h('h2', 'Learned against designed cost'), h('p.muted.small', 'One point per push; red rings: pushes in a disagreement.'), scatterEl), h('div', h('h2', 'Agreement per subset of terms'), h('p.muted.small', 'The designed weights restricted to the terms named; dashed: a coin.'), subsetsEl)),
-    h('section.card', h('div.card-head', h('h2', 'Pushes by learned cost'), h('label.inline.small', 'sort by ', sortSel)), h('p.muted.small', 'Each term’s share of the push’s designed cost a·J.'), expBox),
+    h('section.card', h('div.card-head', expTitle, h('label.inline.small', 'sort by ', sortSel)), h('p.muted.small', 'Each term’s share of the push’s designed cost a·J.'), expBox),
     h(
       'section.card',
       h('h2', 'BO on the learned cost'),
@@ -159,6 +175,7 @@ export async function mount(root, params, session) {
   async function load() {
     if (loading) {
       again = true;
+      if (anTick) anTick();
       return;
     }
     loading = true;
@@ -186,7 +203,8 @@ export async function mount(root, params, session) {
     recompute.setAttribute('aria-busy', 'true');
     const started = Date.now();
     anStep = '';
-    anTick = () => anStatus.replaceChildren(h('span.spinner.inline-spin'), ` Computing the analysis${anStep ? ': ' + anStep : '…'} · ${Math.round((Date.now() - started) / 1000)} s`);
+    const sentAfter = edits;
+    anTick = () => anStatus.replaceChildren(h('span.spinner.inline-spin'), ` Computing the analysis${anStep ? ': ' + anStep : '…'} · ${Math.round((Date.now() - started) / 1000)} s` + (again ? ' · then again, with the weights as typed then' : ''));
     anTick();
     const ticking = setInterval(anTick, 1000);
     try {
@@ -194,13 +212,14 @@ export async function mount(root, params, session) {
       if (destroyed) return; // the view was left during the request: its charts are gone
       anStatus.textContent = '';
       clearError();
-      render();
+      render(edits === sentAfter);
+      if (edits !== sentAfter && !again) staleHint();
     } catch (e) {
       if (destroyed) return;
       if (e.status === 429) {
         // The server computes two analyses at a time (of one expert, one): every open analysis
         // page reloads on a vote, so this one waits its turn instead of showing an error.
-        anStatus.textContent = 'The server is computing other analyses; trying again in a moment…';
+        anStatus.textContent = 'An analysis of yours is still being computed (one you left stops at its next fit), or two of others are; trying again in a moment…';
         clearTimeout(timer);
         timer = setTimeout(load, 1000 + Math.random() * 1000);
       } else {
@@ -215,13 +234,16 @@ export async function mount(root, params, session) {
     }
   }
 
-  function render() {
+  // syncWeights: show the answer's weights in the fields (not when some were typed since it was
+  // asked for, nor in the field being typed in).
+  function render(syncWeights = false) {
     // No designed cost (a campaign without cost weights, until weights are given): an empty one.
     const d = an.designed || { agree: 0, disagree: 0, tie: 0, share: null, by_iteration: [], by_terms: [], disagreements: [] };
     const w = an.weights || {};
-    wIn.forEach((el, i) => {
-      if (document.activeElement !== el) el.value = w[`a${i + 1}`] ?? '';
-    });
+    if (syncWeights)
+      wIn.forEach((el, i) => {
+        if (document.activeElement !== el) el.value = w[`a${i + 1}`] ?? '';
+      });
     clear(
       summary,
       h(
@@ -393,11 +415,17 @@ export async function mount(root, params, session) {
     // Missing costs (null) last.
     const v = (e) => (Number.isFinite(e[key]) ? e[key] : Infinity);
     const exps = (an.experiments || []).slice().sort((x, y) => v(x) - v(y));
+    expTitle.textContent = `Pushes by ${sortSel.value === 'designed' ? 'designed' : 'learned'} cost`;
     if (!exps.length) {
       clear(expBox, h('p.muted', 'No pushes yet.'));
       return;
     }
-    const rows = exps.map((e, i) =>
+    const shown = expAll ? exps : exps.slice(0, EXP_FIRST);
+    const more =
+      exps.length > EXP_FIRST
+        ? h('button.btn.small#an-exp-more', { type: 'button', onclick: () => ((expAll = !expAll), renderExperiments()) }, expAll ? `Show the first ${EXP_FIRST}` : `Show all ${exps.length} pushes`)
+        : null;
+    const rows = shown.map((e, i) =>
       h(
         'tr',
         { dataset: { experimentId: e.experiment_id } },
@@ -412,6 +440,7 @@ export async function mount(root, params, session) {
       expBox,
       h('p.small.legend-terms', TERMS.map((t) => h('span', h(`span.swatch.seg-${t}`), ` J${t[1]} `))),
       h('table.list.stack#an-exp-table', h('thead', h('tr', h('th', 'rank'), h('th', 'push'), h('th', 'learned cost'), h('th', 'designed cost'), h('th', 'term shares'))), h('tbody', rows)),
+      more,
     );
   }
   sortSel.addEventListener('change', () => an && renderExperiments());
