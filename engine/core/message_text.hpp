@@ -32,4 +32,22 @@ inline bool has_control_character(std::string_view text) {
   return false;
 }
 
+// A C1 control (U+0080-U+009F), a line or paragraph separator (U+2028, U+2029) or a mark that
+// turns the direction of the text around it (U+061C, U+200E, U+200F, U+202A-U+202E,
+// U+2066-U+2069): invisible in a name, and a right-to-left override makes one name read as
+// another. (Not in has_control_character, which Space::check of stored campaigns uses too.)
+inline bool has_invisible_control(std::string_view text) {
+  auto at = [&](std::size_t i) {
+    return i < text.size() ? static_cast<unsigned char>(text[i]) : 0;
+  };
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const unsigned a = at(i), b = at(i + 1), c = at(i + 2);
+    if (a == 0xC2 && b >= 0x80 && b <= 0x9F) return true;
+    if (a == 0xD8 && b == 0x9C) return true;
+    if (a == 0xE2 && b == 0x80 && (c == 0x8E || c == 0x8F || (c >= 0xA8 && c <= 0xAE))) return true;
+    if (a == 0xE2 && b == 0x81 && c >= 0xA6 && c <= 0xA9) return true;
+  }
+  return false;
+}
+
 }  // namespace prefpush::engine

@@ -15,8 +15,12 @@ void require_finite(double v, const std::string& field) {
 // A name is shown on one line in the UI, the CSV export and the reports: a tab or a newline in
 // it would break their layout.
 void require_one_line(const std::string& name, const std::string& field) {
-  if (engine::has_control_character(name))
-    throw invalid(field + ": must not hold control characters (a tab, a line break, ...)");
+  if (engine::has_control_character(name) || engine::has_invisible_control(name))
+    throw invalid(field +
+                  ": must not hold control characters (a tab, a line break, a text-direction "
+                  "mark, ...)");
+  if (name.find_first_not_of(' ') == std::string::npos)
+    throw invalid(field + ": must not be blank");
 }
 
 }  // namespace
@@ -43,10 +47,12 @@ void CampaignSpec::check() const {
     }
     // ?vary= and ?at= list names with commas: "a,b" could never be sliced (an attack probe).
     // Checked here, not in Space::check, so that a campaign stored before still loads.
-    for (std::size_t i = 0; i < space->params.size(); ++i)
+    for (std::size_t i = 0; i < space->params.size(); ++i) {
+      const std::string field = "body.space[" + std::to_string(i) + "].name";
       if (space->params[i].name.find(',') != std::string::npos)
-        throw invalid("body.space[" + std::to_string(i) +
-                      "].name: must not hold a comma (?vary= lists names with commas)");
+        throw invalid(field + ": must not hold a comma (?vary= lists names with commas)");
+      require_one_line(space->params[i].name, field);
+    }
   }
   if (init_duels && options_set_initial_duels && *init_duels != options.initial_random_duels)
     throw invalid("body.init_duels: differs from options.initial_random_duels");

@@ -5,6 +5,7 @@
 
 #include <cctype>
 #include <set>
+#include <string_view>
 
 #include "campaign/errors.hpp"
 #include "core/message_text.hpp"
@@ -68,6 +69,21 @@ std::set<std::string> query_keys(const std::string& method, const std::string& t
 
 void check_query(const httplib::Request& req, const std::set<std::string>& keys,
                  const std::string& tmpl) {
+  // httplib keeps one of two identical "key=value" pairs, so req.params cannot tell
+  // ?folds=5&folds=5 from ?folds=5: the raw query can (an attack probe).
+  const auto q = req.target.find('?');
+  if (q != std::string::npos) {
+    std::set<std::string_view> seen;
+    std::string_view rest = std::string_view(req.target).substr(q + 1);
+    while (!rest.empty()) {
+      const auto amp = rest.find('&');
+      const std::string_view pair = rest.substr(0, amp);
+      if (!pair.empty() && !seen.insert(pair).second)
+        throw bad_request("query parameter '" + engine::excerpt(pair.substr(0, pair.find('='))) +
+                          "' is given more than once");
+      rest = amp == std::string_view::npos ? std::string_view() : rest.substr(amp + 1);
+    }
+  }
   for (auto it = req.params.begin(); it != req.params.end(); ++it) {
     // %00 decodes to a NUL, which would cut the message that names the key or value.
     if (it->first.find('\0') != std::string::npos || it->second.find('\0') != std::string::npos)
@@ -150,6 +166,9 @@ void Router::add(const std::string& method, const std::string& tmpl, Access acce
         }
       }
       if (access != Access::public_route) {
+        // Two would leave the caller to whichever one was read (an attack probe).
+        if (req.get_header_value_count("Authorization") > 1)
+          throw bad_request("Authorization: given more than once");
         std::string token = bearer_token(req.get_header_value("Authorization")).value_or("");
         // EventSource cannot set headers: the event stream also takes ?access_token=.
         if (token.empty() && tmpl.size() > 7 && tmpl.substr(tmpl.size() - 7) == "/events")

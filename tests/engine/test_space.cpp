@@ -81,3 +81,30 @@ TEST(MessageText, AnExcerptIsCutOnACharacterBoundaryAndBeforeANul) {
 
 }  // namespace
 }  // namespace prefpush::engine
+
+// Each of the invisible controls by its code point against its UTF-8 bytes, and their neighbours,
+// which are text (the C1 range ends at U+009F; U+00A0 is a space; U+202F a narrow space).
+TEST(MessageText, InvisibleControlsAreFoundByCodePoint) {
+  auto utf8 = [](char32_t c) {
+    std::string s;
+    if (c < 0x800) {
+      s += static_cast<char>(0xC0 | (c >> 6));
+    } else {
+      s += static_cast<char>(0xE0 | (c >> 12));
+      s += static_cast<char>(0x80 | ((c >> 6) & 0x3F));
+    }
+    s += static_cast<char>(0x80 | (c & 0x3F));
+    return "x" + s + "y";
+  };
+  for (char32_t c = 0x80; c <= 0x9F; ++c)
+    EXPECT_TRUE(prefpush::engine::has_invisible_control(utf8(c)));
+  for (char32_t c : {0x061C, 0x200E, 0x200F, 0x2028, 0x2029, 0x202A, 0x202B, 0x202C, 0x202D, 0x202E,
+                     0x2066, 0x2067, 0x2068, 0x2069})
+    EXPECT_TRUE(prefpush::engine::has_invisible_control(utf8(c)))
+        << std::hex << static_cast<unsigned>(c);
+  for (char32_t c :
+       {0xA0, 0xE9, 0x061B, 0x061D, 0x200D, 0x2010, 0x2027, 0x202F, 0x2065, 0x206A, 0x05D0})
+    EXPECT_FALSE(prefpush::engine::has_invisible_control(utf8(c)))
+        << std::hex << static_cast<unsigned>(c);
+  EXPECT_FALSE(prefpush::engine::has_invisible_control("Zoë ✓"));
+}

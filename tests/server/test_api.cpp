@@ -603,6 +603,21 @@ TEST_F(Api, AWholeNumberOutOfRangeIsNamedByItsRange) {
   }
 }
 
+// Two Authorization headers left the caller to whichever one was read (an attack probe).
+TEST_F(Api, TwoAuthorizationHeadersAre400) {
+  const auto eve = make_expert("eve", "remote");
+  for (const auto& [first, second] :
+       {std::pair{srv.admin, eve}, std::pair{eve, srv.admin}, std::pair{srv.admin, srv.admin}}) {
+    httplib::Client raw("127.0.0.1", srv.port);
+    const auto r = raw.Get("/api/v1/me", httplib::Headers{{"Authorization", "Bearer " + first},
+                                                          {"Authorization", "Bearer " + second}});
+    ASSERT_TRUE(r);
+    EXPECT_EQ(r->status, 400) << r->body;
+    EXPECT_NE(r->body.find("Authorization: given more than once"), std::string::npos) << r->body;
+  }
+  EXPECT_EQ(c.get("/api/v1/me", eve).status, 200);
+}
+
 TEST_F(Api, AQueryKeyARouteDoesNotTakeOrTakesTwiceIs400) {
   const auto id = make_campaign(none_campaign(3, 1));
   const std::string base = "/api/v1/campaigns/" + std::to_string(id);
@@ -617,6 +632,9 @@ TEST_F(Api, AQueryKeyARouteDoesNotTakeOrTakesTwiceIs400) {
   EXPECT_LT(long_key.text.size(), 400u) << "the whole key came back";
   said(base + "/model?vary=x&n=5&n=6", "query parameter 'n' is given more than once");
   said(base + "/export?format=csv&format=json", "'format' is given more than once");
+  // The same value twice too: httplib kept one of the two, and the answer was 200.
+  said(base + "/model?vary=x&n=5&n=5", "query parameter 'n' is given more than once");
+  said(base + "/export?format=csv&format=csv", "'format' is given more than once");
   const auto duel = next(id, srv.admin)["duel"];
   said("/api/v1/experiments/" + std::to_string(duel["a"]["id"].get<int>()) + "?trajectories=false",
        "unknown query parameter 'trajectories' on /api/v1/experiments/{id} (it takes trajectory)");
@@ -652,12 +670,27 @@ TEST_F(Api, ANulInABodyOrQueryIsRefusedNamingWhere) {
 // Names are shown on one line (UI, CSV, reports): control characters in them are refused.
 TEST_F(Api, NamesHoldNoControlCharacters) {
   const auto before = test::db_snapshot(srv.db);
-  for (const std::string& bad : {std::string("a\nb"), std::string("a\tb"), std::string("a\x7f")}) {
-    expect_error(c.post("/api/v1/experts", srv.admin, {{"name", bad}}), 400);
-    expect_error(c.post("/api/v1/campaigns", srv.admin, {{"name", bad}}), 400);
+  // An attack probe's: a right-to-left override (U+202E, "admin" shown backwards after it), a C1
+  // control (U+0085), a line separator (U+2028), a left-to-right mark (U+200E), a name of spaces.
+  for (const std::string& bad :
+       {std::string("a\nb"), std::string("a\tb"), std::string("a\x7f"), std::string("\u202Enimda"),
+        std::string("a\u0085b"), std::string("a\u2028b"), std::string("a\u200Eb"),
+        std::string("   ")}) {
+    json named = none_campaign(), param = none_campaign();
+    named["name"] = bad;
+    param["space"][0]["name"] = bad;
+    for (const auto& [path, body, field] :
+         {std::tuple{"/api/v1/experts", json{{"name", bad}}, "body.name"},
+          std::tuple{"/api/v1/campaigns", named, "body.name"},
+          std::tuple{"/api/v1/campaigns", param, "body.space[0].name"}}) {
+      const auto r = c.post(path, srv.admin, body);
+      expect_error(r, 400);
+      EXPECT_NE(r.text.find(field), std::string::npos) << r.text;
+    }
   }
   EXPECT_EQ(test::db_snapshot(srv.db), before);
   EXPECT_EQ(c.post("/api/v1/experts", srv.admin, {{"name", "Zoë ✓"}}).status, 201);
+  EXPECT_EQ(c.post("/api/v1/experts", srv.admin, {{"name", "שרה כהן"}}).status, 201);  // Hebrew
 }
 
 // A model slice over the widest space the server takes: width * index overflowed to inf, and
