@@ -131,6 +131,7 @@ NextDuel Duels::next_wait(const store::ExpertRow& caller, std::int64_t campaign_
     bool relevant = false;
     for (const auto& e : events) {
       seen = std::max(seen, e.id);
+      if (e.transient) continue;  // an analysis step changes no duel
       const bool mine = e.expert == caller.id;
       relevant = relevant || mine || e.type == "error" || e.type == "campaign-status" ||
                  (!is_remote(caller) && e.expert == 0);

@@ -160,7 +160,8 @@ bool Proposer::propose_live(const Plan& plan) {
   ctx_.events.publish(id, "progress",
                       json{{"stage", "fit"},
                            {"message", "fitting the model and choosing the next duel"},
-                           {"votes", c.comparisons.size()}});
+                           {"votes", c.comparisons.size()}},
+                      {.lab_only = true});  // the model's work, on the lab's votes
   engine::Optimizer opt(c.state());
   const engine::Duel duel = opt.next_duel();
   const Eigen::VectorXd rec = opt.recommend();
@@ -209,7 +210,8 @@ bool Proposer::propose_live(const Plan& plan) {
                                {"push", fresh.size() + 1},
                                {"message", "running push " + std::to_string(fresh.size() + 1) +
                                                " on " + c.row.backend},
-                               {"params", named(c.space, x)}});
+                               {"params", named(c.space, x)}},
+                          {.lab_only = true});  // the model's proposal
       backends::PushResult res;
       try {
         res = backend->run_for(id, x, static_cast<std::uint64_t>(n.row.seed),

@@ -51,7 +51,12 @@ void stream_events(Call& call, campaign::EventHub& hub, std::int64_t campaign_id
           out +=
               "id: " + std::to_string(e.id) + "\nevent: " + e.type + "\ndata: " + e.data + "\n\n";
         }
-        if (out.empty()) out = ": keep-alive\n\n";  // none, or none for this viewer
+        if (out.empty()) {
+          // Events none of which this viewer sees: nothing, as if none had come. A keep-alive at
+          // once told a remote expert when the lab voted (an attack probe).
+          if (!events.empty()) return true;
+          out = ": keep-alive\n\n";  // 15 s without an event
+        }
         return sink.write(out.data(), out.size());
       });
 }

@@ -810,8 +810,12 @@ TEST_F(Api, ARemoteExpertGetsNoneOfTheLabsModel) {
                     rita)
                   .body["recommended"]
                   .is_null());
-  for (const json& row : c.get(base + "/history", rita).body["duels"])
-    EXPECT_TRUE(row["recommended"].is_null()) << row;
+  const json history = c.get(base + "/history", rita).body["duels"];
+  ASSERT_EQ(history.size(), 1u) << history;
+  for (const json& row : history) EXPECT_TRUE(row["recommended"].is_null()) << row;
+  const json listed_duels = c.get(base + "/duels", rita).body["duels"];
+  ASSERT_EQ(listed_duels.size(), 1u) << listed_duels;
+  EXPECT_TRUE(listed_duels[0]["recommended"].is_null()) << listed_duels;
 
   // The event stream's replay: the lab's has the model's recommendation, hers not.
   auto replay = [&](const std::string& token) {
@@ -825,10 +829,12 @@ TEST_F(Api, ARemoteExpertGetsNoneOfTheLabsModel) {
     });
     return got;
   };
-  EXPECT_NE(replay(srv.admin).find("event: recommendation"), std::string::npos);
-  const std::string hers = replay(rita);
-  EXPECT_NE(hers.find("event: "), std::string::npos) << hers;  // she does get the others
+  const std::string lab = replay(srv.admin), hers = replay(rita);
+  EXPECT_NE(lab.find("event: recommendation"), std::string::npos) << lab;
+  EXPECT_NE(lab.find("fitting the model"), std::string::npos) << lab;  // the model's progress
+  EXPECT_NE(hers.find("event: "), std::string::npos) << hers;          // she does get the others
   EXPECT_EQ(hers.find("event: recommendation"), std::string::npos) << hers;
+  EXPECT_EQ(hers.find("fitting the model"), std::string::npos) << hers;
 }
 
 TEST_F(Api, ARemoteExpertSeesNoOtherExpertsVotesAnywhere) {
@@ -864,6 +870,9 @@ TEST_F(Api, ARemoteExpertSeesNoOtherExpertsVotesAnywhere) {
   listener.join();
   const auto at = received.find("event: vote-recorded");
   ASSERT_NE(at, std::string::npos) << received;
+  // Nor when the lab votes: a keep-alive came at each hidden event (an attack probe); now only
+  // after 15 s without one.
+  EXPECT_EQ(received.find(": keep-alive"), std::string::npos) << received;
   const auto data = received.find("data: ", at);
   const json first = json::parse(received.substr(data + 6, received.find('\n', data) - data - 6));
   EXPECT_EQ(first["expert"], "rita") << received;

@@ -237,7 +237,7 @@ test('weights typed during a load stay and are the ones the recompute sends', as
   const c = (await api(server, server.admin, 'GET', `/campaigns/${cid}`)).body;
   await p.goto(`${server.url}/#/analysis/${cid}`);
   await p.waitForFunction(() => /Computing the analysis/.test(document.querySelector('#an-status')?.textContent || ''));
-  assert.equal(await p.inputValue('#w-a2'), String(c.cost_weights.a2), 'the fields are empty during the first load');
+  assert.equal(await p.inputValue('#w-a2'), String(c.cost_weights.a2), 'the fields show the campaign\'s weights during the first load');
   await p.fill('#w-a1', '2');
   await p.fill('#w-a2', '3');
   await p.fill('#w-a3', '4');

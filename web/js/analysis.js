@@ -568,16 +568,19 @@ export async function mount(root, params, session) {
     timer = setTimeout(load, 400);
   };
   // Events sent while the stream was down (refused at first, dropped) are missed: the first load
-  // waits for the stream to open (at most a second), and a reopened stream loads again. Before,
+  // waits for the stream to open (at most 2 s), and a reopened stream loads again. Before,
   // the page loaded at once and again when the stream opened: a campaign of a few hundred duels
   // was analysed twice for every visit.
   // How far this expert's runs are (one analysis and one BO run of an expert at a time, so the
-  // events about them are this page's, or another tab's while this one waits its turn).
+  // events about them while this page waits for an answer are its own run's). Every run begins
+  // with the learned cost's first fit: until that one, a step is the end of the run before,
+  // whose last events can come after its answer.
   const me = session && session.me ? session.me.id : null;
+  const isFirst = (e) => e.stage === 'learned cost' && e.step === 1;
   const progress = (e) => {
     if (!e || e.expert_id !== me) return;
-    if (e.run === 'analysis' && anTick) (anStep = stepText(e)), anTick();
-    else if (e.run === 'bo' && boTick) (boStep = stepText(e)), boTick();
+    if (e.run === 'analysis' && anTick && (anStep || isFirst(e))) (anStep = stepText(e)), anTick();
+    else if (e.run === 'bo' && boTick && (boStep || isFirst(e))) (boStep = stepText(e)), boTick();
   };
   // Not awaited: the view can be left during the first load, which then is aborted.
   let firstTimer = null;
@@ -591,7 +594,7 @@ export async function mount(root, params, session) {
     if (firstLoad) firstLoad();
     else if (state === 'open') later();
   });
-  firstTimer = setTimeout(() => firstLoad && firstLoad(), 1000);
+  firstTimer = setTimeout(() => firstLoad && firstLoad(), 2000);
 
   return () => {
     destroyed = true;

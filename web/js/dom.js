@@ -78,7 +78,7 @@ export function labOnly(root, session, what) {
 // The campaign's event stream as a badge, "● live" or "○ reconnecting" (the server or the network
 // is down): the pages that follow a campaign live show it, since their data stops updating.
 export function streamBadge() {
-  const el = h('span.stream#stream-state', { title: 'event stream: this page updates live while it is open' }, '');
+  const el = h('span.stream.down#stream-state', { title: 'event stream: this page updates live while it is open', dataset: { state: 'connecting' } }, '○ connecting');
   const set = (state) => {
     el.textContent = state === 'open' ? '● live' : '○ reconnecting';
     el.classList.toggle('down', state !== 'open');

@@ -1,4 +1,4 @@
-// Hash router, sign-in and the header. Each view module exports mount(root, params) and may
+// Hash router, sign-in and the header. Each view module exports mount(root, params, session) and may
 // return a cleanup function (closing its event streams and timers).
 import { get, setToken, token, initBanner, clearError, ApiError } from './api.js';
 import { h, clear } from './dom.js';
