@@ -941,6 +941,24 @@ TEST_F(Api, AStreamResumingFromAnIdNeverSentGetsTheNextEvents) {
   EXPECT_NE(received.find("event: vote-recorded"), std::string::npos) << received;
 }
 
+// The last admin token over HTTP: 409, and the server stays manageable (an attack probe revoked
+// it, and the server then failed to start with its token file).
+TEST_F(Api, TheLastAdminTokenIsNotRevoked) {
+  const auto me = c.get("/api/v1/me", srv.admin).body["id"].get<std::int64_t>();
+  const json tokens = c.get("/api/v1/experts/" + std::to_string(me) + "/tokens", srv.admin).body;
+  ASSERT_EQ(tokens["tokens"].size(), 1u) << tokens;
+  const std::string only = std::to_string(tokens["tokens"][0]["id"].get<std::int64_t>());
+  const auto refused = c.post("/api/v1/tokens/" + only + ":revoke", srv.admin, json::object());
+  expect_error(refused, 409);
+  EXPECT_NE(refused.text.find("issue another admin token first"), std::string::npos);
+  EXPECT_EQ(c.get("/api/v1/me", srv.admin).status, 200);
+  const auto second =
+      c.post("/api/v1/experts/" + std::to_string(me) + "/tokens", srv.admin, json::object());
+  ASSERT_EQ(second.status, 201) << second.text;
+  EXPECT_EQ(c.post("/api/v1/tokens/" + only + ":revoke", srv.admin, json::object()).status, 200);
+  EXPECT_EQ(c.get("/api/v1/me", second.body["token"]).status, 200);
+}
+
 TEST_F(Api, EventsAnnounceVotesAndReadyDuels) {
   const auto id = make_campaign(none_campaign(3, 1));
   const auto duel = next(id, srv.admin)["duel"]["id"].get<std::int64_t>();
