@@ -20,10 +20,18 @@ struct Objective {
   KernelType type;
   double threshold;
   Eigen::VectorXd warm;
+  const StopAsked* stop = nullptr;
+  bool stopped = false;
 };
 
 double negative_log_posterior(unsigned n, const double* x, double* grad, void* raw) {
   auto* obj = static_cast<Objective*>(raw);
+  // NLopt turns any other exception into a generic failure; this one ends its run (which may
+  // still call once more: stopped holds the answer).
+  if (obj->stopped || (obj->stop && *obj->stop && (*obj->stop)())) {
+    obj->stopped = true;
+    throw nlopt::forced_stop();
+  }
   const Eigen::VectorXd theta = Eigen::Map<const Eigen::VectorXd>(x, n);
   const Kernel k = theta_to_kernel(obj->type, theta);
   const Eigen::MatrixXd M = difference_prior(*obj->data, obj->sites, k);
@@ -81,7 +89,7 @@ HyperFitResult fit_preference_hyperparameters(const PreferenceData& data, const 
                                               double threshold, int starts, Rng& rng,
                                               const Eigen::VectorXd& warm_beta,
                                               OutputscaleEvidence evidence,
-                                              double fixed_outputscale) {
+                                              double fixed_outputscale, const StopAsked& stop) {
   const int d = static_cast<int>(data.X.cols());
   const HyperBounds b;
   std::vector<double> lower(d + 1), upper(d + 1);
@@ -105,7 +113,7 @@ HyperFitResult fit_preference_hyperparameters(const PreferenceData& data, const 
     start_points.push_back(t);
   }
 
-  Objective obj{&data, difference_sites(data), current.type, threshold, warm_beta};
+  Objective obj{&data, difference_sites(data), current.type, threshold, warm_beta, &stop};
   HyperFitResult best;
   best.log_posterior = -std::numeric_limits<double>::infinity();
   for (const auto& s : start_points) {
@@ -122,6 +130,7 @@ HyperFitResult fit_preference_hyperparameters(const PreferenceData& data, const 
     try {
       opt.optimize(x, f);
     } catch (const std::exception&) {
+      if (obj.stopped) throw Stopped("the hyperparameter fit stopped");
       // NLopt throws on roundoff-limited or failed line searches; x holds the best point so far.
       f = negative_log_posterior(static_cast<unsigned>(d + 1), x.data(), nullptr, &obj);
     }
@@ -136,6 +145,7 @@ HyperFitResult fit_preference_hyperparameters(const PreferenceData& data, const 
   if (fixed) best.kernel.outputscale = fixed_outputscale;  // exactly, whatever the bounds' exp-log
   if (fixed || evidence == OutputscaleEvidence::laplace) return best;
   // The outputscale by the EP evidence, climbing from the last choice on a warm refit.
+  if (stop && stop()) throw Stopped("the hyperparameter fit stopped");
   Kernel k = best.kernel;
   if (has_current && starts <= 1) k.outputscale = current.outputscale;
   best.kernel.outputscale = select_outputscale(data, k, threshold, !has_current || starts > 1);

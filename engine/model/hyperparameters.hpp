@@ -17,6 +17,7 @@
 // to the truth at any scale and lets the votes decide (issue 11).
 #include <Eigen/Dense>
 
+#include "core/stop.hpp"
 #include "kernel/kernel.hpp"
 #include "model/preference_data.hpp"
 #include "rng.hpp"
@@ -48,10 +49,11 @@ enum class OutputscaleEvidence {
 
 // `current` (may have empty lengthscales) is always one of the starts. `fixed_outputscale` > 0:
 // the outputscale is that value and only the lengthscales are fitted (no `evidence` step).
+// `stop` is asked at every evaluation of the evidence; Stopped is thrown when it answers true.
 HyperFitResult fit_preference_hyperparameters(
     const PreferenceData& data, const Kernel& current, double threshold, int starts, Rng& rng,
     const Eigen::VectorXd& warm_beta, OutputscaleEvidence evidence = OutputscaleEvidence::ep,
-    double fixed_outputscale = 0);
+    double fixed_outputscale = 0, const StopAsked& stop = {});
 
 Eigen::VectorXd kernel_to_theta(const Kernel& k);
 Kernel theta_to_kernel(KernelType type, const Eigen::VectorXd& theta);

@@ -54,9 +54,10 @@ LearnedCost fit_learned_cost(const Space& space, const std::vector<Comparison>& 
   const double threshold = effective_threshold(data.outcome, options.tie_threshold);
   const Kernel start = default_kernel(kernel_type_from_string(options.kernel), space.dim());
   Rng rng(derive_seed(options.seed, 0x1EA2ULL));
-  const Kernel k = fit_preference_hyperparameters(data, start, threshold,
-                                                  std::max(1, options.hyper_starts), rng, {})
-                       .kernel;
+  const Kernel k =
+      fit_preference_hyperparameters(data, start, threshold, std::max(1, options.hyper_starts), rng,
+                                     {}, OutputscaleEvidence::ep, 0, options.stop)
+          .kernel;
   return LearnedCost(space, comparisons, k, options.tie_threshold);
 }
 

@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "core/stop.hpp"
 #include "core/types.hpp"
 #include "kernel/kernel.hpp"
 #include "model/latent_posterior.hpp"
@@ -24,6 +25,7 @@ struct LearnedCostOptions {
   double tie_threshold = 0.5;  // used when the comparisons hold a tie (model/likelihood.hpp)
   int hyper_starts = 4;
   std::uint64_t seed = 0;  // random starts of the hyperparameter fit
+  StopAsked stop;          // asked during the fit (model/hyperparameters.hpp); throws Stopped
 };
 
 class LearnedCost {

@@ -47,6 +47,7 @@ CampaignAnalysis analyse(std::int64_t campaign_id, std::shared_ptr<const Dataset
   a.linear = fit_linear_cost(d, a.votes, a.plan);
   engine::LearnedCostOptions lo;
   lo.seed = static_cast<std::uint64_t>(campaign_id);
+  lo.stop = watch.stop;  // within a fit too: one takes minutes on a few hundred duels
   a.learned = fit_learned(d, a.votes, a.plan, lo, watch);
   a.experts = experts_agreement(d, lo, watch);
   return a;

@@ -2,11 +2,13 @@
 // Long analyses go in steps (the learned cost's k + 1 fits, one fit per expert against the
 // others, the seeds of BO on the learned cost). Before each step they tell `progress` which one
 // begins, so a caller can show how far the run is (the CLI on stderr, the server as events of
-// the campaign), and ask `stop` whether to go on: the HTTP routes answer true once the client
-// has left, since nobody would read the result.
+// the campaign), and ask `stop` whether to go on (the learned cost's fits ask it inside, at each
+// evaluation of the evidence, too): the HTTP routes answer true once the client has left, since
+// nobody would read the result.
 #include <functional>
-#include <stdexcept>
 #include <string>
+
+#include "core/stop.hpp"
 
 namespace prefpush::analysis {
 
@@ -16,12 +18,10 @@ struct Step {
   int count = 0;      // steps of this stage
 };
 
-struct Stopped : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
+using Stopped = engine::Stopped;  // one type for a stop, asked here or inside an engine fit
 
 struct Watch {
-  std::function<bool()> stop;                 // empty: never stop
+  engine::StopAsked stop;                     // empty: never stop
   std::function<void(const Step&)> progress;  // empty: nobody watches
 
   // Throws Stopped, naming `what`, if the caller asked to stop.

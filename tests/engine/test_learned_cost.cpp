@@ -162,3 +162,23 @@ TEST(LearnedCost, MalformedJsonIsRefusedWithTheField) {
   j.erase("scale");  // the one optional key
   EXPECT_NO_THROW(learned_cost_from_json(j));
 }
+
+// A fit asked to stop ends at that evaluation of the evidence, not at the end of the fit (one fit
+// takes minutes on a few hundred duels, for a page already closed); a stop never asked for
+// changes nothing.
+TEST(LearnedCost, AFitAskedToStopEndsAtOnceAndAStopNotAskedChangesNothing) {
+  const auto comps = duels(40, 5, false);
+  int asked = 0;
+  LearnedCostOptions o;
+  o.stop = [&] { return ++asked == 3; };
+  EXPECT_THROW(fit_learned_cost(box2(), comps, o), Stopped);
+  EXPECT_EQ(asked, 3);  // asked at each evaluation, and none after the stop
+
+  asked = 0;
+  o.stop = [&] { return ++asked < 0; };
+  const LearnedCost watched = fit_learned_cost(box2(), comps, o);
+  const LearnedCost plain = fit_learned_cost(box2(), comps);
+  EXPECT_GT(asked, 20);  // the evaluations of every start, and once before the outputscale step
+  EXPECT_EQ(watched.kernel().lengthscales, plain.kernel().lengthscales);
+  EXPECT_EQ(watched.kernel().outputscale, plain.kernel().outputscale);
+}
