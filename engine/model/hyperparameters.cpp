@@ -145,10 +145,10 @@ HyperFitResult fit_preference_hyperparameters(const PreferenceData& data, const 
   if (fixed) best.kernel.outputscale = fixed_outputscale;  // exactly, whatever the bounds' exp-log
   if (fixed || evidence == OutputscaleEvidence::laplace) return best;
   // The outputscale by the EP evidence, climbing from the last choice on a warm refit.
-  if (stop && stop()) throw Stopped("the hyperparameter fit stopped");
   Kernel k = best.kernel;
   if (has_current && starts <= 1) k.outputscale = current.outputscale;
-  best.kernel.outputscale = select_outputscale(data, k, threshold, !has_current || starts > 1);
+  best.kernel.outputscale =
+      select_outputscale(data, k, threshold, !has_current || starts > 1, stop);
   return best;
 }
 

@@ -24,13 +24,14 @@ double grid_value(int g) {
 }  // namespace
 
 double select_outputscale(const PreferenceData& data, const Kernel& kernel, double threshold,
-                          bool full_search) {
+                          bool full_search, const StopAsked& stop) {
   const double unset = std::numeric_limits<double>::quiet_NaN();
   std::vector<double> score(kGridPoints, unset);
   const DifferenceSites sites = difference_sites(data);
   // log EP evidence + log prior at grid point g (-inf where EP does not converge).
   auto at = [&](int g) {
     if (std::isnan(score[g])) {
+      if (stop && stop()) throw Stopped("the outputscale selection stopped");
       Kernel k = kernel;
       k.outputscale = grid_value(g);
       const EpResult e =

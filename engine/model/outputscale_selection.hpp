@@ -30,6 +30,7 @@
 // fitted with the Laplace evidence and its analytic gradient (model/hyperparameters.hpp): choosing
 // a common multiplier of them (0.5 to 2) together with the outputscale by the EP evidence, under
 // the former prior, changed the best push in 4 of the suite's 840 runs.
+#include "core/stop.hpp"
 #include "kernel/kernel.hpp"
 #include "model/preference_data.hpp"
 
@@ -38,8 +39,8 @@ namespace prefpush::engine {
 // Grid 0.05 * sqrt(2)^g, g = 0..36 (0.05 to 13,107). With `full_search` every point is tried;
 // otherwise a hill climb from the grid point nearest kernel.outputscale (one to three EP fits per
 // vote, as the evidence moves little between votes). Returns kernel.outputscale when no EP fit
-// converges.
+// converges. `stop` is asked before each EP fit (throws Stopped).
 double select_outputscale(const PreferenceData& data, const Kernel& kernel, double threshold,
-                          bool full_search);
+                          bool full_search, const StopAsked& stop = {});
 
 }  // namespace prefpush::engine

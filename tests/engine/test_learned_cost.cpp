@@ -178,7 +178,7 @@ TEST(LearnedCost, AFitAskedToStopEndsAtOnceAndAStopNotAskedChangesNothing) {
   o.stop = [&] { return ++asked < 0; };
   const LearnedCost watched = fit_learned_cost(box2(), comps, o);
   const LearnedCost plain = fit_learned_cost(box2(), comps);
-  EXPECT_GT(asked, 20);  // the evaluations of every start, and once before the outputscale step
+  EXPECT_GT(asked, 20);  // each evaluation of every start, and each EP fit of the outputscale grid
   EXPECT_EQ(watched.kernel().lengthscales, plain.kernel().lengthscales);
   EXPECT_EQ(watched.kernel().outputscale, plain.kernel().outputscale);
 }
