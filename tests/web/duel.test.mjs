@@ -172,6 +172,26 @@ test('the model view catches up with a vote cast before its event stream opened'
   await u.context.close();
 });
 
+// A visit refreshed the view at once and again when its stream opened: every request twice.
+test('a visit to the model view refreshes it once', async () => {
+  const c = await simCampaign(server, server.admin, { name: 'once' });
+  await voteNext(server, c.id, 'a', 'once');
+  // An expert of its own: streams of the tests before may still hold the admin's four places, and
+  // a stream refused at first is a reason to refresh again once it opens.
+  const made = await api(server, server.admin, 'POST', '/experts', { name: 'model watcher', role: 'expert' });
+  assert.equal(made.status, 201, JSON.stringify(made.body));
+  const u = await openPage(browser, server, { token: made.body.token });
+  let asked = 0;
+  u.page.on('request', (r) => /\/history$/.test(new URL(r.url()).pathname) && (asked += 1));
+  await u.page.goto(`${server.url}/#/model/${c.id}`);
+  await u.page.waitForFunction(() => document.getElementById('view').dataset.votes === '1');
+  await u.page.waitForFunction(() => document.querySelector('#stream-state').dataset.state === 'open');
+  await new Promise((r) => setTimeout(r, 800)); // a refresh on the stream's opening came 300 ms after it
+  assert.equal(asked, 1, 'the history was asked for more than once');
+  u.check();
+  await u.context.close();
+});
+
 test('a press on Play while a vote refreshes the model view still plays the push', async () => {
   // A vote redraws the model view 300 ms after its event. When that redrew the Play button
   // between the press and the release, the click was lost. Press, vote through the API, wait for

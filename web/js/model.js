@@ -355,17 +355,30 @@ export async function mount(root, params, session) {
     clearTimeout(timer);
     timer = setTimeout(refresh, 300);
   };
-  // Events sent while the stream was down (refused at first, dropped) are missed: catch up when it
-  // (re)opens.
+  // Events sent while the stream was down (refused at first, dropped) are missed: the first
+  // refresh waits for the stream to open (at most 2 s), and a reopened stream refreshes again.
+  // Before, the view refreshed at once and again when the stream opened.
+  let firstTimer = null;
+  let firstRefresh = null;
+  const firstDone = new Promise((resolve) => {
+    firstRefresh = () => {
+      firstRefresh = null;
+      clearTimeout(firstTimer);
+      resolve(refresh());
+    };
+  });
   const events = campaignEvents(cid, { 'duel-ready': later, 'vote-recorded': later, 'vote-undone': later, 'vote-restored': later, 'campaign-status': later }, (state) => {
     stream.set(state);
-    if (state === 'open') later();
+    if (firstRefresh) firstRefresh();
+    else if (state === 'open') later();
   });
-  await refresh();
+  firstTimer = setTimeout(() => firstRefresh && firstRefresh(), 2000);
+  await firstDone;
 
   return () => {
     destroyed = true;
     clearTimeout(timer);
+    clearTimeout(firstTimer);
     events.close();
     stopRecClock();
     window.removeEventListener('resize', onResize);
