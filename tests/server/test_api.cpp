@@ -21,7 +21,30 @@ using test::Reply;
 
 namespace {
 
-class Api : public test::ApiFixture {};
+class Api : public test::ApiFixture {
+ protected:
+  // The campaign's event stream as `headers` open it, read until `until` has come; `then` runs
+  // once it is open.
+  std::string events_until(std::int64_t campaign, const httplib::Headers& headers,
+                           const std::string& until, const std::function<void()>& then) {
+    std::atomic<bool> connected{false};
+    std::string received;
+    std::thread listener([&] {
+      httplib::Client sse("127.0.0.1", srv.port);
+      sse.set_read_timeout(30, 0);
+      sse.Get(("/api/v1/campaigns/" + std::to_string(campaign) + "/events").c_str(), headers,
+              [&](const char* data, size_t n) {
+                received.append(data, n);
+                connected = true;
+                return received.find(until) == std::string::npos;
+              });
+    });
+    while (!connected) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    then();
+    listener.join();
+    return received;
+  }
+};
 
 }  // namespace
 
@@ -921,23 +944,10 @@ TEST_F(Api, ARemoteExpertSeesNoOtherExpertsVotesAnywhere) {
 TEST_F(Api, AStreamResumingFromAnIdNeverSentGetsTheNextEvents) {
   const auto id = make_campaign(none_campaign(3, 1));
   const auto duel = next(id, srv.admin)["duel"]["id"].get<std::int64_t>();
-  std::atomic<bool> connected{false};
-  std::string received;
-  std::thread listener([&] {
-    httplib::Client sse("127.0.0.1", srv.port);
-    sse.set_read_timeout(10, 0);
-    httplib::Headers h{{"Authorization", "Bearer " + srv.admin},
-                       {"Last-Event-ID", "18446744073709551615"}};
-    sse.Get(("/api/v1/campaigns/" + std::to_string(id) + "/events").c_str(), h,
-            [&](const char* data, size_t n) {
-              received.append(data, n);
-              connected = true;
-              return received.find("event: vote-recorded") == std::string::npos;
-            });
-  });
-  while (!connected) std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  ASSERT_EQ(vote(duel, srv.admin, "a", "resume-1").status, 201);
-  listener.join();
+  const std::string received = events_until(
+      id, {{"Authorization", "Bearer " + srv.admin}, {"Last-Event-ID", "18446744073709551615"}},
+      "event: vote-recorded",
+      [&] { EXPECT_EQ(vote(duel, srv.admin, "a", "resume-1").status, 201); });
   EXPECT_NE(received.find("event: vote-recorded"), std::string::npos) << received;
 }
 
@@ -962,22 +972,9 @@ TEST_F(Api, TheLastAdminTokenIsNotRevoked) {
 TEST_F(Api, EventsAnnounceVotesAndReadyDuels) {
   const auto id = make_campaign(none_campaign(3, 1));
   const auto duel = next(id, srv.admin)["duel"]["id"].get<std::int64_t>();
-  std::atomic<bool> connected{false};
-  std::string received;
-  std::thread listener([&] {
-    httplib::Client sse("127.0.0.1", srv.port);
-    sse.set_read_timeout(60, 0);
-    httplib::Headers h{{"Authorization", "Bearer " + srv.admin}};
-    sse.Get(("/api/v1/campaigns/" + std::to_string(id) + "/events").c_str(), h,
-            [&](const char* data, size_t n) {
-              received.append(data, n);
-              connected = true;
-              return received.find("event: duel-ready") == std::string::npos;
-            });
-  });
-  while (!connected) std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  ASSERT_EQ(vote(duel, srv.admin, "a", "e1").status, 201);
-  listener.join();
+  const std::string received =
+      events_until(id, {{"Authorization", "Bearer " + srv.admin}}, "event: duel-ready",
+                   [&] { EXPECT_EQ(vote(duel, srv.admin, "a", "e1").status, 201); });
   EXPECT_NE(received.find("event: vote-recorded"), std::string::npos) << received;
   EXPECT_NE(received.find("event: duel-ready"), std::string::npos) << received;
   EXPECT_NE(received.find("\"duel_id\":" + std::to_string(duel)), std::string::npos);
