@@ -19,8 +19,7 @@ void require_one_line(const std::string& name, const std::string& field) {
     throw invalid(field +
                   ": must not hold control characters (a tab, a line break, a text-direction "
                   "mark, ...)");
-  if (name.find_first_not_of(' ') == std::string::npos)
-    throw invalid(field + ": must not be blank");
+  if (engine::is_blank(name)) throw invalid(field + ": must not be blank");
 }
 
 }  // namespace

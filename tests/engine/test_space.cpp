@@ -83,7 +83,8 @@ TEST(MessageText, AnExcerptIsCutOnACharacterBoundaryAndBeforeANul) {
 }  // namespace prefpush::engine
 
 // Each of the invisible controls by its code point against its UTF-8 bytes, and their neighbours,
-// which are text (the C1 range ends at U+009F; U+00A0 is a space; U+202F a narrow space).
+// which are text (the C1 range ends at U+009F; U+00A0 is a space; U+202F a narrow space; U+200C
+// and U+200D join letters and emoji).
 TEST(MessageText, InvisibleControlsAreFoundByCodePoint) {
   auto utf8 = [](char32_t c) {
     std::string s;
@@ -98,13 +99,23 @@ TEST(MessageText, InvisibleControlsAreFoundByCodePoint) {
   };
   for (char32_t c = 0x80; c <= 0x9F; ++c)
     EXPECT_TRUE(prefpush::engine::has_invisible_control(utf8(c)));
-  for (char32_t c : {0x061C, 0x200E, 0x200F, 0x2028, 0x2029, 0x202A, 0x202B, 0x202C, 0x202D, 0x202E,
-                     0x2066, 0x2067, 0x2068, 0x2069})
+  for (char32_t c : {0x061C, 0x200B, 0x200E, 0x200F, 0x2028, 0x2029, 0x202A, 0x202B, 0x202C, 0x202D,
+                     0x202E, 0x2060, 0x2066, 0x2067, 0x2068, 0x2069, 0xFEFF})
     EXPECT_TRUE(prefpush::engine::has_invisible_control(utf8(c)))
         << std::hex << static_cast<unsigned>(c);
-  for (char32_t c :
-       {0xA0, 0xE9, 0x061B, 0x061D, 0x200D, 0x2010, 0x2027, 0x202F, 0x2065, 0x206A, 0x05D0})
+  for (char32_t c : {0xA0, 0xE9, 0x061B, 0x061D, 0x200A, 0x200C, 0x200D, 0x2010, 0x2027, 0x202F,
+                     0x205F, 0x2061, 0x2065, 0x206A, 0x05D0, 0xFEFE, 0xFF01})
     EXPECT_FALSE(prefpush::engine::has_invisible_control(utf8(c)))
         << std::hex << static_cast<unsigned>(c);
   EXPECT_FALSE(prefpush::engine::has_invisible_control("Zoë ✓"));
+}
+
+// Blank: spaces alone, of any width; a letter or a joiner among them is not.
+TEST(MessageText, ANameOfSpacesOfAnyWidthIsBlank) {
+  using prefpush::engine::is_blank;
+  EXPECT_TRUE(is_blank(""));
+  EXPECT_TRUE(is_blank("   "));
+  EXPECT_TRUE(is_blank("\u00A0\u1680\u2000\u200A\u202F\u205F\u3000 "));
+  for (const char* not_blank : {" a ", "\u00A0x", "\u200B", "\u200D", "\u2010", "\u3001", "\u00A1"})
+    EXPECT_FALSE(is_blank(not_blank)) << not_blank;
 }

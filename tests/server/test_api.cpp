@@ -698,7 +698,7 @@ TEST_F(Api, NamesHoldNoControlCharacters) {
   for (const std::string& bad :
        {std::string("a\nb"), std::string("a\tb"), std::string("a\x7f"), std::string("\u202Enimda"),
         std::string("a\u0085b"), std::string("a\u2028b"), std::string("a\u200Eb"),
-        std::string("   ")}) {
+        std::string("   "), std::string("\u00A0\u3000\u2003")}) {
     json named = none_campaign(), param = none_campaign();
     named["name"] = bad;
     param["space"][0]["name"] = bad;
@@ -822,8 +822,9 @@ TEST_F(Api, ARemoteExpertGetsNoneOfTheLabsModel) {
   expect_error(c.get(base + "/model?vary=x&n=5", rita), 403);
   expect_error(c.post(base + "/recommended:simulate", rita, json::object()), 403);
   EXPECT_TRUE(c.get(base, rita).body["recommended"].is_null());
-  for (const json& listed : c.get("/api/v1/campaigns", rita).body["campaigns"])
-    EXPECT_TRUE(listed["recommended"].is_null()) << listed;
+  const json campaigns = c.get("/api/v1/campaigns", rita).body["campaigns"];  // kept: a loop
+  ASSERT_EQ(campaigns.size(), 1u) << campaigns;  // over a temporary's member read freed memory
+  for (const json& listed : campaigns) EXPECT_TRUE(listed["recommended"].is_null()) << listed;
   const json ex = c.get(base + "/export", rita).body;
   EXPECT_TRUE(ex["optimizer_state"].is_null()) << ex["optimizer_state"];
   EXPECT_TRUE(ex["campaign"]["recommended"].is_null());
