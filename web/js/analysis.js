@@ -219,7 +219,7 @@ export async function mount(root, params, session) {
       if (e.status === 429) {
         // The server computes two analyses at a time (of one expert, one): every open analysis
         // page reloads on a vote, so this one waits its turn instead of showing an error.
-        anStatus.textContent = 'An analysis of yours is still being computed (one you left stops at its next fit), or two of others are; trying again in a moment…';
+        anStatus.textContent = 'An analysis of yours is still being computed (one you left stops in a moment), or two of others are; trying again in a moment…';
         clearTimeout(timer);
         timer = setTimeout(load, 1000 + Math.random() * 1000);
       } else {
@@ -567,10 +567,6 @@ export async function mount(root, params, session) {
     clearTimeout(timer);
     timer = setTimeout(load, 400);
   };
-  // Events sent while the stream was down (refused at first, dropped) are missed: the first load
-  // waits for the stream to open (at most 2 s), and a reopened stream loads again. Before,
-  // the page loaded at once and again when the stream opened: a campaign of a few hundred duels
-  // was analysed twice for every visit.
   // How far this expert's runs are (one analysis and one BO run of an expert at a time, so the
   // events about them while this page waits for an answer are its own run's). Every run begins
   // with the learned cost's first fit: until that one, a step is the end of the run before,
@@ -582,7 +578,11 @@ export async function mount(root, params, session) {
     if (e.run === 'analysis' && anTick && (anStep || isFirst(e))) (anStep = stepText(e)), anTick();
     else if (e.run === 'bo' && boTick && (boStep || isFirst(e))) (boStep = stepText(e)), boTick();
   };
-  // Not awaited: the view can be left during the first load, which then is aborted.
+  // Events sent while the stream was down (refused at first, dropped) are missed: the first load
+  // waits for the stream to open (at most 2 s), and a reopened stream loads again. Before,
+  // the page loaded at once and again when the stream opened: a campaign of a few hundred duels
+  // was analysed twice for every visit.
+  // The load is not awaited: the view can be left during the first one, which then is aborted.
   let firstTimer = null;
   let firstLoad = () => {
     firstLoad = null;
