@@ -30,11 +30,15 @@ struct MethodOptions {
   double tie_threshold = 0.5;
   // Hyperparameters are refitted when the number of data (comparisons; costs for bo-ei) has
   // grown by refit_every since the last fit while there are at most refit_late_after of them,
-  // and by refit_every_late afterwards (Benavoli et al.'s schedule: every iteration up to 30,
-  // then every 10). Between refits the MAP is still refitted to every new vote.
+  // and by refit_every_late afterwards. Between refits the MAP is still refitted to every new
+  // vote. Benavoli et al.'s schedule goes to every 10 after 30; refitting every vote up to 100
+  // (as BoTorch refits at every iteration) was better at 50 duels in 27 of 36 cells (eubo,
+  // ep-muc, la-ei, duel-ts, hb-ei, hb-ucb on six functions; none worse by 2 s.e.; eubo hartmann6
+  // 0.182 -> 0.160) and level on the pusher; a refit at 100 comparisons costs about 30 ms
+  // (README, "Regret against the reference implementations").
   int refit_every = 1;
   int refit_every_late = 10;
-  int refit_late_after = 30;
+  int refit_late_after = 100;
   // Starts of the hyperparameter optimisation at the first fit and every tenth comparison (the
   // current values are always one of them); other refits start from the current values only.
   int hyper_starts = 4;
@@ -45,10 +49,11 @@ struct MethodOptions {
   // random against 30 of 32; branin la-ei 1.09 -> 0.92, ep-muc 0.73 -> 0.49), eight functions not
   // tuned on were level (x0.987), and so was the pusher with uniform pairs, but the pusher with the
   // campaigns' knockout design lost: eubo with a kept winner (what campaigns run, 60 seeds) best
-  // push 6.91 -> 7.09, median recommendation 6.74 -> 7.08, one seed's recommendation (tau_d at
-  // 0.1) failing without noise. The pusher's best settings lie on faces (README, "Regret against
-  // the reference implementations"). Requiring P(inside better) >= 0.9 instead of the mean
-  // comparison left the rule inert on the pusher.
+  // push 7.00 -> 7.04, median recommendation 6.92 -> 7.08 (6.91 -> 7.09 and 6.74 -> 7.08 before
+  // the refits every vote through 100, one seed's recommendation, tau_d at 0.1, failing without
+  // noise). The pusher's best settings lie on faces (README, "Regret against the reference
+  // implementations"). Requiring P(inside better) >= 0.9 instead of the mean comparison left the
+  // rule inert on the pusher.
   double face_margin = 0;
   // The model's confidence in a vote (the kernel outputscale; the probit noise is 1). 0 (default):
   // learned from the votes (see model/hyperparameters.hpp). > 0: fixed at this value, the
@@ -64,7 +69,7 @@ struct MethodOptions {
   // point of highest posterior mean) or "free" (both points new and chosen jointly, two pushes a
   // duel, BoTorch's tutorial protocol, which the bench's contract keeps). At equal pushes the
   // winner form was ahead of the free one on four test functions, in best push and in
-  // recommendation, and on the pusher with the campaigns' knockout design (README, "Benchmarks").
+  // recommendation, and level with it on the pusher (README, "Benchmarks").
   std::string eubo_first_point = "winner";
   // DuelUCB quantile of f(x) - f(x1); HB-UCB beta^(1/2); EIIG weight kappa of log p.
   double ucb_quantile = 0.95;

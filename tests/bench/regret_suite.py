@@ -163,7 +163,8 @@ def mark(a, fn, method, res):
 
 
 def compare(a, res):
-    logs, rec_logs = [], []
+    logs, rec_logs, beyond = [], [], {'better': 0, 'worse': 0}
+    lines = []
     for (fn, method), cell in res.items():
         other = result_path(a.against, fn, a.iters, method)
         if method == 'random' or not os.path.exists(other):
@@ -171,10 +172,23 @@ def compare(a, res):
         o = regrets(other)
         logs.append(math.log(cell.best / o.best))
         rec_logs.append(math.log(cell.rec / o.rec))
+        # Seed by seed, this run's best regret minus the other's: both start from the same
+        # initial duels, so the difference has a much smaller s.e. than either mean.
+        diffs = [r['best_cost'][-1] - o.runs[s]['best_cost'][-1] for s, r in cell.runs.items()
+                 if s in o.runs]
+        if len(diffs) > 1:
+            mean, se = mean_se(diffs)
+            if abs(mean) > 2 * se:
+                beyond['better' if mean < 0 else 'worse'] += 1
+            lines.append(f'  {fn} {method}: {o.best:.3g} -> {cell.best:.3g}, seed by seed '
+                         f'{mean:+.3g} ± {se:.2g}')
     if logs:
         print(f'against {a.against}: {len(logs)} cells, best regret x'
               f'{math.exp(sum(logs) / len(logs)):.3f}, recommendation x'
-              f'{math.exp(sum(rec_logs) / len(rec_logs)):.3f}, {sum(x > 0 for x in logs)} worse')
+              f'{math.exp(sum(rec_logs) / len(rec_logs)):.3f}, {sum(x > 0 for x in logs)} worse '
+              f'({beyond["better"]} better and {beyond["worse"]} worse by more than 2 s.e. of the '
+              'seed-by-seed difference)')
+        print('\n'.join(lines))
 
 
 def main():

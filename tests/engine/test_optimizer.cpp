@@ -147,6 +147,19 @@ TEST(OptimizerOptions, IntegersBeyondTheRangeOfIntAreRefusedNotWrapped) {
   EXPECT_EQ(options_from_json(nlohmann::json{{"mcmc_samples", 2000}}).mcmc_samples, 2000);
 }
 
+// The default schedule the README states: a refit at every new comparison through 100 of them,
+// then at every tenth since the last fit.
+TEST(OptimizerOptions, HyperparametersAreRefittedAtEveryVoteThroughAHundredThenEveryTen) {
+  const MethodOptions o;
+  EXPECT_TRUE(o.refit_due(0, -1));
+  for (int n = 1; n <= 100; ++n) {
+    EXPECT_TRUE(o.refit_due(n, n - 1)) << n;
+    EXPECT_FALSE(o.refit_due(n, n)) << n;
+  }
+  for (int n = 101; n < 110; ++n) EXPECT_FALSE(o.refit_due(n, 100)) << n;
+  EXPECT_TRUE(o.refit_due(110, 100));
+}
+
 TEST(AcquisitionOptimiser, ReachesAMaximumOnTheBoundExactlyAndAnInteriorOneNearIt) {
   Rng rng(1);
   // Maximum outside the box: the optimum is the face x0 = 1.
