@@ -32,15 +32,17 @@ struct MethodOptions {
   // grown by refit_every since the last fit while there are at most refit_late_after of them,
   // and by refit_every_late afterwards. Between refits the MAP is still refitted to every new
   // vote. Benavoli et al.'s schedule goes to every 10 after 30; refitting every vote up to 100
-  // (as BoTorch refits at every iteration) was better at 50 duels in 27 of 36 cells (eubo,
-  // ep-muc, la-ei, duel-ts, hb-ei, hb-ucb on six functions; none worse by 2 s.e.; eubo hartmann6
-  // 0.182 -> 0.160) and level on the pusher; a refit at 100 comparisons costs about 30 ms
-  // (README, "Regret against the reference implementations").
+  // (as BoTorch refits at every iteration) gave a lower mean regret after 50 duels in 36 of 49
+  // cells (bo-ei and six preference methods on seven functions; 5 lower and none higher by more
+  // than 2 s.e. of the seed-by-seed difference) and was level on the pusher. Near 100
+  // comparisons a refit costs about 30 ms, up to 0.3 s with all starts (README, "Refits after 30
+  // comparisons").
   int refit_every = 1;
   int refit_every_late = 10;
   int refit_late_after = 100;
-  // Starts of the hyperparameter optimisation at the first fit and every tenth comparison (the
-  // current values are always one of them); other refits start from the current values only.
+  // Starts of the hyperparameter optimisation at the first fit and every tenth comparison up to
+  // refit_late_after (the current values are always one of them); other refits start from the
+  // current values only.
   int hyper_starts = 4;
   // When > 0, a new point's coordinate on a face of the box moves face_margin (a share of the
   // range) inside unless the posterior mean is higher on the face, and the acquisition is maximised
@@ -49,7 +51,8 @@ struct MethodOptions {
   // random against 30 of 32; branin la-ei 1.09 -> 0.92, ep-muc 0.73 -> 0.49), eight functions not
   // tuned on were level (x0.987), and so was the pusher with uniform pairs, but the pusher with the
   // campaigns' knockout design lost: eubo with a kept winner (what campaigns run, 60 seeds) best
-  // push 7.00 -> 7.04, median recommendation 6.92 -> 7.08 (6.91 -> 7.09 and 6.74 -> 7.08 before
+  // push level (7.00 -> 7.04), median recommendation 6.92 -> 7.08, and at 15 duels the best push
+  // worse for five of eight methods (6.91 -> 7.09 and 6.74 -> 7.08 before
   // the refits every vote through 100, one seed's recommendation, tau_d at 0.1, failing without
   // noise). The pusher's best settings lie on faces (README, "Regret against the reference
   // implementations"). Requiring P(inside better) >= 0.9 instead of the mean comparison left the

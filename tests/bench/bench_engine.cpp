@@ -16,8 +16,9 @@ using namespace prefpush::engine;
 // A state with `m` comparisons of random points on a smooth synthetic cost, as after m votes,
 // with its hyperparameters last fitted `since` comparisons ago: since = 1 is the iteration that
 // follows a vote (hyperparameters refitted when the schedule says so: every vote up to 100
-// comparisons, from all hyper_starts starts when m is a multiple of 10, so m = 25 is the typical
-// iteration and m = 30 the slowest of 15-30); since = 10 forces a hyperparameter refit at any m.
+// comparisons, from all hyper_starts starts when m is a multiple of 10 up to 100, so m = 25 is the
+// typical iteration, m = 30 the slowest of 15-30, and m = 60 a refit from all starts too; then
+// every tenth, from the current values); since = 10 forces a hyperparameter refit at any m.
 OptimizerState state_with(const std::string& method, int m, int dim, int since,
                           const MethodOptions& options) {
   Space s;

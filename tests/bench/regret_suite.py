@@ -12,7 +12,9 @@ that lie on a face of the box (a parameter at its bound), and marks each row:
   P / p   below / not below random's mean best regret over as many pushes as the method made
           (per seed: random's best of its first n pushes, n = the method's pushes in that run)
 With --against OTHER_DIR it also prints the geometric mean over common cells of this run's regret
-divided by OTHER_DIR's, for the best push and the recommendation, and how many cells got worse.
+divided by OTHER_DIR's, for the best push and the recommendation, how many cells got worse, and
+per cell the mean over common seeds of this run's best regret minus OTHER_DIR's ± s.e. (both
+start from the same initial duels), counting the cells beyond 2 s.e. either way.
 With --takeno-runs RUNS_DIR (the output of tests/bench/takeno_reference.py, one RUNS_DIR/F-METHOD.jsonl
 per function and method, e.g. branin-HB-UCB.jsonl) it prints beside each Takeno et al. method the
 mean best regret ± s.e. of their code over the seeds in that file, and marks
@@ -170,24 +172,31 @@ def compare(a, res):
         if method == 'random' or not os.path.exists(other):
             continue
         o = regrets(other)
-        logs.append(math.log(cell.best / o.best))
-        rec_logs.append(math.log(cell.rec / o.rec))
+        if min(cell.best, o.best, cell.rec, o.rec) > 0:  # a zero regret has no ratio
+            logs.append(math.log(cell.best / o.best))
+            rec_logs.append(math.log(cell.rec / o.rec))
         # Seed by seed, this run's best regret minus the other's: both start from the same
         # initial duels, so the difference has a much smaller s.e. than either mean.
-        diffs = [r['best_cost'][-1] - o.runs[s]['best_cost'][-1] for s, r in cell.runs.items()
-                 if s in o.runs]
-        if len(diffs) > 1:
-            mean, se = mean_se(diffs)
-            if abs(mean) > 2 * se:
-                beyond['better' if mean < 0 else 'worse'] += 1
-            lines.append(f'  {fn} {method}: {o.best:.3g} -> {cell.best:.3g}, seed by seed '
-                         f'{mean:+.3g} ± {se:.2g}')
+        common = sorted(set(cell.runs) & set(o.runs))
+        note = '' if len(common) == len(cell.runs) == len(o.runs) else \
+            f' (over {len(common)} common seeds of {len(cell.runs)} and {len(o.runs)})'
+        diffs = [cell.runs[s]['best_cost'][-1] - o.runs[s]['best_cost'][-1] for s in common]
+        if len(diffs) < 2:
+            lines.append(f'  {fn} {method}: {o.best:.3g} -> {cell.best:.3g}, seed by seed: '
+                         f'fewer than two common seeds{note}')
+            continue
+        mean, se = mean_se(diffs)
+        if mean != 0 and abs(mean) > 2 * se:
+            beyond['better' if mean < 0 else 'worse'] += 1
+        lines.append(f'  {fn} {method}: {o.best:.3g} -> {cell.best:.3g}, seed by seed '
+                     f'{mean:+.3g} ± {se:.2g}{note}')
     if logs:
         print(f'against {a.against}: {len(logs)} cells, best regret x'
               f'{math.exp(sum(logs) / len(logs)):.3f}, recommendation x'
               f'{math.exp(sum(rec_logs) / len(rec_logs)):.3f}, {sum(x > 0 for x in logs)} worse '
               f'({beyond["better"]} better and {beyond["worse"]} worse by more than 2 s.e. of the '
               'seed-by-seed difference)')
+    if lines:
         print('\n'.join(lines))
 
 
