@@ -50,13 +50,13 @@ struct MethodOptions {
   // 0.02, issue 11's suite gained (best regret x0.955 over 36 cells, every preference cell below
   // random against 30 of 32; branin la-ei 1.09 -> 0.92, ep-muc 0.73 -> 0.49), eight functions not
   // tuned on were level (x0.987), and so was the pusher with uniform pairs, but the pusher with the
-  // campaigns' knockout design lost: eubo with a kept winner (what campaigns run, 60 seeds) best
-  // push level (7.00 -> 7.04), median recommendation 6.92 -> 7.08, and at 15 duels the best push
-  // worse for five of eight methods (6.91 -> 7.09 and 6.74 -> 7.08 before
-  // the refits every vote through 100, one seed's recommendation, tau_d at 0.1, failing without
-  // noise). The pusher's best settings lie on faces (README, "Regret against the reference
-  // implementations"). Requiring P(inside better) >= 0.9 instead of the mean comparison left the
-  // rule inert on the pusher.
+  // campaigns' knockout design lost: at 15 duels the best push was worse for five of the eight
+  // methods, and for eubo with a kept winner over 30 duels (what campaigns run, 60 seeds) the best
+  // push was level (7.00 -> 7.04) and the median recommendation worse (6.92 -> 7.08; before the
+  // refits at every vote up to 100, 6.91 -> 7.09 and 6.74 -> 7.08, with one seed's
+  // recommendation, tau_d at 0.1, failing without noise). The pusher's best settings lie on faces
+  // (README, "Regret against the reference implementations"). Requiring P(inside better) >= 0.9
+  // instead of the mean comparison left the rule inert on the pusher.
   double face_margin = 0;
   // The model's confidence in a vote (the kernel outputscale; the probit noise is 1). 0 (default):
   // learned from the votes (see model/hyperparameters.hpp). > 0: fixed at this value, the
