@@ -3,7 +3,7 @@
 // learned from the votes (pushes sorted by it, each term's share; learned against designed) and
 // BO on the learned cost (run on the server on request). Data: GET /campaigns/{id}/analysis
 // (notes/analysis-contract.md) and POST /campaigns/{id}/analysis:bo.
-import { get, post, campaignEvents, showError, clearError, ApiError } from './api.js';
+import { get, post, campaignEvents, loadWhenStreamOpens, showError, clearError, ApiError } from './api.js';
 import { h, clear, fmt, currentCampaign, campaignRefused, streamBadge, labOnly } from './dom.js';
 
 let echartsP = null;
@@ -578,30 +578,21 @@ export async function mount(root, params, session) {
     if (e.run === 'analysis' && anTick && (anStep || isFirst(e))) (anStep = stepText(e)), anTick();
     else if (e.run === 'bo' && boTick && (boStep || isFirst(e))) (boStep = stepText(e)), boTick();
   };
-  // Events sent while the stream was down (refused at first, dropped) are missed: the first load
-  // waits for the stream to open (at most 2 s), and a reopened stream loads again. Before,
-  // the page loaded at once and again when the stream opened: a campaign of a few hundred duels
-  // was analysed twice for every visit.
-  // The load is not awaited: the view can be left during the first one, which then is aborted.
-  let firstTimer = null;
-  let firstLoad = () => {
-    firstLoad = null;
-    clearTimeout(firstTimer);
-    load();
-  };
+  // A campaign of a few hundred duels was analysed twice a visit before the first load waited for
+  // the stream. The load is not awaited: the view can be left during the first one, which then is
+  // aborted.
+  const loads = loadWhenStreamOpens(load, later);
   const events = campaignEvents(cid, { 'vote-recorded': later, 'vote-undone': later, 'vote-restored': later, 'analysis-progress': progress }, (state) => {
     stream.set(state);
-    if (firstLoad) firstLoad();
-    else if (state === 'open') later();
+    loads.onState(state);
   });
-  firstTimer = setTimeout(() => firstLoad && firstLoad(), 2000);
 
   return () => {
     destroyed = true;
     leaving.abort();
     clearTimeout(timer);
     clearInterval(boTimer);
-    clearTimeout(firstTimer);
+    loads.cancel();
     events.close();
     window.removeEventListener('resize', onResize);
     charts.forEach((c) => c.dispose());

@@ -172,6 +172,35 @@ export function campaignEvents(campaignId, handlers, onState) {
   };
 }
 
+// A view's first load once its event stream is open, or after `waitMs` if it does not open, so
+// that no event sent before the stream opened is missed and a visit loads once (the model and
+// analysis views loaded at once and again when the stream opened). A stream that reopens after a
+// drop runs `again`, to catch up. Pass `onState` the states of campaignEvents; `done` is the first
+// load's promise.
+export function loadWhenStreamOpens(first, again, waitMs = 2000) {
+  let pending = true;
+  let timer = null;
+  let resolveDone;
+  const done = new Promise((resolve) => (resolveDone = resolve));
+  const run = () => {
+    if (!pending) return;
+    pending = false;
+    clearTimeout(timer);
+    resolveDone(first());
+  };
+  timer = setTimeout(run, waitMs);
+  return {
+    done,
+    onState(state) {
+      if (pending) run();
+      else if (state === 'open') again();
+    },
+    cancel() {
+      clearTimeout(timer);
+    },
+  };
+}
+
 // Downloads an authorised GET as a file (a plain link cannot carry the bearer token).
 export async function download(path, filename) {
   const res = await request('GET', path, undefined, { raw: true });

@@ -1,7 +1,7 @@
 // Model view: posterior mean ±2σ slices through the recommendation, a 2-D heatmap for a chosen
 // pair, exploration history (parallel coordinates coloured by iteration), best-so-far over duels
 // and over pushes, the recommendation with a button to play its push, and the vote log.
-import { get, post, del, campaignEvents, showError, clearError, guarded } from './api.js';
+import { get, post, del, campaignEvents, loadWhenStreamOpens, showError, clearError, guarded } from './api.js';
 import { h, clear, fmt, when, currentCampaign, escapeHtml, campaignRefused, streamBadge, labOnly } from './dom.js';
 import { Clock, TopView, sceneFor, COLORS } from './player.js';
 
@@ -355,30 +355,17 @@ export async function mount(root, params, session) {
     clearTimeout(timer);
     timer = setTimeout(refresh, 300);
   };
-  // Events sent while the stream was down (refused at first, dropped) are missed: the first
-  // refresh waits for the stream to open (at most 2 s), and a reopened stream refreshes again.
-  // Before, the view refreshed at once and again when the stream opened.
-  let firstTimer = null;
-  let firstRefresh = null;
-  const firstDone = new Promise((resolve) => {
-    firstRefresh = () => {
-      firstRefresh = null;
-      clearTimeout(firstTimer);
-      resolve(refresh());
-    };
-  });
+  const refreshes = loadWhenStreamOpens(refresh, later);
   const events = campaignEvents(cid, { 'duel-ready': later, 'vote-recorded': later, 'vote-undone': later, 'vote-restored': later, 'campaign-status': later }, (state) => {
     stream.set(state);
-    if (firstRefresh) firstRefresh();
-    else if (state === 'open') later();
+    refreshes.onState(state);
   });
-  firstTimer = setTimeout(() => firstRefresh && firstRefresh(), 2000);
-  await firstDone;
+  await refreshes.done;
 
   return () => {
     destroyed = true;
     clearTimeout(timer);
-    clearTimeout(firstTimer);
+    refreshes.cancel();
     events.close();
     stopRecClock();
     window.removeEventListener('resize', onResize);
