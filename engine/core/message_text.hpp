@@ -32,50 +32,52 @@ inline bool has_control_character(std::string_view text) {
   return false;
 }
 
-// A C1 control (U+0080-U+009F), a line or paragraph separator (U+2028, U+2029), a mark that
-// turns the direction of the text around it (U+061C, U+200E, U+200F, U+202A-U+202E,
-// U+2066-U+2069) or an invisible space (U+200B, U+2060, U+FEFF): unseen in a name, and a
-// right-to-left override or a zero-width space makes one name read as another ("ad\u200Bmin").
-// The joiners U+200C and U+200D stay: scripts and emoji need them. (Not in has_control_character,
-// which Space::check of stored campaigns uses too.)
-inline bool has_invisible_control(std::string_view text) {
-  auto at = [&](std::size_t i) {
-    return i < text.size() ? static_cast<unsigned char>(text[i]) : 0;
+// The code point at text[i] and its length in bytes. Names reach it as valid UTF-8 (the JSON
+// parser refuses any other); a byte that starts no sequence is read as itself, one byte long.
+inline char32_t code_point_at(std::string_view text, std::size_t i, std::size_t& length) {
+  const auto byte = [&](std::size_t k) {
+    return i + k < text.size() ? static_cast<unsigned char>(text[i + k]) : 0u;
   };
-  for (std::size_t i = 0; i < text.size(); ++i) {
-    const unsigned a = at(i), b = at(i + 1), c = at(i + 2);
-    if (a == 0xC2 && b >= 0x80 && b <= 0x9F) return true;
-    if (a == 0xD8 && b == 0x9C) return true;
-    if (a == 0xE2 && b == 0x80 && (c == 0x8B || c == 0x8E || c == 0x8F || (c >= 0xA8 && c <= 0xAE)))
-      return true;
-    if (a == 0xE2 && b == 0x81 && (c == 0xA0 || (c >= 0xA6 && c <= 0xA9))) return true;
-    if (a == 0xEF && b == 0xBB && c == 0xBF) return true;
-  }
+  const unsigned a = byte(0);
+  length = a >= 0xF0 && a < 0xF8 ? 4 : a >= 0xE0 ? 3 : a >= 0xC0 ? 2 : 1;
+  if (length == 1 || i + length > text.size()) return length = 1, a;
+  char32_t c = a & (0x7F >> length);
+  for (std::size_t k = 1; k < length; ++k) c = (c << 6) | (byte(k) & 0x3F);
+  return c;
+}
+
+// Unseen, and makes one name read as another: a C1 control (U+0080-U+009F), a line or paragraph
+// separator (U+2028, U+2029), a mark that turns the direction of the text around it (U+061C,
+// U+200E, U+200F, U+202A-U+202E, U+2066-U+2069), an invisible space, hyphen or operator (U+00AD,
+// U+034F, U+180E, U+200B, U+2060-U+2064, U+FEFF), a deprecated format control (U+206A-U+206F) or
+// an annotation mark (U+FFF9-U+FFFB): "ad\u200Bmin" and "orc\u00AD" look like "admin" and
+// "orc". The joiners U+200C and U+200D, variation selectors and tags stay: scripts, emoji and
+// flags need them. (Not in has_control_character, which Space::check of stored campaigns uses.)
+inline bool is_invisible_control(char32_t c) {
+  return (c >= 0x80 && c <= 0x9F) || c == 0xAD || c == 0x34F || c == 0x61C || c == 0x180E ||
+         c == 0x200B || c == 0x200E || c == 0x200F || (c >= 0x2028 && c <= 0x202E) ||
+         (c >= 0x2060 && c <= 0x2064) || (c >= 0x2066 && c <= 0x206F) || c == 0xFEFF ||
+         (c >= 0xFFF9 && c <= 0xFFFB);
+}
+
+inline bool has_invisible_control(std::string_view text) {
+  for (std::size_t i = 0, n = 0; i < text.size(); i += n)
+    if (is_invisible_control(code_point_at(text, i, n))) return true;
   return false;
 }
 
-// Nothing but spaces: ASCII ones, and U+00A0, U+1680, U+2000-U+200A, U+202F, U+205F, U+3000.
+// Nothing a reader sees: spaces of any width (ASCII, U+00A0, U+1680, U+2000-U+200A, U+202F,
+// U+205F, U+3000), Hangul fillers (U+115F, U+1160, U+3164, U+FFA0), the blank braille pattern
+// (U+2800), and the marks that only join or vary what is beside them (U+200C, U+200D, variation
+// selectors, tags).
 inline bool is_blank(std::string_view text) {
-  for (std::size_t i = 0; i < text.size();) {
-    const auto at = [&](std::size_t k) {
-      return i + k < text.size() ? static_cast<unsigned char>(text[i + k]) : 0u;
-    };
-    const unsigned a = at(0), b = at(1), c = at(2);
-    std::size_t n = 0;
-    if (a == ' ')
-      n = 1;
-    else if (a == 0xC2 && b == 0xA0)
-      n = 2;
-    else if (a == 0xE1 && b == 0x9A && c == 0x80)
-      n = 3;
-    else if (a == 0xE2 && b == 0x80 && (c <= 0x8A || c == 0xAF))
-      n = 3;
-    else if (a == 0xE2 && b == 0x81 && c == 0x9F)
-      n = 3;
-    else if (a == 0xE3 && b == 0x80 && c == 0x80)
-      n = 3;
-    if (n == 0) return false;
-    i += n;
+  for (std::size_t i = 0, n = 0; i < text.size(); i += n) {
+    const char32_t c = code_point_at(text, i, n);
+    const bool unseen = c == ' ' || c == 0xA0 || c == 0x1680 || (c >= 0x2000 && c <= 0x200A) ||
+                        c == 0x202F || c == 0x205F || c == 0x3000 || c == 0x115F || c == 0x1160 ||
+                        c == 0x3164 || c == 0xFFA0 || c == 0x2800 || c == 0x200C || c == 0x200D ||
+                        (c >= 0xFE00 && c <= 0xFE0F) || (c >= 0xE0000 && c <= 0xE01EF);
+    if (!unseen) return false;
   }
   return true;
 }

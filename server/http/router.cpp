@@ -3,6 +3,7 @@
 
 #include <httplib.h>
 
+#include <algorithm>
 #include <cctype>
 #include <set>
 #include <string_view>
@@ -70,18 +71,24 @@ std::set<std::string> query_keys(const std::string& method, const std::string& t
 void check_query(const httplib::Request& req, const std::set<std::string>& keys,
                  const std::string& tmpl) {
   // httplib keeps one of two identical "key=value" pairs, so req.params cannot tell
-  // ?folds=5&folds=5 from ?folds=5: the raw query can (an attack probe).
+  // ?folds=5&folds=5 from ?folds=5, reads a value after the last '=' (?folds=abc=3 and
+  // ?folds=9;folds=3 as folds=3) and takes ?=folds for a key: the raw query tells them all
+  // (attack probes).
   const auto q = req.target.find('?');
   if (q != std::string::npos) {
     std::set<std::string_view> seen;
     std::string_view rest = std::string_view(req.target).substr(q + 1);
     while (!rest.empty()) {
-      const auto amp = rest.find('&');
-      const std::string_view pair = rest.substr(0, amp);
+      const auto end = rest.find('&');
+      const std::string_view pair = rest.substr(0, end);
+      const std::string key = engine::excerpt(pair.substr(0, pair.find('=')));
+      if (!pair.empty() && pair.front() == '=')
+        throw bad_request("a query parameter has no name: '" + engine::excerpt(pair) + "'");
+      if (std::count(pair.begin(), pair.end(), '=') > 1)
+        throw bad_request("query parameter '" + key + "': a value holds '=' (write it %3D)");
       if (!pair.empty() && !seen.insert(pair).second)
-        throw bad_request("query parameter '" + engine::excerpt(pair.substr(0, pair.find('='))) +
-                          "' is given more than once");
-      rest = amp == std::string_view::npos ? std::string_view() : rest.substr(amp + 1);
+        throw bad_request("query parameter '" + key + "' is given more than once");
+      rest = end == std::string_view::npos ? std::string_view() : rest.substr(end + 1);
     }
   }
   for (auto it = req.params.begin(); it != req.params.end(); ++it) {

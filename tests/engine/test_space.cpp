@@ -90,8 +90,12 @@ TEST(MessageText, InvisibleControlsAreFoundByCodePoint) {
     std::string s;
     if (c < 0x800) {
       s += static_cast<char>(0xC0 | (c >> 6));
-    } else {
+    } else if (c < 0x10000) {
       s += static_cast<char>(0xE0 | (c >> 12));
+      s += static_cast<char>(0x80 | ((c >> 6) & 0x3F));
+    } else {
+      s += static_cast<char>(0xF0 | (c >> 18));
+      s += static_cast<char>(0x80 | ((c >> 12) & 0x3F));
       s += static_cast<char>(0x80 | ((c >> 6) & 0x3F));
     }
     s += static_cast<char>(0x80 | (c & 0x3F));
@@ -99,23 +103,35 @@ TEST(MessageText, InvisibleControlsAreFoundByCodePoint) {
   };
   for (char32_t c = 0x80; c <= 0x9F; ++c)
     EXPECT_TRUE(prefpush::engine::has_invisible_control(utf8(c)));
-  for (char32_t c : {0x061C, 0x200B, 0x200E, 0x200F, 0x2028, 0x2029, 0x202A, 0x202B, 0x202C, 0x202D,
-                     0x202E, 0x2060, 0x2066, 0x2067, 0x2068, 0x2069, 0xFEFF})
+  // A soft hyphen, a combining grapheme joiner, the Mongolian vowel separator, invisible operators,
+  // deprecated format controls and annotation marks too (an attack probe: "orc\u00AD" beside
+  // "orc").
+  for (char32_t c :
+       {0x00AD, 0x034F, 0x061C, 0x180E, 0x200B, 0x200E, 0x200F, 0x2028, 0x2029, 0x202A, 0x202B,
+        0x202C, 0x202D, 0x202E, 0x2060, 0x2061, 0x2062, 0x2063, 0x2064, 0x2066, 0x2067, 0x2068,
+        0x2069, 0x206A, 0x206B, 0x206C, 0x206D, 0x206E, 0x206F, 0xFEFF, 0xFFF9, 0xFFFA, 0xFFFB})
     EXPECT_TRUE(prefpush::engine::has_invisible_control(utf8(c)))
         << std::hex << static_cast<unsigned>(c);
-  for (char32_t c : {0xA0, 0xE9, 0x061B, 0x061D, 0x200A, 0x200C, 0x200D, 0x2010, 0x2027, 0x202F,
-                     0x205F, 0x2061, 0x2065, 0x206A, 0x05D0, 0xFEFE, 0xFF01})
+  for (char32_t c : {0xA0,   0xAC,   0xAE,   0xE9,   0x034E, 0x0350, 0x061B, 0x061D,  0x180D,
+                     0x180F, 0x200A, 0x200C, 0x200D, 0x2010, 0x2027, 0x202F, 0x205F,  0x2065,
+                     0x2070, 0x05D0, 0xFE0F, 0xFEFE, 0xFF01, 0xFFF8, 0xFFFC, 0x1F600, 0xE0067})
     EXPECT_FALSE(prefpush::engine::has_invisible_control(utf8(c)))
         << std::hex << static_cast<unsigned>(c);
   EXPECT_FALSE(prefpush::engine::has_invisible_control("Zoë ✓"));
 }
 
-// Blank: spaces alone, of any width; a letter or a joiner among them is not.
+// Blank: spaces alone, of any width, and what shows nothing on its own: Hangul fillers, the blank
+// braille pattern, joiners, variation selectors and tags (an attack probe named experts
+// "\u3164\u3164" and "\u2800"). A letter among them is not blank.
 TEST(MessageText, ANameOfSpacesOfAnyWidthIsBlank) {
   using prefpush::engine::is_blank;
   EXPECT_TRUE(is_blank(""));
   EXPECT_TRUE(is_blank("   "));
   EXPECT_TRUE(is_blank("\u00A0\u1680\u2000\u200A\u202F\u205F\u3000 "));
-  for (const char* not_blank : {" a ", "\u00A0x", "\u200B", "\u200D", "\u2010", "\u3001", "\u00A1"})
+  for (const char* blank : {"\u3164\u3164", "\u115F", "\u1160", "\uFFA0", "\u2800", "\u200C\u200D",
+                            "\uFE0F", "\U000E0020", "\U000E0100", "\u3164 \u00A0"})
+    EXPECT_TRUE(is_blank(blank)) << blank;
+  for (const char* not_blank : {" a ", "\u00A0x", "\u200B", "\u2010", "\u3001", "\u00A1", "\u2801",
+                                "\u3165", "\U0001F600", "\u200D\U0001F600", "\u00E9"})
     EXPECT_FALSE(is_blank(not_blank)) << not_blank;
 }

@@ -658,6 +658,11 @@ TEST_F(Api, AQueryKeyARouteDoesNotTakeOrTakesTwiceIs400) {
   // The same value twice too: httplib kept one of the two, and the answer was 200.
   said(base + "/model?vary=x&n=5&n=5", "query parameter 'n' is given more than once");
   said(base + "/export?format=csv&format=csv", "'format' is given more than once");
+  // httplib read a value after its last '=' (?n=abc=5 and ?n=99;n=5 ran with 5) and took ?=n for
+  // a key n.
+  said(base + "/model?vary=x&n=abc=5", "query parameter 'n': a value holds '=' (write it %3D)");
+  said(base + "/model?vary=x&n=5&=n", "a query parameter has no name: '=n'");
+  said("/api/v1/me?=1", "a query parameter has no name: '=1'");
   const auto duel = next(id, srv.admin)["duel"];
   said("/api/v1/experiments/" + std::to_string(duel["a"]["id"].get<int>()) + "?trajectories=false",
        "unknown query parameter 'trajectories' on /api/v1/experiments/{id} (it takes trajectory)");
@@ -698,7 +703,10 @@ TEST_F(Api, NamesHoldNoControlCharacters) {
   for (const std::string& bad :
        {std::string("a\nb"), std::string("a\tb"), std::string("a\x7f"), std::string("\u202Enimda"),
         std::string("a\u0085b"), std::string("a\u2028b"), std::string("a\u200Eb"),
-        std::string("   "), std::string("\u00A0\u3000\u2003")}) {
+        std::string("   "), std::string("\u00A0\u3000\u2003"),
+        // A later probe's: a soft hyphen ("orc\u00AD" beside "orc"), Hangul fillers, the blank
+        // braille pattern.
+        std::string("orc\u00AD"), std::string("\u3164\u3164"), std::string("\u2800")}) {
     json named = none_campaign(), param = none_campaign();
     named["name"] = bad;
     param["space"][0]["name"] = bad;
@@ -714,6 +722,8 @@ TEST_F(Api, NamesHoldNoControlCharacters) {
   EXPECT_EQ(test::db_snapshot(srv.db), before);
   EXPECT_EQ(c.post("/api/v1/experts", srv.admin, {{"name", "Zoë ✓"}}).status, 201);
   EXPECT_EQ(c.post("/api/v1/experts", srv.admin, {{"name", "שרה כהן"}}).status, 201);  // Hebrew
+  EXPECT_EQ(c.post("/api/v1/experts", srv.admin, {{"name", "🧑\u200D🔬 lab"}}).status,
+            201);  // ZWJ
 }
 
 // A model slice over the widest space the server takes: width * index overflowed to inf, and
